@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled on purpose: Debian 12's VTK config (pulled in by PCL) needs MPI::MPI_C.
+project(pptrack VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PPTRACK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PPTRACK_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Only the PCL modules pptrack really uses, so that VTK & co. are not dragged into every target.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus search kdtree segmentation people)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
+
+add_subdirectory(filters)
+add_subdirectory(people)
+add_subdirectory(pipeline)
+add_subdirectory(tools)
+
+if(PPTRACK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(PPTRACK_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,155 @@
+#include "filters/ground_plane.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace pptrack {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+/// Least-squares plane through the points (smallest eigenvector of their covariance), as
+/// pcl::SampleConsensusModelPlane::optimizeModelCoefficients; oriented like `orient`.
+bool FitPlane(const Cloud& cloud, const std::vector<int>& idx, const GroundPlane& orient,
+              GroundPlane* out) {
+  if (idx.size() < 3) return false;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i : idx) mean += cloud[i].getVector3fMap().cast<double>();
+  mean /= double(idx.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i : idx) {
+    const Eigen::Vector3d d = cloud[i].getVector3fMap().cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Vector3d n = eig.eigenvectors().col(0);
+  if (n.dot(orient.Normal().cast<double>()) < 0) n = -n;
+  Eigen::Vector4f abcd;
+  abcd << n.cast<float>(), float(-n.dot(mean));
+  return GroundPlane::FromCoefficients(abcd, out);
+}
+
+std::vector<int> InlierIndices(const Cloud& cloud, const GroundPlane& plane, float band) {
+  std::vector<int> idx;
+  for (int i = 0; i < int(cloud.size()); ++i) {
+    if (std::fabs(plane.HeightOf(cloud[i].getVector3fMap())) <= band) idx.push_back(i);
+  }
+  return idx;
+}
+
+}  // namespace
+
+bool GroundPlane::FromCoefficients(const Eigen::Vector4f& abcd, GroundPlane* plane) {
+  if (!abcd.allFinite()) return false;
+  const float norm = abcd.head<3>().norm();
+  if (!(norm > 1e-9f)) return false;
+  Eigen::Vector4f c = abcd / norm;
+  if (c[3] < 0) c = -c;  // the camera origin (height d) is above the floor
+  plane->coeffs = c;
+  return true;
+}
+
+bool GroundConfig::IsValid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = std::string("Violated constraint: ") + what;
+    return false;
+  };
+  if (!(inlier_band_m > 0.0f)) return fail("ground inlier_band_m > 0");
+  if (!(max_tilt_deg > 0.0f && max_tilt_deg <= 90.0f)) return fail("0 < ground max_tilt_deg <= 90");
+  if (ransac_iterations < 1) return fail("ground ransac_iterations >= 1");
+  if (min_inliers < 3) return fail("ground min_inliers >= 3");
+  if (!(camera_up.norm() > 0.0f)) return fail("ground camera_up != 0");
+  return true;
+}
+
+GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& config) {
+  GroundEstimate best;
+  const int n = int(cloud.size());
+  if (n < config.min_inliers) return best;
+  const Eigen::Vector3f up = config.camera_up.normalized();
+  const float cos_max_tilt = std::cos(config.max_tilt_deg * kPi / 180.0f);
+  std::mt19937 rng(config.seed);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+
+  for (int it = 0; it < config.ransac_iterations; ++it) {
+    const Eigen::Vector3f a = cloud[pick(rng)].getVector3fMap();
+    const Eigen::Vector3f b = cloud[pick(rng)].getVector3fMap();
+    const Eigen::Vector3f c = cloud[pick(rng)].getVector3fMap();
+    Eigen::Vector3f normal = (b - a).cross(c - a);
+    if (normal.norm() < 1e-6f) continue;
+    normal.normalize();
+    if (normal.dot(up) < 0) normal = -normal;
+    if (normal.dot(up) < cos_max_tilt) continue;  // prior: roughly horizontal
+    GroundPlane plane;
+    Eigen::Vector4f abcd;
+    abcd << normal, -normal.dot(a);
+    if (!GroundPlane::FromCoefficients(abcd, &plane)) continue;
+    if (plane.Normal().dot(up) < 0) continue;  // floor below the camera, not a ceiling above it
+    std::size_t count = 0;
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (const auto& p : cloud) {
+      const Eigen::Vector3f q = p.getVector3fMap();
+      if (std::fabs(plane.HeightOf(q)) <= config.inlier_band_m) {
+        ++count;
+        sum += q;
+      }
+    }
+    if (int(count) < config.min_inliers) continue;
+    const Eigen::Vector3f centroid = sum / float(count);
+    // "Lowest": the hypothesis' inliers lie below the best plane (a floor under a table top).
+    // At the same level (a plane through the same points, or one crossing them), more inliers win.
+    bool better = !best.found;
+    if (best.found) {
+      const float level = best.plane.HeightOf(centroid);
+      better =
+          level < -config.inlier_band_m || (level <= config.inlier_band_m && count > best.inliers);
+    }
+    if (better) {
+      best.found = true;
+      best.plane = plane;
+      best.inliers = count;
+    }
+  }
+  if (!best.found) return best;
+  // Two least-squares refits: the band around the hypothesis, then around the fit.
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto idx = InlierIndices(cloud, best.plane, config.inlier_band_m);
+    GroundPlane refit;
+    if (int(idx.size()) < config.min_inliers || !FitPlane(cloud, idx, best.plane, &refit)) break;
+    best.plane = refit;
+  }
+  best.inliers = InlierIndices(cloud, best.plane, config.inlier_band_m).size();
+  return best;
+}
+
+GroundEstimate RefitGround(const Cloud& cloud, const GroundPlane& previous,
+                           const GroundConfig& config) {
+  GroundEstimate out;
+  out.plane = previous;
+  const auto idx = InlierIndices(cloud, previous, config.inlier_band_m);
+  out.inliers = idx.size();
+  if (int(idx.size()) < config.min_inliers) return out;
+  GroundPlane refit;
+  if (!FitPlane(cloud, idx, previous, &refit)) return out;
+  out.found = true;
+  out.plane = refit;
+  return out;
+}
+
+std::vector<int> AboveGroundIndices(const Cloud& cloud, const GroundPlane& plane, float band_m) {
+  std::vector<int> idx;
+  idx.reserve(cloud.size());
+  for (int i = 0; i < int(cloud.size()); ++i) {
+    if (std::fabs(plane.HeightOf(cloud[i].getVector3fMap())) > band_m) idx.push_back(i);
+  }
+  return idx;
+}
+
+float PlaneAngleDeg(const GroundPlane& a, const GroundPlane& b) {
+  const float c = std::clamp(std::fabs(a.Normal().dot(b.Normal())), 0.0f, 1.0f);
+  return std::acos(c) * 180.0f / kPi;
+}
+
+}  // namespace pptrack

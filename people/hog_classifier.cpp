@@ -1,0 +1,41 @@
+#include "people/hog_classifier.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pptrack {
+
+HogBounds DefaultHogBounds(HogClassifierKind kind) {
+  if (kind == HogClassifierKind::kPcl) return {-1.5, 2.0};  // robot-person-tracking §3.3
+  // OpenCV's Dalal–Triggs SVM, best window of the scale/offset search: measured on the five
+  // people of five_people.pcd and on non-person clusters (README "HOG confirmation").
+  return {-0.5, 2.5};
+}
+
+bool HogConfig::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    if (error) *error = "Violated constraint: " + what;
+    return false;
+  };
+  if (kind == HogClassifierKind::kPcl && svm_path.empty()) return fail("--svm FILE given for PCL");
+  if (scales.empty()) return fail("hog scales not empty");
+  for (float s : scales)
+    if (!(s > 0.1f && s < 10.0f)) return fail("0.1 < every hog scale < 10");
+  if (!(search_margin >= 0.0f && search_margin <= 2.0f)) return fail("0 <= hog search_margin <= 2");
+  if (stride_px < 1 || stride_px > 64) return fail("1 <= hog stride_px <= 64");
+  return true;
+}
+
+double HogSimilarity(double confidence, const HogBounds& b) {
+  if (std::isnan(confidence)) return confidence;
+  const double rho = (confidence - b.min_confidence) / (b.max_confidence - b.min_confidence);
+  return std::clamp(rho, 0.0, 1.0);  // Eq. (18)
+}
+
+std::unique_ptr<HogClassifier> HogClassifier::Create(const HogConfig& config, std::string* error) {
+  if (!config.IsValid(error)) return nullptr;
+  if (config.kind == HogClassifierKind::kPcl) return MakePclHogClassifier(config, error);
+  return MakeOpenCvHogClassifier(config);
+}
+
+}  // namespace pptrack

@@ -1,0 +1,75 @@
+// The one translation unit of people/ that includes OpenCV's objdetect.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include "people/hog_classifier.hpp"
+
+namespace pptrack {
+namespace {
+
+class OpenCvHogClassifier final : public HogClassifier {
+ public:
+  explicit OpenCvHogClassifier(const HogConfig& config) : config_(config) {
+    hog_.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  }
+  HogClassifierKind kind() const override { return HogClassifierKind::kOpenCv; }
+
+  double Score(const RgbImage& image, const PersonCandidate& person) const override {
+    const float person_h = person.bottom_px.y() - person.top_px.y();
+    if (!(person_h > 4.0f) || image.empty()) return std::numeric_limits<double>::quiet_NaN();
+    // Nominal window: the person fills 75 % of its height (as PCL's classifier and Dalal–Triggs).
+    const float win_h = person_h / 0.75f, win_w = win_h / 2.0f;
+    const float cx = person.center_px.x(), cy = person.center_px.y();
+    const cv::Mat full(image.height, image.width, CV_8UC3,
+                       const_cast<std::uint8_t*>(image.rgb.data()));
+    double best = -std::numeric_limits<double>::infinity();
+    for (float s : config_.scales) {
+      // Region = window of scale s grown by the margin, mapped so the window becomes 64×128.
+      const float rh = win_h * s * (1.0f + 2.0f * config_.search_margin);
+      const float rw = win_w * s * (1.0f + 2.0f * config_.search_margin);
+      const cv::Rect region(int(std::lround(cx - rw / 2)), int(std::lround(cy - rh / 2)),
+                            std::max(1, int(std::lround(rw))), std::max(1, int(std::lround(rh))));
+      const cv::Mat patch = CropReplicate(full, region);
+      const double f = 128.0 / (win_h * s);
+      cv::Mat scaled;
+      cv::resize(patch, scaled,
+                 cv::Size(std::max(64, int(std::lround(region.width * f))),
+                          std::max(128, int(std::lround(region.height * f)))),
+                 0, 0, cv::INTER_AREA);
+      std::vector<cv::Point> hits;
+      std::vector<double> weights;
+      hog_.detect(scaled, hits, weights, -1e9, cv::Size(config_.stride_px, config_.stride_px));
+      for (double w : weights) best = std::max(best, w);
+    }
+    return std::isfinite(best) ? best : std::numeric_limits<double>::quiet_NaN();
+  }
+
+ private:
+  /// The region of `img`, with pixels outside the image repeated from its border.
+  static cv::Mat CropReplicate(const cv::Mat& img, const cv::Rect& r) {
+    const cv::Rect inside = r & cv::Rect(0, 0, img.cols, img.rows);
+    if (inside.area() == 0) return cv::Mat(r.size(), img.type(), cv::Scalar::all(0));
+    cv::Mat out;
+    cv::copyMakeBorder(img(inside), out, inside.y - r.y, r.y + r.height - inside.y - inside.height,
+                       inside.x - r.x, r.x + r.width - inside.x - inside.width,
+                       cv::BORDER_REPLICATE);
+    // Channel order does not matter: OpenCV's HOG takes, per pixel, the channel whose gradient
+    // is largest.
+    return out;
+  }
+
+  HogConfig config_;
+  cv::HOGDescriptor hog_;  // default: 64×128 window, 8 px cells, 16 px blocks, 9 bins
+};
+
+}  // namespace
+
+std::unique_ptr<HogClassifier> MakeOpenCvHogClassifier(const HogConfig& config) {
+  return std::make_unique<OpenCvHogClassifier>(config);
+}
+
+}  // namespace pptrack

@@ -1,0 +1,36 @@
+#pragma once
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "filters/cloud.hpp"
+#include "filters/ground_plane.hpp"
+#include "people/camera.hpp"
+
+namespace pptrack {
+
+/// @brief A person-shaped cluster standing on the ground, in the camera frame.
+struct PersonCandidate {
+  std::vector<int> indices;                ///< its points, indices into the above-ground cloud
+  Eigen::Vector3f centroid{0, 0, 0};       ///< mean of its points [m]
+  Eigen::Vector3f head_centroid{0, 0, 0};  ///< mean of the top eighth of its height [m]
+  Eigen::Vector3f foot{0, 0, 0};           ///< head centroid dropped onto the ground plane [m]
+  Eigen::Vector3f top{0, 0, 0};            ///< foot + height along the ground normal [m]
+  float height_m = 0;                      ///< highest point above the ground [m]
+  float width_m = 0;                       ///< extent across the view, in the ground plane [m]
+  Eigen::Vector2f top_px{0, 0}, bottom_px{0, 0}, center_px{0, 0};  ///< projections [px]
+  ImageBox box;  ///< top..foot, width = height / 2, around center_px [px]
+  double confidence = std::numeric_limits<double>::quiet_NaN();  ///< raw HOG+SVM score
+  double rho_hog = std::numeric_limits<double>::quiet_NaN();     ///< Eq. (18) similarity in [0,1]
+};
+
+/// @brief Statistics of the points `indices` of `cloud` as a standing person; `box` etc. are filled
+/// by `ProjectCandidate`.
+PersonCandidate MakeCandidate(const Cloud& cloud, std::vector<int> indices,
+                              const GroundPlane& ground);
+
+/// @brief Fills the candidate's image-space fields from its 3-D top, foot and middle.
+void ProjectCandidate(const CameraIntrinsics& intrinsics, PersonCandidate* person);
+
+}  // namespace pptrack

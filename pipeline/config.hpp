@@ -1,0 +1,36 @@
+#pragma once
+#include <Eigen/Core>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "filters/ground_plane.hpp"
+#include "filters/voxel_grid.hpp"
+#include "people/camera.hpp"
+#include "people/euclidean_clustering.hpp"
+#include "people/hog_classifier.hpp"
+#include "people/subclustering.hpp"
+
+namespace pptrack {
+
+/// @brief Every stage's settings; each stage sees only its own struct.
+struct PipelineConfig {
+  CameraIntrinsics intrinsics;                   ///< for unorganized clouds and projection
+  VoxelGridConfig voxel;                         ///< voxel grid + range crop
+  GroundConfig ground;                           ///< automatic ground, refit, removal
+  std::optional<Eigen::Vector4f> ground_coeffs;  ///< user's plane (any sign); unset = automatic
+  ClusterConfig cluster;                         ///< Euclidean clustering
+  SubclusterConfig person;                       ///< head sub-clustering and person limits
+  bool use_hog = true;                           ///< HOG confirmation (needs colour)
+  HogConfig hog;                                 ///< classifier and its search
+  /// Candidates scoring at or below this are rejected; NaN = the classifier's Eq. (18) minimum.
+  double min_confidence = std::numeric_limits<double>::quiet_NaN();
+
+  /// @brief The defaults that PCL's people app derives from the voxel size: ground band and
+  /// cluster tolerance 2 × voxel, ground inliers 300·0.06/voxel, cluster sizes from the limits.
+  void DeriveFromVoxel(float voxel_size_m);
+  /// @brief False with the first violated constraint in *error.
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace pptrack

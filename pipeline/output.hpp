@@ -1,0 +1,22 @@
+#pragma once
+#include <string>
+
+#include "pipeline/frame.hpp"
+#include "pipeline/people_detector.hpp"
+
+namespace pptrack {
+
+/// @brief One frame's result as a single-line JSON object: frame, stamp, source, ground [a,b,c,d],
+/// people (camera-frame centroid, foot point, ground-plane position, height, width, confidence,
+/// ρ_HOG, box) and per-stage timings [ms]. Non-finite numbers are written as null.
+std::string DetectionJson(const Frame& frame, const DetectionResult& result);
+
+/// @brief A one-line JSON error record for a frame that could not be read or processed.
+std::string ErrorJson(int frame_index, const std::string& source, const std::string& error);
+
+/// @brief Writes the frame's RGB image with each person's box and confidence drawn (green:
+/// confirmed, red: rejected) to `path` (format from its extension). False + *error on failure.
+bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const DetectionResult& result,
+                         std::string* error);
+
+}  // namespace pptrack

@@ -1,0 +1,179 @@
+// The one translation unit of pipeline/ that includes pcl/io.
+#include "pipeline/pcd_source.hpp"
+
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+namespace fs = std::filesystem;
+
+namespace pptrack {
+namespace {
+
+const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& c, const std::string& name) {
+  for (const auto& f : c.fields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+std::string FieldNames(const pcl::PCLPointCloud2& c) {
+  std::string s;
+  for (const auto& f : c.fields) s += (s.empty() ? "" : " ") + f.name;
+  return s.empty() ? "none" : s;
+}
+
+/// Binary bodies must hold every point; a compressed body must hold its whole block.
+bool CheckBodyComplete(const std::string& path, const pcl::PCLPointCloud2& header, int data_type,
+                       unsigned data_idx, std::string* error) {
+  std::error_code ec;
+  const std::uintmax_t file_size = fs::file_size(path, ec);
+  const std::uint64_t expected = std::uint64_t(header.width) * header.height * header.point_step;
+  if (data_type == 1) {  // binary
+    if (file_size < data_idx + expected) {
+      *error = path + ": truncated PCD (binary data has " +
+               std::to_string(file_size - std::min<std::uintmax_t>(file_size, data_idx)) +
+               " bytes, " + std::to_string(expected) + " expected)";
+      return false;
+    }
+  } else if (data_type == 2) {  // binary_compressed: u32 compressed size, u32 raw size, LZF block
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(data_idx);
+    std::uint32_t sizes[2] = {0, 0};
+    if (!in.read(reinterpret_cast<char*>(sizes), sizeof(sizes))) {
+      *error = path + ": truncated PCD (compressed data missing)";
+      return false;
+    }
+    if (sizes[1] != expected) {
+      *error = path + ": corrupt PCD (compressed block holds " + std::to_string(sizes[1]) +
+               " bytes, the header needs " + std::to_string(expected) + ")";
+      return false;
+    }
+    if (file_size < data_idx + 8 + std::uint64_t(sizes[0])) {
+      *error = path + ": truncated PCD (compressed block cut short)";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, Frame* frame,
+                  std::string* error) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    *error = path + ": no such file";
+    return false;
+  }
+  if (!fs::is_regular_file(path, ec)) {
+    *error = path + ": not a regular file";
+    return false;
+  }
+  pcl::PCDReader reader;
+  pcl::PCLPointCloud2 blob;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned data_idx = 0;
+  if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_idx) != 0) {
+    *error = path + ": not a PCD file or corrupt PCD header";
+    return false;
+  }
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto* f = FindField(blob, axis);
+    if (!f || f->datatype != pcl::PCLPointField::FLOAT32 || f->count != 1) {
+      *error =
+          path + ": PCD lacks a float32 '" + axis + "' field (fields: " + FieldNames(blob) + ")";
+      return false;
+    }
+  }
+  if (blob.width * std::uint64_t(blob.height) == 0) {
+    *error = path + ": empty cloud (0 points)";
+    return false;
+  }
+  if (!CheckBodyComplete(path, blob, data_type, data_idx, error)) return false;
+  if (reader.read(path, blob) != 0) {
+    *error = path + ": corrupt PCD data (PCL could not read the body)";
+    return false;
+  }
+  auto cloud = pcl::make_shared<Cloud>();
+  pcl::fromPCLPointCloud2(blob, *cloud);
+  const bool has_color = FindField(blob, "rgb") || FindField(blob, "rgba");
+  const std::size_t finite = std::count_if(cloud->begin(), cloud->end(), [](const PointT& p) {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+  });
+  if (finite == 0) {
+    *error = path + ": no finite point (all " + std::to_string(cloud->size()) + " points are NaN)";
+    return false;
+  }
+  frame->cloud = cloud;
+  frame->has_color = has_color;
+  frame->intrinsics = intrinsics;
+  if (cloud->isOrganized() && cloud->height > 1) {
+    frame->intrinsics.width = int(cloud->width);
+    frame->intrinsics.height = int(cloud->height);
+  }
+  frame->image = has_color ? ImageFromCloud(*cloud, frame->intrinsics) : RgbImage{};
+  frame->name = path;
+  return true;
+}
+
+std::optional<double> StampFromGrabberName(const std::string& filename) {
+  static const std::regex kStamp(R"((\d{4})(\d{2})(\d{2})T(\d{2})(\d{2})(\d{2})(\.\d+)?)");
+  std::smatch m;
+  const std::string base = fs::path(filename).filename().string();
+  if (!std::regex_search(base, m, kStamp)) return std::nullopt;
+  std::tm tm{};
+  tm.tm_year = std::stoi(m[1]) - 1900;
+  tm.tm_mon = std::stoi(m[2]) - 1;
+  tm.tm_mday = std::stoi(m[3]);
+  tm.tm_hour = std::stoi(m[4]);
+  tm.tm_min = std::stoi(m[5]);
+  tm.tm_sec = std::stoi(m[6]);
+  if (tm.tm_mon > 11 || tm.tm_mday < 1 || tm.tm_mday > 31 || tm.tm_hour > 23 || tm.tm_min > 59 ||
+      tm.tm_sec > 60)
+    return std::nullopt;
+  const double frac = m[7].matched ? std::stod("0" + m[7].str()) : 0.0;
+  return double(timegm(&tm)) + frac;
+}
+
+std::unique_ptr<PcdSource> PcdSource::Open(const std::string& path,
+                                           const CameraIntrinsics& intrinsics, double fps,
+                                           std::string* error) {
+  std::error_code ec;
+  auto src = std::unique_ptr<PcdSource>(new PcdSource);
+  src->intrinsics_ = intrinsics;
+  src->fps_ = fps;
+  if (fs::is_directory(path, ec)) {
+    for (const auto& e : fs::directory_iterator(path, ec)) {
+      if (e.is_regular_file() && e.path().extension() == ".pcd") src->files_.push_back(e.path());
+    }
+    std::sort(src->files_.begin(), src->files_.end());
+    if (src->files_.empty()) {
+      *error = path + ": directory holds no .pcd file";
+      return nullptr;
+    }
+  } else if (fs::exists(path, ec)) {
+    src->files_.push_back(path);
+  } else {
+    *error = path + ": no such file or directory";
+    return nullptr;
+  }
+  return src;
+}
+
+bool PcdSource::Read(std::size_t i, Frame* frame, std::string* error) const {
+  if (!LoadPcdFrame(files_[i], intrinsics_, frame, error)) return false;
+  frame->index = int(i);
+  frame->stamp_s = StampFromGrabberName(files_[i]).value_or(double(i) / fps_);
+  return true;
+}
+
+}  // namespace pptrack

@@ -1,0 +1,41 @@
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipeline/frame.hpp"
+
+namespace pptrack {
+
+/// @brief Reads one PCD file into a frame, checking it first: the file exists, its header parses,
+/// it has float x, y, z fields, its data is complete (not truncated), and it holds at least one
+/// finite point. False with a one-line *error naming the file and the problem otherwise.
+bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, Frame* frame,
+                  std::string* error);
+
+/// @brief Seconds since the epoch (UTC) of a PCL grabber file name such as
+/// `frame_20121214T142255.814212.pcd`; nullopt when the name holds no such time.
+std::optional<double> StampFromGrabberName(const std::string& filename);
+
+/// @brief Frames from one PCD file or from a directory of PCD files in name order.
+class PcdSource {
+ public:
+  /// @brief nullptr and *error when `path` is neither a readable file nor a directory with .pcd
+  /// files. `fps` gives stamps (index / fps) to files whose names carry none.
+  static std::unique_ptr<PcdSource> Open(const std::string& path,
+                                         const CameraIntrinsics& intrinsics, double fps,
+                                         std::string* error);
+
+  std::size_t size() const { return files_.size(); }
+  const std::vector<std::string>& files() const { return files_; }
+  /// @brief Loads frame i; false with *error when that file cannot be used.
+  bool Read(std::size_t i, Frame* frame, std::string* error) const;
+
+ private:
+  std::vector<std::string> files_;
+  CameraIntrinsics intrinsics_;
+  double fps_ = 30.0;
+};
+
+}  // namespace pptrack

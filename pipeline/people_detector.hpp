@@ -1,0 +1,57 @@
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipeline/config.hpp"
+#include "pipeline/frame.hpp"
+
+namespace pptrack {
+
+/// @brief Milliseconds spent in each stage of one frame.
+struct StageTimes {
+  double voxel_ms = 0, ground_ms = 0, cluster_ms = 0, subcluster_ms = 0, hog_ms = 0, total_ms = 0;
+};
+
+/// @brief Everything one frame's detection produced.
+struct DetectionResult {
+  bool ok = false;  ///< false: `error` says why nothing was detected
+  std::string error;
+  GroundPlane ground;                     ///< the plane after this frame's refit
+  bool ground_refit = false;              ///< false: too few inliers, the previous plane was kept
+  Cloud::Ptr filtered;                    ///< voxel cloud; candidates' indices point into it
+  std::vector<PersonCandidate> people;    ///< confirmed (or all candidates when HOG is off)
+  std::vector<PersonCandidate> rejected;  ///< candidates the HOG stage rejected
+  bool hog_applied = false;               ///< false when the frame has no colour or HOG is off
+  std::size_t points_in = 0, points_filtered = 0, points_above_ground = 0;
+  int clusters = 0;
+  StageTimes times;
+
+  /// @brief One line: people, points, ms.
+  std::string BriefReport() const;
+};
+
+/// @brief Ground-plane people detection of one frame after another:
+/// voxel grid → ground (estimate once, refit each frame) → cluster → sub-cluster → HOG confirm.
+class PeopleDetector {
+ public:
+  /// @brief nullptr and *error when the config is invalid or the HOG classifier cannot be built.
+  static std::unique_ptr<PeopleDetector> Create(const PipelineConfig& config, std::string* error);
+
+  DetectionResult Detect(const Frame& frame);
+  /// @brief Forgets the carried plane: back to the user's plane, or to automatic estimation.
+  void ResetGround();
+  const PipelineConfig& config() const { return config_; }
+  /// @brief Bounds of Eq. (18) in use.
+  HogBounds hog_bounds() const { return bounds_; }
+
+ private:
+  PipelineConfig config_;
+  std::unique_ptr<HogClassifier> hog_;
+  HogBounds bounds_{};
+  double min_confidence_ = 0;
+  std::optional<GroundPlane> ground_;  // carried from frame to frame
+};
+
+}  // namespace pptrack

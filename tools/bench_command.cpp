@@ -1,0 +1,202 @@
+// `pptrack bench detect`: pptrack's detector and PCL's GroundBasedPeopleDetectionApp on the same
+// frames, same settings, same process; medians over repeats.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "pipeline/pcd_source.hpp"
+#include "pipeline/people_detector.hpp"
+#include "tools/cli_common.hpp"
+#include "tools/pcl_reference.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pptrack::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct BenchArgs {
+  std::vector<std::string> clouds;
+  int repeats = 20;
+  double match_m = 0.10;
+  DetectorOptions detector;
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+double PeakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+/// People of both detectors whose foot points are within `tol` [m] of each other (greedy).
+int CountMatched(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b,
+                 double tol) {
+  std::vector<char> used(b.size(), 0);
+  int matched = 0;
+  for (const auto& p : a) {
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      if (!used[j] && (p - b[j]).norm() <= tol) {
+        used[j] = 1;
+        ++matched;
+        break;
+      }
+    }
+  }
+  return matched;
+}
+
+int RunBench(BenchArgs args) {
+  const std::string data = DataDir();
+  if (args.clouds.empty()) args.clouds.push_back(data + "/pcl/five_people.pcd");
+  DetectorOptions& opt = args.detector;
+  if (opt.svm_path.empty())
+    opt.svm_path = data + "/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+  if (opt.classifier == "auto" || opt.classifier == "none") opt.classifier = "pcl";
+  if (args.repeats < 1) {
+    std::cerr << "pptrack bench detect: --repeats must be >= 1\n";
+    return 2;
+  }
+  PipelineConfig config;
+  std::string error;
+  if (!opt.ToConfig(&config, &error)) {
+    std::cerr << "pptrack bench detect: " << error << "\n";
+    return 2;
+  }
+  if (config.hog.kind != HogClassifierKind::kPcl) {
+    std::cerr << "pptrack bench detect: PCL's app only has PCL's classifier; use --svm FILE\n";
+    return 2;
+  }
+  ReferenceConfig rc;
+  rc.svm_path = opt.svm_path;
+  rc.intrinsics = config.intrinsics;
+  rc.voxel_size_m = config.voxel.leaf_size_m;
+  rc.min_depth_m = config.voxel.min_depth_m;
+  rc.max_depth_m = config.voxel.max_depth_m;
+  rc.min_height_m = config.person.min_height_m;
+  rc.max_height_m = config.person.max_height_m;
+  rc.min_width_m = config.person.min_width_m;
+  rc.max_width_m = config.person.max_width_m;
+  rc.heads_min_distance_m = config.person.heads_min_distance_m;
+  auto reference = PclReferenceDetector::Create(rc, &error);
+  if (!reference) {
+    std::cerr << "pptrack bench detect: " << error << "\n";
+    return 2;
+  }
+  const double min_conf = std::isnan(config.min_confidence)
+                              ? DefaultHogBounds(config.hog.kind).min_confidence
+                              : config.min_confidence;
+  int status = 0;
+  for (const std::string& path : args.clouds) {
+    Frame frame;
+    if (!LoadPcdFrame(path, config.intrinsics, &frame, &error)) {
+      std::cerr << "pptrack bench detect: " << error << "\n";
+      status = 1;
+      continue;
+    }
+    // One ground plane for both: the user's, PCL's test plane for five_people.pcd, else ours.
+    PipelineConfig cfg = config;
+    if (!cfg.ground_coeffs && fs::path(path).filename() == "five_people.pcd")
+      cfg.ground_coeffs = Eigen::Vector4f(-0.0103586f, 0.997011f, 0.0765573f, -1.26614f);
+    if (!cfg.ground_coeffs) {
+      auto probe = PeopleDetector::Create(cfg, &error);
+      const DetectionResult r = probe->Detect(frame);
+      if (!r.ok) {
+        std::cerr << "pptrack bench detect: " << path << ": " << r.error << "\n";
+        status = 1;
+        continue;
+      }
+      cfg.ground_coeffs = r.ground.coeffs;
+    }
+    auto detector = PeopleDetector::Create(cfg, &error);
+    if (!detector) {
+      std::cerr << "pptrack bench detect: " << error << "\n";
+      return 2;
+    }
+    std::vector<double> t_img, t_vox, t_gnd, t_clu, t_sub, t_hog, t_ours, t_pcl;
+    DetectionResult ours;
+    std::vector<ReferencePerson> theirs;
+    for (int k = 0; k < args.repeats; ++k) {
+      // pptrack: colour image (PCL's app extracts it inside compute) + detection.
+      detector->ResetGround();
+      auto t0 = Clock::now();
+      Frame f = frame;
+      f.image = ImageFromCloud(*frame.cloud, frame.intrinsics);
+      const double img_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      ours = detector->Detect(f);
+      t_img.push_back(img_ms);
+      t_vox.push_back(ours.times.voxel_ms);
+      t_gnd.push_back(ours.times.ground_ms);
+      t_clu.push_back(ours.times.cluster_ms);
+      t_sub.push_back(ours.times.subcluster_ms);
+      t_hog.push_back(ours.times.hog_ms);
+      t_ours.push_back(img_ms + ours.times.total_ms);
+
+      t0 = Clock::now();
+      reference->Detect(frame.cloud, *cfg.ground_coeffs, &theirs);
+      t_pcl.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    std::vector<Eigen::Vector3f> our_feet, their_feet;
+    for (const auto& p : ours.people) our_feet.push_back(p.foot);
+    for (const auto& p : theirs)
+      if (p.confidence > min_conf) their_feet.push_back(p.foot);
+    const int matched = CountMatched(our_feet, their_feet, args.match_m);
+    const double ours_ms = Median(t_ours), pcl_ms = Median(t_pcl);
+
+    std::printf("%s: %zu points, %d repeats, ground %s\n", path.c_str(), frame.cloud->size(),
+                args.repeats, "shared by both");
+    std::printf("  %-26s %10s\n", "stage (median)", "ms");
+    std::printf("  %-26s %10.3f\n", "image from cloud", Median(t_img));
+    std::printf("  %-26s %10.3f\n", "voxel grid + range crop", Median(t_vox));
+    std::printf("  %-26s %10.3f\n", "ground removal + refit", Median(t_gnd));
+    std::printf("  %-26s %10.3f\n", "euclidean clustering", Median(t_clu));
+    std::printf("  %-26s %10.3f\n", "head sub-clustering", Median(t_sub));
+    std::printf("  %-26s %10.3f\n", "HOG confirmation", Median(t_hog));
+    std::printf("  %-26s %10.3f\n", "pptrack total", ours_ms);
+    std::printf("  %-26s %10.3f\n", "PCL GroundBasedPeople...", pcl_ms);
+    std::printf("  ratio pptrack / PCL: %.3f\n", ours_ms / pcl_ms);
+    std::printf("  people (conf > %.2f): pptrack %zu, PCL %zu, same (feet within %.2f m): %d\n",
+                min_conf, our_feet.size(), their_feet.size(), args.match_m, matched);
+    for (const auto& p : ours.people)
+      std::printf("    pptrack person at (x, z) = (%.2f, %.2f), height %.2f m, confidence %.2f\n",
+                  p.foot.x(), p.foot.z(), p.height_m, p.confidence);
+    for (const auto& p : theirs)
+      std::printf("    PCL     cluster at (x, z) = (%.2f, %.2f), height %.2f m, confidence %.2f\n",
+                  p.foot.x(), p.foot.z(), p.height_m, p.confidence);
+    const bool same = matched == int(our_feet.size()) && matched == int(their_feet.size());
+    std::printf("  same people: %s\n", same ? "yes" : "NO");
+  }
+  std::printf("peak memory (max RSS): %.1f MB\n", PeakRssMb());
+  return status;
+}
+
+}  // namespace
+
+void AddBenchCommand(CLI::App* app, int* exit_code) {
+  CLI::App* bench = app->add_subcommand("bench", "Benchmarks (programs that print figures)");
+  bench->require_subcommand(1);
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = bench->add_subcommand(
+      "detect", "pptrack's detector vs PCL's GroundBasedPeopleDetectionApp on the same frames");
+  cmd->add_option("clouds", args->clouds,
+                  "PCD files (default: five_people.pcd from the data directory)");
+  cmd->add_option("--repeats", args->repeats, "repeats per cloud and detector")
+      ->capture_default_str();
+  cmd->add_option("--match", args->match_m, "feet closer than this are the same person [m]")
+      ->capture_default_str();
+  args->detector.AddTo(cmd);
+  cmd->callback([args, exit_code] { *exit_code = RunBench(*args); });
+}
+
+}  // namespace pptrack::cli
