@@ -121,6 +121,10 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
     best.plane = refit;
   }
   best.inliers = InlierIndices(cloud, best.plane, config.inlier_band_m).size();
+  // A hypothesis crossing a wall gathers a strip of it; its refit turns into the wall. The prior
+  // must hold for the final plane too.
+  if (best.plane.Normal().dot(up) < cos_max_tilt || int(best.inliers) < config.min_inliers)
+    best.found = false;
   return best;
 }
 

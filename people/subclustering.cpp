@@ -47,17 +47,29 @@ class HeightMap {
     }
     return out;
   }
-  /// Lowest height met walking from a to b (each step the highest bin of a 3×3 block, so
-  /// sparse voxels do not look like gaps).
-  float Saddle(const Eigen::Vector2f& a, const Eigen::Vector2f& b) const {
-    const int steps = std::max(1, int(std::ceil((b - a).norm() / (0.5f * bin_))));
-    float lowest = 1e30f;
-    for (int s = 1; s < steps; ++s) {
-      const Eigen::Vector2f p = a + (b - a) * (float(s) / steps);
-      const std::int64_t i = Cell(p.x()), j = Cell(p.y());
-      lowest = std::min(lowest, std::max(Around(i, j), HeightAt(i, j)));
+  /// Topographic prominence test: flood from `peak` over bins at least `level` high (steps of up
+  /// to two bins, so holes between sparse voxels do not cut a surface); true when the flood meets
+  /// a bin higher than the peak, i.e. the peak is only a bump on a higher one.
+  bool ReachesHigher(const Head& peak, float level) const {
+    const std::int64_t i0 = Cell(peak.ground_xy.x()), j0 = Cell(peak.ground_xy.y());
+    std::vector<std::int64_t> stack{Key(i0, j0)};
+    std::unordered_map<std::int64_t, char> seen{{Key(i0, j0), 1}};
+    while (!stack.empty()) {
+      const std::int64_t k = stack.back();
+      stack.pop_back();
+      const std::int64_t i = k >> 32, j = std::int32_t(k & 0xffffffff);
+      for (int di = -2; di <= 2; ++di) {
+        for (int dj = -2; dj <= 2; ++dj) {
+          const std::int64_t nk = Key(i + di, j + dj);
+          const auto it = bins_.find(nk);
+          if (it == bins_.end() || it->second.height < level || seen.count(nk)) continue;
+          if (it->second.height > peak.height) return true;
+          seen[nk] = 1;
+          stack.push_back(nk);
+        }
+      }
     }
-    return lowest;
+    return false;
   }
 
  private:
@@ -86,8 +98,9 @@ class HeightMap {
 
 /// Heads of one cluster (Munaro et al. 2012, with a 2-D map so that people one behind the other
 /// split too): local maxima of the height map above min_height, highest first; a lower one is a
-/// head of its own only if it is heads_min_distance from every higher head and the map dips by
-/// head_prominence_m between them (an arm or a shoulder does not).
+/// head of its own only if it is heads_min_distance from every higher head and prominent: every
+/// way over the map from it to higher ground dips by head_prominence_m (an arm or a shoulder
+/// does not; two heads do).
 std::vector<Head> FindHeads(const Cloud& cloud, const std::vector<int>& indices,
                             const GroundPlane& ground, const GroundAxes& axes,
                             const SubclusterConfig& cfg) {
@@ -100,13 +113,9 @@ std::vector<Head> FindHeads(const Cloud& cloud, const std::vector<int>& indices,
   });
   std::vector<Head> heads;
   for (const Head& m : maxima) {
-    bool own = true;
+    bool own = heads.empty() || !map.ReachesHigher(m, m.height - cfg.head_prominence_m);
     for (const Head& h : heads) {
-      if ((h.ground_xy - m.ground_xy).norm() < cfg.heads_min_distance_m ||
-          m.height - map.Saddle(h.ground_xy, m.ground_xy) < cfg.head_prominence_m) {
-        own = false;
-        break;
-      }
+      if ((h.ground_xy - m.ground_xy).norm() < cfg.heads_min_distance_m) own = false;
     }
     if (own) heads.push_back(m);
   }

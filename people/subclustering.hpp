@@ -17,7 +17,7 @@ struct SubclusterConfig {
   float heads_min_distance_m = 0.3f;  ///< two heads are at least this far apart [m]
   float merge_distance_m = 0.4f;      ///< clusters whose head positions are closer merge [m] (PCL)
   float bin_size_m = 0.06f;           ///< height-map cell in the ground plane [m]
-  float head_prominence_m = 0.12f;    ///< a second head stands this far above the dip between [m]
+  float head_prominence_m = 0.12f;    ///< topographic prominence a second head needs [m]
   int min_points = 30;                ///< a sub-cluster needs more points than this
 
   bool IsValid(std::string* error) const;
@@ -34,9 +34,8 @@ struct SubclusterResult {
 /// @brief Clusters → person candidates: drop clusters taller than max_height, merge clusters whose
 /// head positions on the ground are closer than merge_distance (a person cut in two), split a
 /// cluster with several heads — local maxima of a 2-D height map over the ground plane, at least
-/// min_height high, heads_min_distance apart and separated by a dip of head_prominence — giving
-/// each point to the nearest head, then keep
-/// candidates within the height and width limits.
+/// min_height high, heads_min_distance apart and of head_prominence — giving each point to the
+/// nearest head, then keep candidates within the height and width limits.
 SubclusterResult SubclusterPeople(const Cloud& cloud, const std::vector<std::vector<int>>& clusters,
                                   const GroundPlane& ground, const SubclusterConfig& config);
 

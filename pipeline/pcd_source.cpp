@@ -82,7 +82,8 @@ bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, F
   Eigen::Quaternionf orientation;
   int version = 0, data_type = 0;
   unsigned data_idx = 0;
-  if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_idx) != 0) {
+  if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_idx) != 0 ||
+      blob.fields.empty()) {
     *error = path + ": not a PCD file or corrupt PCD header";
     return false;
   }

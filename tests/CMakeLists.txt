@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+# One executable per module; real data found through $PPTRACK_DATA or ../shared/data.
+function(pptrack_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    PPTRACK_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    PPTRACK_BIN="$<TARGET_FILE:pptrack>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+pptrack_test(voxel_grid_test pptrack_pipeline ${PCL_FILTERS_LIBRARIES})
+pptrack_test(ground_plane_test pptrack_pipeline)
+pptrack_test(euclidean_clustering_test pptrack_pipeline ${PCL_SEGMENTATION_LIBRARIES}
+  ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
+pptrack_test(subclustering_test pptrack_pipeline)
+pptrack_test(camera_test pptrack_pipeline)
+pptrack_test(hog_classifier_test pptrack_pipeline ${PCL_PEOPLE_LIBRARIES})
+pptrack_test(pcd_source_test pptrack_pipeline ${PCL_IO_LIBRARIES})
+pptrack_test(people_detector_test pptrack_pipeline pptrack_pcl_reference)
+pptrack_test(cli_test pptrack_pipeline ${PCL_IO_LIBRARIES})
+add_dependencies(cli_test pptrack)

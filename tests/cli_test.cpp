@@ -1,0 +1,146 @@
+// The pptrack command line on good and bad input: exit codes, messages, nothing lost.
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pptrack {
+namespace {
+
+struct RunResult {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+RunResult Pptrack(const std::string& args) {
+  const std::string cmd = std::string(PPTRACK_BIN) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+int CountLines(const std::string& text, const std::string& needle) {
+  std::istringstream in(text);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += line.find(needle) != std::string::npos;
+  return n;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  std::string Path(const std::string& n) const { return (dir_ / n).string(); }
+  /// The built-in scene as a PCD file, written once by `pptrack sample`.
+  std::string Scene() {
+    const std::string p = Path("scene.pcd");
+    if (!fs::exists(p)) EXPECT_EQ(Pptrack("sample " + p).code, 0);
+    return p;
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, BuiltInDefaultRuns) {
+  const RunResult r =
+      Pptrack("detect --classifier none --json " + Path("d.jsonl") + " --image " + Path("d.png"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(CountLines(r.out, "\"people\":["), 1) << r.out;
+  EXPECT_TRUE(fs::exists(Path("d.jsonl")));
+  EXPECT_GT(fs::file_size(Path("d.png")), 10000u);
+}
+
+TEST_F(CliTest, MissingFileIsOneLineAndNonZero) {
+  const RunResult r = Pptrack("detect " + Path("missing.pcd"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("missing.pcd: no such file"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, BadGroundTextIsRejected) {
+  for (const char* g : {"1,2,3", "a,b,c,d", "1,2,3,4,5", "0,0,0,1", "1,2,,4"}) {
+    const RunResult r = Pptrack("detect " + Scene() + " --ground " + g);
+    EXPECT_EQ(r.code, 2) << g << ": " << r.out;
+    EXPECT_NE(r.out.find("ground"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("\"people\""), std::string::npos) << "no result for bad options";
+  }
+}
+
+TEST_F(CliTest, BadValuesAndMissingSvmAreRejected) {
+  EXPECT_EQ(Pptrack("detect " + Scene() + " --voxel -1").code, 2);
+  EXPECT_EQ(Pptrack("detect " + Scene() + " --max-height 1.0").code, 2);
+  const RunResult r = Pptrack("detect " + Scene() + " --svm " + Path("none.yaml"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("none.yaml: cannot open SVM file"), std::string::npos) << r.out;
+  EXPECT_NE(Pptrack("detect " + Scene() + " --classifier pcl").out.find("--svm"),
+            std::string::npos);
+}
+
+TEST_F(CliTest, CorruptFileInADirectoryIsReportedAndTheRestProcessed) {
+  const std::string scene = Scene();
+  fs::create_directories(dir_ / "seq");
+  fs::copy_file(scene, dir_ / "seq" / "a.pcd");
+  fs::copy_file(scene, dir_ / "seq" / "b.pcd");
+  fs::resize_file(dir_ / "seq" / "b.pcd", fs::file_size(scene) / 2);  // truncated in the middle
+  fs::copy_file(scene, dir_ / "seq" / "c.pcd");
+  const RunResult r = Pptrack("detect " + (dir_ / "seq").string() + " --classifier none --json " +
+                              Path("seq.jsonl"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("b.pcd: truncated PCD"), std::string::npos) << r.out;
+  EXPECT_EQ(CountLines(r.out, "\"people\":["), 2) << "frames a and c are processed";
+  std::ifstream json(Path("seq.jsonl"));
+  std::stringstream all;
+  all << json.rdbuf();
+  EXPECT_EQ(CountLines(all.str(), "\"frame\":"), 3);
+  EXPECT_EQ(CountLines(all.str(), "\"error\":"), 1);
+}
+
+TEST_F(CliTest, XyzOnlyCloudsWarnOnce) {
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  pcl::io::loadPCDFile(Scene(), xyz);
+  fs::create_directories(dir_ / "xyz");
+  pcl::io::savePCDFileBinary((dir_ / "xyz" / "1.pcd").string(), xyz);
+  pcl::io::savePCDFileBinary((dir_ / "xyz" / "2.pcd").string(), xyz);
+  const RunResult r = Pptrack("detect " + (dir_ / "xyz").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(CountLines(r.out, "no colour"), 1) << r.out;
+  EXPECT_EQ(CountLines(r.out, "\"hog\":false"), 2);
+}
+
+TEST_F(CliTest, AllNaNAndEmptyAndGarbage) {
+  Cloud nan_cloud(4, 4);
+  for (auto& p : nan_cloud) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  pcl::io::savePCDFileBinary(Path("nan.pcd"), nan_cloud);
+  const RunResult nan_run = Pptrack("detect " + Path("nan.pcd"));
+  EXPECT_EQ(nan_run.code, 1);
+  EXPECT_NE(nan_run.out.find("nan.pcd: no finite point"), std::string::npos) << nan_run.out;
+  std::ofstream(Path("junk.pcd")) << "junk";
+  const RunResult junk = Pptrack("detect " + Path("junk.pcd"));
+  EXPECT_EQ(junk.code, 1);
+  EXPECT_NE(junk.out.find("junk.pcd: not a PCD file"), std::string::npos) << junk.out;
+}
+
+TEST_F(CliTest, FivePeopleWithPclSvm) {
+  PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
+  PPTRACK_REQUIRE_DATA(svm, "pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml");
+  const RunResult r = Pptrack("detect " + pcd + " --svm " + svm + " --image " + Path("five.png"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("5 people"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(Path("five.png")));
+}
+
+}  // namespace
+}  // namespace pptrack

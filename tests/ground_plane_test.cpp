@@ -1,0 +1,119 @@
+#include "filters/ground_plane.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "filters/voxel_grid.hpp"
+#include "pipeline/pcd_source.hpp"
+#include "test_util.hpp"
+
+namespace pptrack {
+namespace {
+
+Cloud Voxelized(const SyntheticSceneConfig& s) {
+  return VoxelGridFilter(RenderSyntheticScene(s), VoxelGridConfig{}).cloud;
+}
+
+void ExpectNear(const GroundPlane& got, const Eigen::Vector4f& truth, float max_deg, float max_m) {
+  GroundPlane t;
+  ASSERT_TRUE(GroundPlane::FromCoefficients(truth, &t));
+  EXPECT_LT(PlaneAngleDeg(got, t), max_deg)
+      << got.coeffs.transpose() << " vs " << t.coeffs.transpose();
+  EXPECT_LT(std::fabs(got.coeffs[3] - t.coeffs[3]), max_m)
+      << got.coeffs.transpose() << " vs " << t.coeffs.transpose();
+}
+
+// Floors seen with 0–25° of camera pitch, with noise and people/box clutter.
+class GroundTilt : public ::testing::TestWithParam<float> {};
+
+TEST_P(GroundTilt, RansacFindsTheFloor) {
+  SyntheticSceneConfig s = DefaultSyntheticScene();
+  s.camera_pitch_deg = GetParam();
+  s.camera_roll_deg = GetParam() / 3.0f;
+  s.seed = 3;
+  const Cloud cloud = Voxelized(s);
+  const GroundEstimate est = EstimateGroundRansac(cloud, GroundConfig{});
+  ASSERT_TRUE(est.found);
+  ExpectNear(est.plane, test::TrueFloor(s), 1.0f, 0.03f);
+  EXPECT_GE(int(est.inliers), GroundConfig{}.min_inliers);
+}
+
+INSTANTIATE_TEST_SUITE_P(Pitch0To25Deg, GroundTilt, ::testing::Values(0.f, 5.f, 12.f, 18.f, 25.f));
+
+TEST(Ground, PrefersTheFloorUnderALargeTableTop) {
+  SyntheticSceneConfig s;
+  s.camera_height_m = 1.3f;
+  s.camera_pitch_deg = 15.0f;
+  s.boxes = {{0.0f, 3.2f, 3.0f, 1.6f, 0.75f, {90, 70, 50}}};  // a table top filling the view
+  const Cloud cloud = Voxelized(s);
+  const GroundEstimate est = EstimateGroundRansac(cloud, GroundConfig{});
+  ASSERT_TRUE(est.found);
+  ExpectNear(est.plane, test::TrueFloor(s), 1.0f, 0.03f);
+}
+
+TEST(Ground, NoFloorInViewIsNotFound) {
+  SyntheticSceneConfig s;
+  s.camera_pitch_deg = -30.0f;  // looking up at the wall: no floor in view
+  s.wall_distance_m = 3.0f;
+  const Cloud cloud = Voxelized(s);
+  EXPECT_FALSE(EstimateGroundRansac(cloud, GroundConfig{}).found);
+  EXPECT_FALSE(EstimateGroundRansac(Cloud{}, GroundConfig{}).found);
+}
+
+TEST(Ground, RefitConvergesFromAnOffsetPlaneAndFallsBackWithoutInliers) {
+  SyntheticSceneConfig s = DefaultSyntheticScene();
+  s.camera_pitch_deg = 10.0f;
+  const Cloud cloud = Voxelized(s);
+  GroundPlane start;
+  Eigen::Vector4f off = test::TrueFloor(s);
+  off[3] += 0.05f;  // 5 cm off, within the band
+  ASSERT_TRUE(GroundPlane::FromCoefficients(off, &start));
+  const GroundEstimate refit = RefitGround(cloud, start, GroundConfig{});
+  ASSERT_TRUE(refit.found);
+  ExpectNear(refit.plane, test::TrueFloor(s), 1.0f, 0.03f);
+
+  GroundPlane far;
+  Eigen::Vector4f way_off = test::TrueFloor(s);
+  way_off[3] += 2.0f;  // nothing near this plane
+  ASSERT_TRUE(GroundPlane::FromCoefficients(way_off, &far));
+  const GroundEstimate kept = RefitGround(cloud, far, GroundConfig{});
+  EXPECT_FALSE(kept.found);
+  EXPECT_EQ(kept.plane.coeffs, far.coeffs);
+}
+
+TEST(Ground, AboveGroundDropsTheBand) {
+  SyntheticSceneConfig s = DefaultSyntheticScene();
+  const Cloud cloud = Voxelized(s);
+  GroundPlane truth;
+  ASSERT_TRUE(GroundPlane::FromCoefficients(test::TrueFloor(s), &truth));
+  const auto above = AboveGroundIndices(cloud, truth, 0.12f);
+  ASSERT_FALSE(above.empty());
+  EXPECT_LT(above.size(), cloud.size());
+  for (int i : above) EXPECT_GT(std::fabs(truth.HeightOf(cloud[i].getVector3fMap())), 0.12f);
+}
+
+TEST(Ground, FromCoefficientsOrientsAndRejectsBadPlanes) {
+  GroundPlane p;
+  ASSERT_TRUE(GroundPlane::FromCoefficients({0, 2, 0, -2}, &p));  // PCL sign: normal down
+  EXPECT_NEAR(p.coeffs[1], -1.0f, 1e-6f);
+  EXPECT_NEAR(p.coeffs[3], 1.0f, 1e-6f);
+  EXPECT_NEAR(p.HeightOf({0, 0, 3}), 1.0f, 1e-6f);  // the camera is 1 m above the floor
+  EXPECT_FALSE(GroundPlane::FromCoefficients({0, 0, 0, 1}, &p));
+  EXPECT_FALSE(GroundPlane::FromCoefficients({0, NAN, 0, 1}, &p));
+}
+
+TEST(Ground, AutomaticPlaneMatchesPclsManualPlaneOnRealFrame) {
+  PPTRACK_REQUIRE_DATA(path, "pcl/five_people.pcd");
+  Frame f;
+  std::string error;
+  ASSERT_TRUE(LoadPcdFrame(path, CameraIntrinsics{}, &f, &error)) << error;
+  const Cloud cloud = VoxelGridFilter(*f.cloud, VoxelGridConfig{}).cloud;
+  const GroundEstimate est = EstimateGroundRansac(cloud, GroundConfig{});
+  ASSERT_TRUE(est.found);
+  // PCL's test plane, picked by hand.
+  ExpectNear(est.plane, {-0.0103586f, 0.997011f, 0.0765573f, -1.26614f}, 2.0f, 0.03f);
+}
+
+}  // namespace
+}  // namespace pptrack

@@ -1,0 +1,164 @@
+#include "pipeline/people_detector.hpp"
+
+#include <gtest/gtest.h>
+#include <pcl/common/io.h>
+
+#include <algorithm>
+
+#include "pipeline/pcd_source.hpp"
+#include "test_util.hpp"
+#include "tools/pcl_reference.hpp"
+
+namespace pptrack {
+namespace {
+
+const Eigen::Vector4f kPclPlane(-0.0103586f, 0.997011f, 0.0765573f, -1.26614f);
+
+Frame LoadFivePeople(const std::string& path) {
+  Frame f;
+  std::string error;
+  EXPECT_TRUE(LoadPcdFrame(path, CameraIntrinsics{}, &f, &error)) << error;
+  return f;
+}
+
+std::unique_ptr<PeopleDetector> Make(const PipelineConfig& cfg) {
+  std::string error;
+  auto d = PeopleDetector::Create(cfg, &error);
+  EXPECT_TRUE(d) << error;
+  return d;
+}
+
+/// Middle of the person (foot + height/2 along the normal), PCL's getTCenter.
+Eigen::Vector3f Middle(const PersonCandidate& p) { return 0.5f * (p.foot + p.top); }
+
+TEST(PeopleDetector, FivePeopleWithPclSvmAndAutomaticGround) {
+  PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
+  PPTRACK_REQUIRE_DATA(svm, "pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml");
+  const Frame f = LoadFivePeople(pcd);
+  PipelineConfig cfg;
+  cfg.hog.kind = HogClassifierKind::kPcl;
+  cfg.hog.svm_path = svm;
+  const DetectionResult r = Make(cfg)->Detect(f);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.people.size(), 5u);
+
+  // PCL's own app on the same frame, from PCL's test plane: the same five people.
+  ReferenceConfig rc;
+  rc.svm_path = svm;
+  std::string error;
+  auto pcl_app = PclReferenceDetector::Create(rc, &error);
+  ASSERT_TRUE(pcl_app) << error;
+  std::vector<ReferencePerson> theirs;
+  ASSERT_TRUE(pcl_app->Detect(f.cloud, kPclPlane, &theirs));
+  theirs.erase(std::remove_if(theirs.begin(), theirs.end(),
+                              [](const ReferencePerson& p) { return !(p.confidence > -1.5); }),
+               theirs.end());
+  ASSERT_EQ(theirs.size(), 5u);
+  for (const auto& p : r.people) {
+    const bool same = std::any_of(theirs.begin(), theirs.end(), [&](const ReferencePerson& q) {
+      return (Middle(p) - q.center).norm() < 0.10f;
+    });
+    EXPECT_TRUE(same) << "pptrack person at " << Middle(p).transpose() << " not in PCL's result";
+    EXPECT_GT(p.height_m, 1.65f);
+    EXPECT_LT(p.height_m, 1.85f);
+    EXPECT_GE(p.rho_hog, 0.0);
+    EXPECT_LE(p.rho_hog, 1.0);
+  }
+  // The positions the issue measured with PCL's app (camera-frame x, z of the middle).
+  const std::vector<Eigen::Vector2f> measured = {
+      {0.12f, 2.88f}, {0.47f, 2.64f}, {-0.92f, 2.17f}, {-0.60f, 2.42f}, {0.76f, 1.93f}};
+  for (const auto& m : measured) {
+    EXPECT_TRUE(std::any_of(r.people.begin(), r.people.end(),
+                            [&](const PersonCandidate& p) {
+                              return std::hypot(Middle(p).x() - m.x(), Middle(p).z() - m.y()) <
+                                     0.10f;
+                            }))
+        << "nobody at (" << m.transpose() << ")";
+  }
+}
+
+// OpenCV's built-in Dalal–Triggs detector, scored over scales and offsets inside the enlarged box:
+// it finds all five people of five_people.pcd (scores 0.39–2.61 when measured) and rejects the
+// two background clusters at 4.9 m (−1.23, −1.20) with the default threshold −0.5.
+TEST(PeopleDetector, OpenCvClassifierFindsAllFiveAndRejectsBackground) {
+  PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
+  const Frame f = LoadFivePeople(pcd);
+  const DetectionResult r = Make(PipelineConfig{})->Detect(f);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.people.size(), 5u);
+  EXPECT_EQ(r.rejected.size(), 2u);
+  for (const auto& p : r.people) EXPECT_LT(p.foot.z(), 3.2f) << "a person is 1.9–3 m away";
+  for (const auto& p : r.rejected) EXPECT_GT(p.foot.z(), 4.5f) << "background is at 4.9 m";
+}
+
+TEST(PeopleDetector, XyzOnlyCloudRunsWithoutHog) {
+  PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
+  Frame f = LoadFivePeople(pcd);
+  f.has_color = false;
+  f.image = RgbImage{};
+  const DetectionResult r = Make(PipelineConfig{})->Detect(f);
+  ASSERT_TRUE(r.ok);
+  EXPECT_FALSE(r.hog_applied);
+  EXPECT_EQ(r.people.size(), 7u);  // the five people and the two background clusters
+  for (const auto& p : r.people) EXPECT_TRUE(std::isnan(p.confidence));
+}
+
+TEST(PeopleDetector, BuiltInSceneCandidatesWithoutHog) {
+  const auto s = DefaultSyntheticScene();
+  PipelineConfig cfg;
+  cfg.use_hog = false;
+  const DetectionResult r = Make(cfg)->Detect(test::RenderFrame(s));
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.people.size(), s.people.size());
+  GroundPlane truth;
+  GroundPlane::FromCoefficients(test::TrueFloor(s), &truth);
+  EXPECT_LT(PlaneAngleDeg(r.ground, truth), 1.0f);
+  for (const auto& person : s.people) {
+    EXPECT_TRUE(std::any_of(r.people.begin(), r.people.end(), [&](const PersonCandidate& c) {
+      return std::hypot(c.foot.x() - person.x_m, c.foot.z() - person.z_m) < 0.10f;
+    }));
+  }
+}
+
+TEST(PeopleDetector, GroundIsCarriedFromFrameToFrame) {
+  auto s = DefaultSyntheticScene();
+  PipelineConfig cfg;
+  cfg.use_hog = false;
+  auto d = Make(cfg);
+  const DetectionResult first = d->Detect(test::RenderFrame(s));
+  ASSERT_TRUE(first.ok);
+  s.seed = 2;  // new noise, same floor
+  const DetectionResult second = d->Detect(test::RenderFrame(s));
+  ASSERT_TRUE(second.ok);
+  EXPECT_TRUE(second.ground_refit);
+  EXPECT_LT(PlaneAngleDeg(first.ground, second.ground), 0.5f);
+}
+
+TEST(PeopleDetector, EmptyOrNaNFramesAreErrors) {
+  PipelineConfig cfg;
+  cfg.use_hog = false;
+  auto d = Make(cfg);
+  Frame f;
+  EXPECT_FALSE(d->Detect(f).ok);
+  f.cloud = pcl::make_shared<Cloud>(4, 4);
+  for (auto& p : *f.cloud) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  const DetectionResult r = d->Detect(f);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("no ground plane"), std::string::npos);
+}
+
+TEST(PipelineConfig, DerivesFromVoxelAndValidates) {
+  PipelineConfig c;
+  c.DeriveFromVoxel(0.03f);
+  EXPECT_FLOAT_EQ(c.cluster.tolerance_m, 0.06f);
+  EXPECT_FLOAT_EQ(c.ground.inlier_band_m, 0.06f);
+  EXPECT_EQ(c.ground.min_inliers, 600);
+  std::string error;
+  EXPECT_TRUE(c.IsValid(&error)) << error;
+  c.ground_coeffs = Eigen::Vector4f(0, 0, 0, 1);
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("ground"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pptrack
