@@ -1,7 +1,9 @@
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "filters/cloud.hpp"
 
@@ -29,7 +31,23 @@ struct VoxelGridResult {
 
 /// @brief Range crop then voxel-grid downsampling; the same voxels, centroids, colours and order as
 /// `pcl::VoxelGrid` with `setFilterFieldName("z")`, `setFilterLimits(min, max)` on the same input,
-/// computed with a radix sort instead of `std::sort`.
+/// computed with a radix sort instead of `std::sort`. Keeps its scratch memory from frame to frame.
+class VoxelGrid {
+ public:
+  explicit VoxelGrid(const VoxelGridConfig& config) : config_(config) {}
+  VoxelGridResult Filter(const Cloud& input);
+
+ private:
+  struct KeyedIndex {
+    std::uint32_t key;    // PCL's linear voxel index
+    std::uint32_t point;  // index into the input
+  };
+  VoxelGridConfig config_;
+  std::vector<KeyedIndex> items_, buffer_;
+  std::vector<std::uint32_t> count_;
+};
+
+/// @brief One-off `VoxelGrid(config).Filter(input)`.
 VoxelGridResult VoxelGridFilter(const Cloud& input, const VoxelGridConfig& config);
 
 }  // namespace pptrack

@@ -7,8 +7,9 @@ namespace pptrack {
 
 HogBounds DefaultHogBounds(HogClassifierKind kind) {
   if (kind == HogClassifierKind::kPcl) return {-1.5, 2.0};  // robot-person-tracking §3.3
-  // OpenCV's Dalal–Triggs SVM, best window of the scale/offset search: measured on the five
-  // people of five_people.pcd and on non-person clusters (README "HOG confirmation").
+  // OpenCV's Dalal–Triggs SVM, best window of the scale/offset search, measured on
+  // five_people.pcd: the five people 0.69–2.37, the two background clusters −1.23 and −0.97
+  // (README "HOG confirmation"). −0.5 lies between the classes; 2.5 is about the best person.
   return {-0.5, 2.5};
 }
 
@@ -30,6 +31,14 @@ double HogSimilarity(double confidence, const HogBounds& b) {
   if (std::isnan(confidence)) return confidence;
   const double rho = (confidence - b.min_confidence) / (b.max_confidence - b.min_confidence);
   return std::clamp(rho, 0.0, 1.0);  // Eq. (18)
+}
+
+std::vector<double> HogClassifier::ScoreAll(const RgbImage& image,
+                                            const std::vector<PersonCandidate>& people) const {
+  std::vector<double> scores;
+  scores.reserve(people.size());
+  for (const auto& p : people) scores.push_back(Score(image, p));
+  return scores;
 }
 
 std::unique_ptr<HogClassifier> HogClassifier::Create(const HogConfig& config, std::string* error) {

@@ -47,6 +47,9 @@ class HogClassifier {
   /// @brief Raw SVM confidence of the candidate's patch (higher = more person-like); NaN when
   /// the projected box is empty.
   virtual double Score(const RgbImage& image, const PersonCandidate& person) const = 0;
+  /// @brief Score of each candidate of one frame (a classifier may share work across them).
+  virtual std::vector<double> ScoreAll(const RgbImage& image,
+                                       const std::vector<PersonCandidate>& people) const;
   virtual HogClassifierKind kind() const = 0;
 
   /// @brief The classifier the config asks for; nullptr and *error set when it cannot be made

@@ -19,36 +19,62 @@ class OpenCvHogClassifier final : public HogClassifier {
   HogClassifierKind kind() const override { return HogClassifierKind::kOpenCv; }
 
   double Score(const RgbImage& image, const PersonCandidate& person) const override {
+    return ScoreAll(image, {person}).front();
+  }
+
+  std::vector<double> ScoreAll(const RgbImage& image,
+                               const std::vector<PersonCandidate>& people) const override {
+    std::vector<double> scores(people.size(), std::numeric_limits<double>::quiet_NaN());
+    if (image.empty() || people.empty()) return scores;
+    // Gaussian pyramid of the frame, built once: every window is cut from the level nearest its
+    // 64×128 size, so no resize reads more than twice the pixels it writes.
+    std::vector<cv::Mat> pyramid{
+        cv::Mat(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()))};
+    while (pyramid.back().rows >= 256 && pyramid.back().cols >= 128) {
+      cv::Mat next;
+      cv::pyrDown(pyramid.back(), next);
+      pyramid.push_back(next);
+    }
+    for (std::size_t i = 0; i < people.size(); ++i) scores[i] = ScoreOne(pyramid, people[i]);
+    return scores;
+  }
+
+ private:
+  double ScoreOne(const std::vector<cv::Mat>& pyramid, const PersonCandidate& person) const {
     const float person_h = person.bottom_px.y() - person.top_px.y();
-    if (!(person_h > 4.0f) || image.empty()) return std::numeric_limits<double>::quiet_NaN();
+    if (!(person_h > 4.0f)) return std::numeric_limits<double>::quiet_NaN();
     // Nominal window: the person fills 75 % of its height (as PCL's classifier and Dalal–Triggs).
     const float win_h = person_h / 0.75f, win_w = win_h / 2.0f;
     const float cx = person.center_px.x(), cy = person.center_px.y();
-    const cv::Mat full(image.height, image.width, CV_8UC3,
-                       const_cast<std::uint8_t*>(image.rgb.data()));
     double best = -std::numeric_limits<double>::infinity();
+    std::vector<cv::Point> hits;
+    std::vector<double> weights;
+    cv::Mat scaled;
     for (float s : config_.scales) {
       // Region = window of scale s grown by the margin, mapped so the window becomes 64×128.
-      const float rh = win_h * s * (1.0f + 2.0f * config_.search_margin);
-      const float rw = win_w * s * (1.0f + 2.0f * config_.search_margin);
-      const cv::Rect region(int(std::lround(cx - rw / 2)), int(std::lround(cy - rh / 2)),
-                            std::max(1, int(std::lround(rw))), std::max(1, int(std::lround(rh))));
-      const cv::Mat patch = CropReplicate(full, region);
       const double f = 128.0 / (win_h * s);
-      cv::Mat scaled;
+      int level = 0;
+      while (level + 1 < int(pyramid.size()) && f * (1 << (level + 1)) <= 1.0) ++level;
+      const float k = 1.0f / float(1 << level);  // full resolution → this level
+      const float rh = win_h * s * (1.0f + 2.0f * config_.search_margin) * k;
+      const float rw = win_w * s * (1.0f + 2.0f * config_.search_margin) * k;
+      const cv::Rect region(int(std::lround(cx * k - rw / 2)), int(std::lround(cy * k - rh / 2)),
+                            std::max(1, int(std::lround(rw))), std::max(1, int(std::lround(rh))));
+      const cv::Mat& img = pyramid[level];
+      const cv::Mat patch = (region & cv::Rect(0, 0, img.cols, img.rows)) == region
+                                ? img(region)
+                                : CropReplicate(img, region);
+      const double fl = f / k;  // what is left to scale at this level (in [0.5, 1] or > 1)
       cv::resize(patch, scaled,
-                 cv::Size(std::max(64, int(std::lround(region.width * f))),
-                          std::max(128, int(std::lround(region.height * f)))),
-                 0, 0, cv::INTER_AREA);
-      std::vector<cv::Point> hits;
-      std::vector<double> weights;
+                 cv::Size(std::max(64, int(std::lround(region.width * fl))),
+                          std::max(128, int(std::lround(region.height * fl)))),
+                 0, 0, fl < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
       hog_.detect(scaled, hits, weights, -1e9, cv::Size(config_.stride_px, config_.stride_px));
       for (double w : weights) best = std::max(best, w);
     }
     return std::isfinite(best) ? best : std::numeric_limits<double>::quiet_NaN();
   }
 
- private:
   /// The region of `img`, with pixels outside the image repeated from its border.
   static cv::Mat CropReplicate(const cv::Mat& img, const cv::Rect& r) {
     const cv::Rect inside = r & cv::Rect(0, 0, img.cols, img.rows);

@@ -28,6 +28,7 @@ std::unique_ptr<PeopleDetector> PeopleDetector::Create(const PipelineConfig& con
   if (!config.IsValid(error)) return nullptr;
   auto d = std::unique_ptr<PeopleDetector>(new PeopleDetector);
   d->config_ = config;
+  d->voxel_grid_ = std::make_unique<VoxelGrid>(config.voxel);
   if (config.use_hog) {
     d->hog_ = HogClassifier::Create(config.hog, error);
     if (!d->hog_) return nullptr;
@@ -56,7 +57,7 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
   }
 
   auto t = Clock::now();
-  VoxelGridResult voxel = VoxelGridFilter(*frame.cloud, config_.voxel);
+  VoxelGridResult voxel = voxel_grid_->Filter(*frame.cloud);
   r.times.voxel_ms = MsSince(t);
   if (!voxel.error.empty()) {
     r.error = voxel.error;
@@ -98,9 +99,12 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
 
   t = Clock::now();
   r.hog_applied = hog_ && frame.has_color && !frame.image.empty();
-  for (auto& p : sub.people) {
+  const std::vector<double> scores =
+      r.hog_applied ? hog_->ScoreAll(frame.image, sub.people) : std::vector<double>();
+  for (std::size_t i = 0; i < sub.people.size(); ++i) {
+    PersonCandidate& p = sub.people[i];
     if (r.hog_applied) {
-      p.confidence = hog_->Score(frame.image, p);
+      p.confidence = scores[i];
       p.rho_hog = HogSimilarity(p.confidence, bounds_);  // Eq. (18)
       if (!(p.confidence > min_confidence_)) {
         r.rejected.push_back(std::move(p));

@@ -48,6 +48,7 @@ class PeopleDetector {
 
  private:
   PipelineConfig config_;
+  std::unique_ptr<VoxelGrid> voxel_grid_;
   std::unique_ptr<HogClassifier> hog_;
   HogBounds bounds_{};
   double min_confidence_ = 0;

@@ -78,8 +78,8 @@ TEST(PeopleDetector, FivePeopleWithPclSvmAndAutomaticGround) {
 }
 
 // OpenCV's built-in Dalal–Triggs detector, scored over scales and offsets inside the enlarged box:
-// it finds all five people of five_people.pcd (scores 0.39–2.61 when measured) and rejects the
-// two background clusters at 4.9 m (−1.23, −1.20) with the default threshold −0.5.
+// it finds all five people of five_people.pcd (scores 0.69–2.37 when measured) and rejects the
+// two background clusters at 4.9 m (−1.23, −0.97) with the default threshold −0.5.
 TEST(PeopleDetector, OpenCvClassifierFindsAllFiveAndRejectsBackground) {
   PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
   const Frame f = LoadFivePeople(pcd);

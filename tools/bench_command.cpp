@@ -63,7 +63,11 @@ int RunBench(BenchArgs args) {
   DetectorOptions& opt = args.detector;
   if (opt.svm_path.empty())
     opt.svm_path = data + "/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
-  if (opt.classifier == "auto" || opt.classifier == "none") opt.classifier = "pcl";
+  if (opt.classifier == "none") {
+    std::cerr << "pptrack bench detect: both detectors confirm with HOG; --classifier none does "
+                 "not compare like with like\n";
+    return 2;
+  }
   if (args.repeats < 1) {
     std::cerr << "pptrack bench detect: --repeats must be >= 1\n";
     return 2;
@@ -72,10 +76,6 @@ int RunBench(BenchArgs args) {
   std::string error;
   if (!opt.ToConfig(&config, &error)) {
     std::cerr << "pptrack bench detect: " << error << "\n";
-    return 2;
-  }
-  if (config.hog.kind != HogClassifierKind::kPcl) {
-    std::cerr << "pptrack bench detect: PCL's app only has PCL's classifier; use --svm FILE\n";
     return 2;
   }
   ReferenceConfig rc;
@@ -94,9 +94,11 @@ int RunBench(BenchArgs args) {
     std::cerr << "pptrack bench detect: " << error << "\n";
     return 2;
   }
+  // Each detector's people: above its own classifier's threshold (PCL's app always uses PCL's SVM).
   const double min_conf = std::isnan(config.min_confidence)
                               ? DefaultHogBounds(config.hog.kind).min_confidence
                               : config.min_confidence;
+  const double pcl_min_conf = DefaultHogBounds(HogClassifierKind::kPcl).min_confidence;
   int status = 0;
   for (const std::string& path : args.clouds) {
     Frame frame;
@@ -150,12 +152,14 @@ int RunBench(BenchArgs args) {
     std::vector<Eigen::Vector3f> our_feet, their_feet;
     for (const auto& p : ours.people) our_feet.push_back(p.foot);
     for (const auto& p : theirs)
-      if (p.confidence > min_conf) their_feet.push_back(p.foot);
+      if (p.confidence > pcl_min_conf) their_feet.push_back(p.foot);
     const int matched = CountMatched(our_feet, their_feet, args.match_m);
     const double ours_ms = Median(t_ours), pcl_ms = Median(t_pcl);
 
-    std::printf("%s: %zu points, %d repeats, ground %s\n", path.c_str(), frame.cloud->size(),
-                args.repeats, "shared by both");
+    std::printf("%s: %zu points, %d repeats, one ground plane for both, pptrack HOG: %s\n",
+                path.c_str(), frame.cloud->size(), args.repeats,
+                config.hog.kind == HogClassifierKind::kPcl ? "PCL's SVM (as PCL's app)"
+                                                           : "OpenCV's people detector");
     std::printf("  %-26s %10s\n", "stage (median)", "ms");
     std::printf("  %-26s %10.3f\n", "image from cloud", Median(t_img));
     std::printf("  %-26s %10.3f\n", "voxel grid + range crop", Median(t_vox));
@@ -166,8 +170,10 @@ int RunBench(BenchArgs args) {
     std::printf("  %-26s %10.3f\n", "pptrack total", ours_ms);
     std::printf("  %-26s %10.3f\n", "PCL GroundBasedPeople...", pcl_ms);
     std::printf("  ratio pptrack / PCL: %.3f\n", ours_ms / pcl_ms);
-    std::printf("  people (conf > %.2f): pptrack %zu, PCL %zu, same (feet within %.2f m): %d\n",
-                min_conf, our_feet.size(), their_feet.size(), args.match_m, matched);
+    std::printf(
+        "  people: pptrack %zu (conf > %.2f), PCL %zu (conf > %.2f), same (feet within "
+        "%.2f m): %d\n",
+        our_feet.size(), min_conf, their_feet.size(), pcl_min_conf, args.match_m, matched);
     for (const auto& p : ours.people)
       std::printf("    pptrack person at (x, z) = (%.2f, %.2f), height %.2f m, confidence %.2f\n",
                   p.foot.x(), p.foot.z(), p.height_m, p.confidence);
