@@ -39,7 +39,8 @@ struct SyntheticSceneConfig {
 /// @brief The built-in default scene: five people (two shoulder to shoulder) and a box.
 SyntheticSceneConfig DefaultSyntheticScene();
 
-/// @brief Ray-casts the scene into an organized XYZRGBA cloud in the camera frame.
+/// @brief Ray-casts the scene (with the simulator's renderer and sensor model) into an organized
+/// XYZRGBA cloud in the camera frame.
 Cloud RenderSyntheticScene(const SyntheticSceneConfig& scene);
 
 }  // namespace pptrack
