@@ -72,6 +72,7 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
   const float cos_max_tilt = std::cos(config.max_tilt_deg * kPi / 180.0f);
   std::mt19937 rng(config.seed);
   std::uniform_int_distribution<int> pick(0, n - 1);
+  Eigen::Vector3f best_centroid = Eigen::Vector3f::Zero();  // of the best hypothesis' inliers
 
   for (int it = 0; it < config.ransac_iterations; ++it) {
     const Eigen::Vector3f a = cloud[pick(rng)].getVector3fMap();
@@ -98,18 +99,21 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
     }
     if (int(count) < config.min_inliers) continue;
     const Eigen::Vector3f centroid = sum / float(count);
-    // "Lowest": the hypothesis' inliers lie below the best plane (a floor under a table top).
-    // At the same level (a plane through the same points, or one crossing them), more inliers win.
+    // "Lowest": a floor under a table top wins although it has fewer inliers. Symmetric, so a
+    // plane crossing the floor (tilted through a floor–wall corner) does not pass for a floor
+    // below the real one: the hypothesis' support must lie under the best plane while the best
+    // plane's support does not lie under the hypothesis; otherwise more inliers win.
     bool better = !best.found;
     if (best.found) {
-      const float level = best.plane.HeightOf(centroid);
-      better =
-          level < -config.inlier_band_m || (level <= config.inlier_band_m && count > best.inliers);
+      const bool this_under_best = best.plane.HeightOf(centroid) < -config.inlier_band_m;
+      const bool best_under_this = plane.HeightOf(best_centroid) < -config.inlier_band_m;
+      better = this_under_best != best_under_this ? this_under_best : count > best.inliers;
     }
     if (better) {
       best.found = true;
       best.plane = plane;
       best.inliers = count;
+      best_centroid = centroid;
     }
   }
   if (!best.found) return best;

@@ -47,8 +47,9 @@ struct GroundEstimate {
 
 /// @brief Automatic ground: RANSAC over planes whose normal is within max_tilt_deg of camera_up;
 /// of those with at least min_inliers inliers the lowest wins — a hypothesis replaces the best one
-/// when its inliers lie more than one band below it (a floor under a table top), or, at the same
-/// level, when it has more inliers; then two least-squares refits on the inliers.
+/// when its inliers lie more than one band below it while the best one's do not lie below the
+/// hypothesis (a floor under a table top), otherwise when it has more inliers; then two
+/// least-squares refits on the inliers.
 GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& config);
 
 /// @brief Per-frame update (what PCL's people app does): least-squares refit on the points within

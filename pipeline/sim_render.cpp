@@ -10,6 +10,12 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+/// floor() without a library call (baseline x86-64 has no rounding instruction); |x| < 2^31.
+inline int FastFloor(float x) {
+  const int i = int(x);
+  return i - (x < float(i));
+}
+
 /// Ray with unit direction; `depth_per_unit` converts a distance along it into camera depth z.
 struct Ray {
   Eigen::Vector3f o, d;
@@ -81,15 +87,16 @@ float HitEllipticCylinder(const Ray& r, float cx, float cy, float rx, float ry, 
   return best;
 }
 
-float HitBox(const Ray& r, const SimBox& b, Eigen::Vector3f* n) {
+/// Slab test; `inv_d` = 1 / r.d per axis (infinite for a zero component).
+float HitBox(const Ray& r, const Eigen::Vector3f& inv_d, const SimBox& b, Eigen::Vector3f* n) {
   float s0 = 0, s1 = kInf;
   int axis = -1;
   for (int a = 0; a < 3; ++a) {
-    if (std::fabs(r.d[a]) < 1e-12f) {
+    if (!std::isfinite(inv_d[a])) {
       if (r.o[a] < b.min[a] || r.o[a] > b.max[a]) return kInf;
       continue;
     }
-    float ta = (b.min[a] - r.o[a]) / r.d[a], tb = (b.max[a] - r.o[a]) / r.d[a];
+    float ta = (b.min[a] - r.o[a]) * inv_d[a], tb = (b.max[a] - r.o[a]) * inv_d[a];
     if (ta > tb) std::swap(ta, tb);
     if (ta > s0) s0 = ta, axis = a;
     s1 = std::min(s1, tb);
@@ -101,11 +108,45 @@ float HitBox(const Ray& r, const SimBox& b, Eigen::Vector3f* n) {
   return s0;
 }
 
+/// Where a unit ray is inside the vertical cylinder of radius `rad` about the local origin between
+/// heights 0 and `top`: distances [s0, s1], empty (s0 > s1) when it misses. A cheap bound before
+/// the body's parts.
+struct Span {
+  float s0 = kInf, s1 = -kInf;
+  bool empty() const { return s0 > s1; }
+};
+
+Span InsideBound(const Ray& r, float rad, float top) {
+  Span sp{0, kInf};
+  const float a = r.d.x() * r.d.x() + r.d.y() * r.d.y();
+  const float b = r.o.x() * r.d.x() + r.o.y() * r.d.y();
+  const float c = r.o.x() * r.o.x() + r.o.y() * r.o.y() - rad * rad;
+  if (a > 1e-12f) {
+    const float h = b * b - a * c;
+    if (h < 0) return {};
+    const float sq = std::sqrt(h);
+    sp.s0 = std::max(0.0f, (-b - sq) / a);
+    sp.s1 = (-b + sq) / a;
+  } else if (c > 0) {
+    return {};
+  }
+  if (std::fabs(r.d.z()) > 1e-12f) {  // clip to 0 <= z <= top
+    float z0 = -r.o.z() / r.d.z(), z1 = (top - r.o.z()) / r.d.z();
+    if (z0 > z1) std::swap(z0, z1);
+    sp.s0 = std::max(sp.s0, z0);
+    sp.s1 = std::min(sp.s1, z1);
+  } else if (r.o.z() < 0 || r.o.z() > top) {
+    return {};
+  }
+  return sp;
+}
+
 /// A procedural person in its own frame (x forward, y left, z up, origin on the floor), with a
 /// walking swing of legs and arms. Proportions of a 1.75 m adult, scaled by height.
 struct Body {
   Eigen::Vector3f hip[2], foot[2], shoulder[2], hand[2], head;
   float leg_r, arm_r, head_r, torso_rx, torso_ry, hip_z, shoulder_z, neck_r, neck_top;
+  float reach = 0;  ///< radius of a vertical cylinder holding every part
 
   explicit Body(const SimPerson& p) {
     const float h = p.height_m, s = h / 1.75f;
@@ -131,22 +172,35 @@ struct Body {
       hand[side] =
           shoulder[side] + arm_len * Eigen::Vector3f(std::sin(arm_swing), 0, -std::cos(arm_swing));
     }
+    reach = torso_ry + 0.01f * s;
+    for (int k = 0; k < 2; ++k) {
+      reach = std::max({reach, foot[k].head<2>().norm() + leg_r, hand[k].head<2>().norm() + arm_r,
+                        shoulder[k].head<2>().norm() + arm_r});
+    }
   }
 
-  /// Nearest hit along the local unit ray: distance, normal (local) and colour.
-  float Hit(const Ray& r, const Appearance& look, Eigen::Vector3f* n, Rgb* color) const {
+  /// Nearest hit along the local unit ray: distance, normal (local) and colour. Only parts whose
+  /// heights overlap [zlo, zhi] (where the ray is inside the bounding cylinder) are tried.
+  float Hit(const Ray& r, float zlo, float zhi, const Appearance& look, Eigen::Vector3f* n,
+            Rgb* color) const {
     float best = kInf;
     Eigen::Vector3f nn;
     auto take = [&](float s, const Rgb& c) {
       if (s < best) best = s, *n = nn, *color = c;
     };
-    for (int k = 0; k < 2; ++k) {
-      take(HitCapsule(r, hip[k], foot[k], leg_r, &nn), look.trousers);
-      take(HitCapsule(r, shoulder[k], hand[k], arm_r, &nn), look.shirt);
+    auto spans = [&](float a, float b) { return zhi >= a && zlo <= b; };
+    if (spans(0.0f, hip_z + leg_r)) {
+      for (int k = 0; k < 2; ++k) take(HitCapsule(r, hip[k], foot[k], leg_r, &nn), look.trousers);
     }
-    take(HitEllipticCylinder(r, 0, 0, torso_rx, torso_ry, hip_z, shoulder_z, &nn), look.shirt);
-    take(HitEllipticCylinder(r, 0, 0, neck_r, neck_r, shoulder_z, neck_top, &nn), look.skin);
-    const float sh = HitSphere(r, head, head_r, &nn);
+    if (spans(std::min(hand[0].z(), hand[1].z()) - arm_r, shoulder_z)) {
+      for (int k = 0; k < 2; ++k) take(HitCapsule(r, shoulder[k], hand[k], arm_r, &nn), look.shirt);
+    }
+    if (spans(hip_z, shoulder_z))
+      take(HitEllipticCylinder(r, 0, 0, torso_rx, torso_ry, hip_z, shoulder_z, &nn), look.shirt);
+    if (spans(shoulder_z, neck_top))
+      take(HitEllipticCylinder(r, 0, 0, neck_r, neck_r, shoulder_z, neck_top, &nn), look.skin);
+    const float sh =
+        spans(head.z() - head_r, head.z() + head_r) ? HitSphere(r, head, head_r, &nn) : kInf;
     if (sh < best) {
       const Eigen::Vector3f p = r.o + sh * r.d - head;  // hair on top and at the back
       take(sh, (p.z() > 0.25f * head_r || (p.x() < -0.3f * head_r && p.z() > -0.4f * head_r))
@@ -226,6 +280,11 @@ Eigen::Isometry3f CameraOnBase(const Eigen::Isometry3f& T_world_base, float heig
 
 SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
                       const Eigen::Isometry3f& T_world_camera, std::uint64_t noise_seed) {
+  return SimRenderer().Render(world, sensor, T_world_camera, noise_seed);
+}
+
+SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
+                              const Eigen::Isometry3f& T_world_camera, std::uint64_t noise_seed) {
   const CameraIntrinsics& K = sensor.intrinsics;
   const int W = K.width, H = K.height;
   const std::size_t N = std::size_t(W) * H;
@@ -238,8 +297,11 @@ SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
 
   // Screen boxes of everything, and the people's bodies in their own frames.
   std::vector<ScreenBox> box_screen;
-  for (const auto& b : world.boxes)
+  std::vector<float> box_near;  // distance from the camera to the box's closest point
+  for (const auto& b : world.boxes) {
     box_screen.push_back(Project(Corners(b.min, b.max), T_camera_world, K));
+    box_near.push_back((origin.cwiseMax(b.min).cwiseMin(b.max) - origin).norm());
+  }
   std::vector<Body> bodies;
   std::vector<ScreenBox> person_screen;
   std::vector<Eigen::Matrix3f> R_world_person;
@@ -276,6 +338,7 @@ SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
       const Eigen::Vector3f ray_c((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0f);
       const float len = ray_c.norm();  // distance along the unit ray per unit of depth
       const Ray ray{origin, R * (ray_c / len)};
+      const Eigen::Vector3f inv_d(1.0f / ray.d.x(), 1.0f / ray.d.y(), 1.0f / ray.d.z());
       float best = kInf;
       Eigen::Vector3f normal(0, 0, 1);
       Rgb c{0, 0, 0};
@@ -283,19 +346,19 @@ SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
       if (ray.d.z() < -1e-9f) {  // the floor, tiles of 0.5 m
         const float s = -ray.o.z() / ray.d.z();
         const Eigen::Vector3f p = ray.o + s * ray.d;
-        const bool dark = (int(std::floor(p.x() * 2)) + int(std::floor(p.y() * 2))) & 1;
+        const bool dark = (FastFloor(p.x() * 2) + FastFloor(p.y() * 2)) & 1;
         best = s;
         c = (world.floor_tiles && dark) ? Rgb{105, 105, 110} : Rgb{150, 150, 155};
       }
       Eigen::Vector3f n;
       for (int i : row_boxes) {
-        if (!box_screen[i].Contains(u, v)) continue;
-        const float s = HitBox(ray, world.boxes[i], &n);
+        if (box_near[i] >= best || !box_screen[i].Contains(u, v)) continue;
+        const float s = HitBox(ray, inv_d, world.boxes[i], &n);
         if (s < best) {
           best = s, normal = n, who = -1;
           const float z = ray.o.z() + s * ray.d.z();
           const Rgb& bc = world.boxes[i].color;
-          const bool band = std::fmod(std::fabs(z), 1.0f) < 0.1f;  // texture: a band every metre
+          const bool band = z - float(FastFloor(z)) < 0.1f;  // texture: a band every metre
           c = band ? Rgb{std::uint8_t(bc[0] * 0.7f), std::uint8_t(bc[1] * 0.7f),
                          std::uint8_t(bc[2] * 0.7f)}
                    : bc;
@@ -307,8 +370,13 @@ SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
         const Eigen::Matrix3f Rt = R_world_person[i].transpose();
         const Ray local{Rt * (ray.o - Eigen::Vector3f(p.position.x(), p.position.y(), 0)),
                         Rt * ray.d};
+        const Span in = InsideBound(local, bodies[i].reach, p.height_m + 0.01f);
+        if (in.empty()) continue;  // misses the person's bounding cylinder
+        const float z_in = local.o.z() + in.s0 * local.d.z(),
+                    z_out = local.o.z() + in.s1 * local.d.z();
         Rgb pc;
-        const float s = bodies[i].Hit(local, p.look, &n, &pc);
+        const float s =
+            bodies[i].Hit(local, std::min(z_in, z_out), std::max(z_in, z_out), p.look, &n, &pc);
         if (s == kInf) continue;
         ++out.people[i].total;
         if (s < best) best = s, normal = R_world_person[i] * n, c = pc, who = i;
@@ -324,7 +392,10 @@ SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
   }
 
   // Pass 2: real people as point splats, z-tested against pass 1.
-  std::vector<std::int16_t> stamp(N, -1);
+  auto& stamp = stamp_;
+  if (std::any_of(world.people.begin(), world.people.end(),
+                  [](const SimPerson& p) { return p.model; }))
+    stamp.assign(N, -1);
   for (std::size_t i = 0; i < world.people.size(); ++i) {
     const SimPerson& p = world.people[i];
     if (!p.model) continue;
@@ -353,17 +424,15 @@ SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
   // Pass 3: the sensor — range limit, noise σ = coeff·z², disparity quantisation; lighting on RGB.
   const auto& gauss = GaussianTable();
   std::uint64_t state = noise_seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull;
-  out.cloud.width = W;
-  out.cloud.height = H;
-  out.cloud.is_dense = false;
-  out.cloud.resize(N);
+  out.cloud.points.reserve(N);  // each point is constructed once, below
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const Eigen::Vector3f gain = world.lighting.gain * world.lighting.cast;
   for (int v = 0; v < H; ++v) {
     for (int u = 0; u < W; ++u) {
       const std::size_t k = std::size_t(v) * W + u;
       state ^= state << 13, state ^= state >> 7, state ^= state << 17;  // xorshift64
-      PointT& pt = out.cloud[k];
+      out.cloud.points.emplace_back();
+      PointT& pt = out.cloud.points.back();
       auto lit = [&](int ch) {
         return std::uint8_t(std::clamp(color[k][ch] * shade[k] * gain[ch], 0.0f, 255.0f));
       };
@@ -379,7 +448,7 @@ SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
       z += sensor.noise_coeff * z * z * gauss[state >> 50];
       if (sensor.disparity_factor > 0) {
         const float k_d = sensor.disparity_factor;
-        z = k_d / std::max(1.0f, std::round(k_d / z));
+        z = k_d / float(std::max(1, FastFloor(k_d / z + 0.5f)));
       }
       pt.x = (u - K.cx) / K.fx * z;
       pt.y = (v - K.cy) / K.fy * z;
@@ -387,6 +456,9 @@ SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
     }
   }
 
+  out.cloud.width = W;
+  out.cloud.height = H;
+  out.cloud.is_dense = false;
   for (std::size_t k = 0; k < N; ++k) {
     const int who = out.labels[k];
     if (who < 0) continue;

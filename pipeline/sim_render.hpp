@@ -28,8 +28,21 @@ struct SimRender {
 Eigen::Isometry3f CameraOnBase(const Eigen::Isometry3f& T_world_base, float height_m,
                                float pitch_rad, float roll_rad = 0.0f);
 
-/// @brief Ray-casts the world from `T_world_camera` into an organized cloud. `noise_seed` makes the
-/// depth noise reproducible.
+/// @brief Ray-casts worlds into organized clouds, keeping its scratch memory between frames.
+class SimRenderer {
+ public:
+  /// @brief The world seen from `T_world_camera`; `noise_seed` makes the depth noise reproducible.
+  SimRender Render(const SimWorld& world, const SensorModel& sensor,
+                   const Eigen::Isometry3f& T_world_camera, std::uint64_t noise_seed);
+
+ private:
+  std::vector<float> depth_, shade_;
+  std::vector<char> valid_;
+  std::vector<Rgb> color_;
+  std::vector<std::int16_t> stamp_;
+};
+
+/// @brief One-off `SimRenderer().Render(...)`.
 SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
                       const Eigen::Isometry3f& T_world_camera, std::uint64_t noise_seed);
 

@@ -55,13 +55,46 @@ class CliTest : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(CliTest, BuiltInDefaultRuns) {
-  const RunResult r =
-      Pptrack("detect --classifier none --json " + Path("d.jsonl") + " --image " + Path("d.png"));
+TEST_F(CliTest, BuiltInDefaultIsTheSimulatorAndRuns) {
+  const RunResult r = Pptrack("detect --classifier none --json " + Path("d.jsonl") + " --image " +
+                              Path("d.png") + " --image-every 180");
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(CountLines(r.out, "\"people\":["), 1) << r.out;
+  EXPECT_EQ(CountLines(r.out, "\"people\":["), 360) << "sim:normal has 360 frames";
+  EXPECT_EQ(CountLines(r.out, "\"source\":\"sim:normal#"), 360);
   EXPECT_TRUE(fs::exists(Path("d.jsonl")));
-  EXPECT_GT(fs::file_size(Path("d.png")), 10000u);
+  EXPECT_GT(fs::file_size(Path("d_000000.png")), 10000u);
+  EXPECT_TRUE(fs::exists(Path("d_000180.png")));
+  EXPECT_FALSE(fs::exists(Path("d_000030.png")));
+}
+
+TEST_F(CliTest, SimulateWritesFramesPosesGroundTruthAndScene) {
+  const RunResult r = Pptrack("simulate occlusion --seed 3 --frames 4 --out " + Path("sim"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"frame_000000.pcd", "frame_000003.pcd", "poses.txt", "gt.csv", "scene.json"})
+    EXPECT_TRUE(fs::exists(dir_ / "sim" / f)) << f;
+  EXPECT_FALSE(fs::exists(dir_ / "sim" / "frame_000004.pcd"));
+  std::ifstream gt(Path("sim/gt.csv"));
+  std::stringstream all;
+  all << gt.rdbuf();
+  EXPECT_EQ(CountLines(all.str(), ","), 1 + 4 * 2) << "header + 4 frames x 2 people";
+  EXPECT_EQ(all.str().rfind("frame,t,id,x,y,height,visible,u,v,w,h", 0), 0u);
+  // The written frames are ordinary PCD files that `detect` reads.
+  const RunResult d = Pptrack("detect " + Path("sim") + " --classifier none");
+  EXPECT_EQ(d.code, 0) << d.out;
+  EXPECT_EQ(CountLines(d.out, "\"people\":["), 4);
+}
+
+TEST_F(CliTest, SimulateRejectsBadScenariosAndParameters) {
+  const RunResult r = Pptrack("simulate party --out " + Path("x"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("valid: normal, lighting, occlusion, interference, loss, crowd"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(Pptrack("simulate crowd --frames -3 --out " + Path("x")).code, 0);
+  const RunResult spec = Pptrack("detect 'sim:crowd?sed=1'");
+  EXPECT_EQ(spec.code, 1);
+  EXPECT_NE(spec.out.find("unknown parameter 'sed' (valid: seed, frames, real)"), std::string::npos)
+      << spec.out;
 }
 
 TEST_F(CliTest, MissingFileIsOneLineAndNonZero) {

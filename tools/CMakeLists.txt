@@ -2,8 +2,10 @@ add_library(pptrack_pcl_reference STATIC pcl_reference.cpp)
 target_link_libraries(pptrack_pcl_reference PUBLIC pptrack_filters pptrack_people
   PRIVATE ${PCL_LIBRARIES})
 
-add_executable(pptrack pptrack.cpp cli_common.cpp detect_command.cpp bench_command.cpp)
+add_executable(pptrack pptrack.cpp cli_common.cpp detect_command.cpp bench_command.cpp
+  simulate_command.cpp)
 target_link_libraries(pptrack PRIVATE pptrack_pipeline pptrack_pcl_reference CLI11::CLI11
+  nlohmann_json::nlohmann_json
   ${PCL_IO_LIBRARIES})
 target_compile_definitions(pptrack PRIVATE
   PPTRACK_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

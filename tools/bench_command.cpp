@@ -203,6 +203,7 @@ void AddBenchCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   args->detector.AddTo(cmd);
   cmd->callback([args, exit_code] { *exit_code = RunBench(*args); });
+  AddRenderBench(bench, exit_code);
 }
 
 }  // namespace pptrack::cli

@@ -35,5 +35,7 @@ struct DetectorOptions {
 void AddDetectCommand(CLI::App* app, int* exit_code);
 void AddSampleCommand(CLI::App* app, int* exit_code);
 void AddBenchCommand(CLI::App* app, int* exit_code);
+void AddSimulateCommand(CLI::App* app, int* exit_code);
+void AddRenderBench(CLI::App* bench, int* exit_code);
 
 }  // namespace pptrack::cli

@@ -8,8 +8,8 @@
 #include <memory>
 
 #include "pipeline/output.hpp"
-#include "pipeline/pcd_source.hpp"
 #include "pipeline/people_detector.hpp"
+#include "pipeline/source.hpp"
 #include "pipeline/synthetic_scene.hpp"
 #include "tools/cli_common.hpp"
 
@@ -19,7 +19,8 @@ namespace pptrack::cli {
 namespace {
 
 struct DetectArgs {
-  std::string input;
+  std::string input = "sim:normal";
+  int image_every = 30;
   std::string json_path;
   std::string image_path;
   double fps = 30.0;
@@ -63,13 +64,14 @@ int RunDetect(const DetectArgs& args) {
     std::cerr << "pptrack detect: " << error << "\n";
     return 2;
   }
-  std::unique_ptr<PcdSource> source;
-  if (!args.input.empty()) {
-    source = PcdSource::Open(args.input, config.intrinsics, args.fps, &error);
-    if (!source) {
-      std::cerr << "pptrack detect: " << error << "\n";
-      return 1;
-    }
+  if (args.image_every < 1) {
+    std::cerr << "pptrack detect: --image-every: must be >= 1\n";
+    return 2;
+  }
+  auto source = OpenSource(args.input, config.intrinsics, args.fps, &error);
+  if (!source) {
+    std::cerr << "pptrack detect: " << error << "\n";
+    return 1;
   }
   std::ofstream json_file;
   if (!args.json_path.empty()) {
@@ -86,20 +88,20 @@ int RunDetect(const DetectArgs& args) {
     if (json_file.is_open()) json_file << line << std::endl;
   };
 
-  const std::size_t n = source ? source->size() : 1;
-  int failed = 0, people = 0;
+  const bool several = source->size().value_or(2) > 1;
+  int failed = 0, people = 0, frames = 0;
   bool warned_no_color = false;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (int i = 0;; ++i) {
     Frame frame;
-    if (source) {
-      if (!source->Read(i, &frame, &error)) {
-        std::cerr << "pptrack detect: error: " << error << "\n";
-        emit(ErrorJson(int(i), source->files()[i], error));
-        ++failed;
-        continue;
-      }
-    } else {
-      frame = BuiltInFrame(config.intrinsics);
+    const std::string name = source->NextName();
+    const FrameSource::Status status = source->Next(&frame, &error);
+    if (status == FrameSource::Status::kEnd) break;
+    ++frames;
+    if (status == FrameSource::Status::kError) {
+      std::cerr << "pptrack detect: error: " << error << "\n";
+      emit(ErrorJson(i, name, error));
+      ++failed;
+      continue;
     }
     if (!frame.has_color && config.use_hog && !warned_no_color) {
       std::cerr << "pptrack detect: warning: " << frame.name
@@ -114,8 +116,8 @@ int RunDetect(const DetectArgs& args) {
       continue;
     }
     people += int(r.people.size());
-    if (!args.image_path.empty()) {
-      const std::string path = ImagePathFor(args.image_path, frame.index, n > 1);
+    if (!args.image_path.empty() && frame.index % args.image_every == 0) {
+      const std::string path = ImagePathFor(args.image_path, frame.index, several);
       if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
       if (!WriteAnnotatedImage(path, frame, r, &error)) {
         std::cerr << "pptrack detect: error: " << error << "\n";
@@ -123,7 +125,7 @@ int RunDetect(const DetectArgs& args) {
       }
     }
   }
-  std::cerr << "pptrack detect: " << n << " frame(s), " << failed << " failed, " << people
+  std::cerr << "pptrack detect: " << frames << " frame(s), " << failed << " failed, " << people
             << " people";
   if (!args.json_path.empty()) std::cerr << "; results in " << args.json_path;
   if (!args.image_path.empty()) std::cerr << "; image(s) at " << args.image_path;
@@ -144,6 +146,9 @@ void AddDetectCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--image", args->image_path,
                   "write the RGB frame with boxes and confidences (OUT_NNNNNN.png per frame for "
                   "a directory)");
+  cmd->add_option("--image-every", args->image_every,
+                  "with several frames, write an image every K frames")
+      ->capture_default_str();
   cmd->add_option("--fps", args->fps, "stamps = index / fps for files without a grabber time")
       ->capture_default_str();
   args->detector.AddTo(cmd);

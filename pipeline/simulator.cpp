@@ -1,0 +1,187 @@
+#include "pipeline/simulator.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "pipeline/real_people.hpp"
+#include "pipeline/sim_render.hpp"
+
+namespace pptrack {
+
+std::unique_ptr<Simulator> Simulator::Create(const std::string& scenario, const SimOptions& options,
+                                             std::string* error) {
+  auto sim = std::unique_ptr<Simulator>(new Simulator);
+  if (!MakeScenario(scenario, options.seed, &sim->scenario_, error)) return nullptr;
+  if (options.frames < 0) {
+    *error =
+        "frames must be >= 0 (0 = the scenario's length), got " + std::to_string(options.frames);
+    return nullptr;
+  }
+  sim->frames_ = options.frames > 0 ? options.frames : sim->scenario_.frames;
+  if (!options.real_people.empty()) {
+    if (!LoadRealPeople(options.real_people, &sim->models_, error)) return nullptr;
+    for (std::size_t i = 0; i < sim->scenario_.people.size(); ++i) {
+      ScriptedPerson& p = sim->scenario_.people[i];
+      p.real_model = int(i % sim->models_.size());
+      p.height_m = sim->models_[p.real_model]->height_m;
+    }
+  }
+  return sim;
+}
+
+bool Simulator::Seek(int k) {
+  if (closed_loop_ || k < 0 || k >= frames_) return false;
+  next_ = k;
+  return true;
+}
+
+void Simulator::SetVelocity(double v, double w) {
+  if (!closed_loop_) {
+    const Eigen::Matrix3f R = T_world_base_.linear();
+    base_ = {T_world_base_.translation().x(), T_world_base_.translation().y(),
+             std::atan2(R(1, 0), R(0, 0))};
+    closed_loop_ = true;
+  }
+  v_ = v;
+  w_ = w;
+}
+
+bool Simulator::Next(Frame* frame, std::vector<GroundTruth>* truth) {
+  if (next_ >= frames_) return false;
+  const int k = next_++;
+  const double t = k / scenario_.fps;
+  if (closed_loop_) {  // unicycle integration over one frame
+    const double dt = 1.0 / scenario_.fps;
+    base_.x() += float(v_ * std::cos(base_.z()) * dt);
+    base_.y() += float(v_ * std::sin(base_.z()) * dt);
+    base_.z() += float(w_ * dt);
+    T_world_base_ = Eigen::Translation3f(base_.x(), base_.y(), 0) *
+                    Eigen::AngleAxisf(base_.z(), Eigen::Vector3f::UnitZ());
+  } else {
+    const TrackState r = EvaluateTrack(scenario_.robot, t);
+    T_world_base_ = Eigen::Translation3f(r.position.x(), r.position.y(), 0) *
+                    Eigen::AngleAxisf(r.yaw, Eigen::Vector3f::UnitZ());
+  }
+  const Eigen::Isometry3f T_world_camera =
+      CameraOnBase(T_world_base_, scenario_.camera_height_m, scenario_.camera_pitch_rad);
+  SimWorld world = scenario_.WorldAt(t);
+  for (std::size_t i = 0; i < world.people.size(); ++i) {
+    const int m = scenario_.people[i].real_model;
+    if (m >= 0) world.people[i].model = models_[m];
+  }
+  SimRender r = renderer_.Render(world, scenario_.sensor, T_world_camera,
+                                 std::uint64_t(scenario_.seed) * 1000003u + std::uint64_t(k));
+
+  frame->cloud = pcl::make_shared<Cloud>(std::move(r.cloud));
+  frame->has_color = true;
+  frame->intrinsics = scenario_.sensor.intrinsics;
+  frame->image = ImageFromCloud(*frame->cloud, frame->intrinsics);
+  frame->stamp_s = t;
+  frame->T_world_camera = T_world_camera;
+  frame->index = k;
+  char name[64];
+  std::snprintf(name, sizeof(name), "sim:%s#%d", scenario_.name.c_str(), k);
+  frame->name = name;
+  if (truth) {
+    truth->clear();
+    for (std::size_t i = 0; i < world.people.size(); ++i) {
+      const PersonPixels& px = r.people[i];
+      GroundTruth g;
+      g.frame = k;
+      g.t = t;
+      g.id = world.people[i].id;
+      g.position = world.people[i].position;
+      g.height_m = world.people[i].height_m;
+      g.visible_fraction = px.VisibleFraction();
+      g.has_box = px.visible > 0;
+      if (g.has_box) g.u = px.u0, g.v = px.v0, g.w = px.u1 - px.u0 + 1, g.h = px.v1 - px.v0 + 1;
+      truth->push_back(g);
+    }
+  }
+  return true;
+}
+
+bool ParseSimSpec(const std::string& spec, std::string* name, SimOptions* options,
+                  std::string* error) {
+  if (spec.rfind("sim:", 0) != 0) {
+    *error = spec + ": not a sim:SCENARIO source";
+    return false;
+  }
+  const std::string body = spec.substr(4);
+  const auto q = body.find('?');
+  *name = body.substr(0, q);
+  if (q == std::string::npos) return true;
+  std::stringstream params(body.substr(q + 1));
+  for (std::string kv; std::getline(params, kv, '&');) {
+    const auto eq = kv.find('=');
+    const std::string key = kv.substr(0, eq),
+                      value = eq == std::string::npos ? "" : kv.substr(eq + 1);
+    try {
+      std::size_t used = 0;
+      if (key == "seed") {
+        const long v = std::stol(value, &used);
+        if (used != value.size() || v < 0 || v > 0xffffffffL) throw std::invalid_argument(value);
+        options->seed = std::uint32_t(v);
+      } else if (key == "frames") {
+        options->frames = std::stoi(value, &used);
+        if (used != value.size() || options->frames < 1) throw std::invalid_argument(value);
+      } else if (key == "real") {
+        options->real_people = value;
+      } else {
+        *error = spec + ": unknown parameter '" + key + "' (valid: seed, frames, real)";
+        return false;
+      }
+    } catch (const std::exception&) {
+      *error =
+          spec + ": bad value '" + value + "' for " + key + " (seed: 0..4294967295, frames: >= 1)";
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string TumPoseLine(double t, const Eigen::Isometry3f& T) {
+  const Eigen::Quaternionf q(T.linear());
+  const Eigen::Vector3f p = T.translation();
+  char buf[192];
+  std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f %.6f %.7f %.7f %.7f %.7f", t, p.x(), p.y(), p.z(),
+                q.x(), q.y(), q.z(), q.w());
+  return buf;
+}
+
+bool ReadTumPoses(const std::string& path, std::vector<std::pair<double, Eigen::Isometry3f>>* poses,
+                  std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot open";
+    return false;
+  }
+  poses->clear();
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double v[8];
+    for (double& x : v) ss >> x;
+    std::string rest;
+    if (ss.fail() || (ss >> rest)) {
+      *error = path + ":" + std::to_string(line_no) + ": expected 't tx ty tz qx qy qz qw'";
+      return false;
+    }
+    const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+    if (!std::isfinite(q.norm()) || std::fabs(q.norm() - 1.0) > 1e-3) {
+      *error = path + ":" + std::to_string(line_no) + ": quaternion is not of unit length";
+      return false;
+    }
+    Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
+    T.linear() = q.normalized().toRotationMatrix().cast<float>();
+    T.translation() = Eigen::Vector3f(float(v[1]), float(v[2]), float(v[3]));
+    poses->push_back({v[0], T});
+  }
+  return true;
+}
+
+}  // namespace pptrack

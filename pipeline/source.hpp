@@ -1,0 +1,31 @@
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "pipeline/frame.hpp"
+
+namespace pptrack {
+
+/// @brief A stream of frames: PCD files, a directory of them, or the simulator.
+class FrameSource {
+ public:
+  enum class Status {
+    kFrame,  ///< *frame holds the next frame
+    kError,  ///< this frame cannot be used (*error says why); the source goes on
+    kEnd,    ///< no more frames
+  };
+  virtual ~FrameSource() = default;
+  virtual Status Next(Frame* frame, std::string* error) = 0;
+  /// @brief Number of frames, when known.
+  virtual std::optional<std::size_t> size() const = 0;
+  /// @brief Name of the frame that the next call to Next reads (for error records).
+  virtual std::string NextName() const = 0;
+};
+
+/// @brief `sim:SCENARIO?seed=N&frames=M&real=PATH`, a PCD file, or a directory of PCD files.
+/// nullptr + *error when the spec names nothing usable.
+std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraIntrinsics& intrinsics,
+                                        double fps, std::string* error);
+
+}  // namespace pptrack
