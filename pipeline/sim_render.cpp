@@ -324,70 +324,99 @@ SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
   std::vector<Rgb> color(N, Rgb{0, 0, 0});
   std::vector<float> shade(N, 1.0f);
 
-  // Pass 1: ray casting of floor, boxes and procedural people.
-  std::vector<int> row_boxes, row_people;
+  // Ray directions in the camera frame: (xs[u], ys[v], 1).
+  std::vector<float> xs(W), ys(H);
+  for (int u = 0; u < W; ++u) xs[u] = (u - K.cx) / K.fx;
+  for (int v = 0; v < H; ++v) ys[v] = (v - K.cy) / K.fy;
+
+  // Pass 1: ray casting, a row at a time: the floor for every pixel, then each box and each
+  // procedural person over its own pixel span only.
+  struct PixelHit {
+    Eigen::Vector3f d;  // unit ray, world frame
+    float len;          // |(x, y, 1)|: distance along the unit ray per unit of depth
+    float best;
+    Eigen::Vector3f normal;
+    Rgb c;
+    int who;
+  };
+  std::vector<PixelHit> row(W);
+  std::vector<Eigen::Vector3f> local_origin;  // the camera in each person's frame
+  std::vector<Eigen::Vector2f> cos_sin;       // each person's yaw
+  for (std::size_t i = 0; i < world.people.size(); ++i) {
+    const SimPerson& p = world.people[i];
+    local_origin.push_back(R_world_person[i].transpose() *
+                           (origin - Eigen::Vector3f(p.position.x(), p.position.y(), 0)));
+    cos_sin.push_back({std::cos(p.yaw), std::sin(p.yaw)});
+  }
   for (int v = 0; v < H; ++v) {
-    row_boxes.clear();
-    row_people.clear();
-    for (int i = 0; i < int(box_screen.size()); ++i)
-      if (v >= box_screen[i].v0 && v <= box_screen[i].v1) row_boxes.push_back(i);
-    for (int i = 0; i < int(person_screen.size()); ++i)
-      if (!world.people[i].model && v >= person_screen[i].v0 && v <= person_screen[i].v1)
-        row_people.push_back(i);
     for (int u = 0; u < W; ++u) {
-      const Eigen::Vector3f ray_c((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0f);
-      const float len = ray_c.norm();  // distance along the unit ray per unit of depth
-      const Ray ray{origin, R * (ray_c / len)};
-      const Eigen::Vector3f inv_d(1.0f / ray.d.x(), 1.0f / ray.d.y(), 1.0f / ray.d.z());
-      float best = kInf;
-      Eigen::Vector3f normal(0, 0, 1);
-      Rgb c{0, 0, 0};
-      int who = -1;
-      if (ray.d.z() < -1e-9f) {  // the floor, tiles of 0.5 m
-        const float s = -ray.o.z() / ray.d.z();
-        const Eigen::Vector3f p = ray.o + s * ray.d;
-        const bool dark = (FastFloor(p.x() * 2) + FastFloor(p.y() * 2)) & 1;
-        best = s;
-        c = (world.floor_tiles && dark) ? Rgb{105, 105, 110} : Rgb{150, 150, 155};
+      PixelHit& px = row[u];
+      const Eigen::Vector3f ray_c(xs[u], ys[v], 1.0f);
+      px.len = ray_c.norm();
+      px.d = R * (ray_c * (1.0f / px.len));
+      px.best = kInf;
+      px.normal = Eigen::Vector3f(0, 0, 1);
+      px.who = -1;
+      if (px.d.z() < -1e-9f) {  // the floor, tiles of 0.5 m
+        const float s = -origin.z() / px.d.z();
+        const float x = origin.x() + s * px.d.x(), y = origin.y() + s * px.d.y();
+        const bool dark = (FastFloor(x * 2) + FastFloor(y * 2)) & 1;
+        px.best = s;
+        px.c = (world.floor_tiles && dark) ? Rgb{105, 105, 110} : Rgb{150, 150, 155};
       }
-      Eigen::Vector3f n;
-      for (int i : row_boxes) {
-        if (box_near[i] >= best || !box_screen[i].Contains(u, v)) continue;
-        const float s = HitBox(ray, inv_d, world.boxes[i], &n);
-        if (s < best) {
-          best = s, normal = n, who = -1;
-          const float z = ray.o.z() + s * ray.d.z();
-          const Rgb& bc = world.boxes[i].color;
-          const bool band = z - float(FastFloor(z)) < 0.1f;  // texture: a band every metre
-          c = band ? Rgb{std::uint8_t(bc[0] * 0.7f), std::uint8_t(bc[1] * 0.7f),
-                         std::uint8_t(bc[2] * 0.7f)}
-                   : bc;
-        }
+    }
+    Eigen::Vector3f n;
+    for (std::size_t i = 0; i < world.boxes.size(); ++i) {
+      const ScreenBox& sb = box_screen[i];
+      if (v < sb.v0 || v > sb.v1) continue;
+      const SimBox& b = world.boxes[i];
+      for (int u = sb.u0; u <= sb.u1; ++u) {
+        PixelHit& px = row[u];
+        if (box_near[i] >= px.best) continue;
+        const float s = HitBox(Ray{origin, px.d}, px.d.cwiseInverse(), b, &n);
+        if (s >= px.best) continue;
+        px.best = s, px.normal = n, px.who = -1;
+        const float z = origin.z() + s * px.d.z();
+        const bool band = z - float(FastFloor(z)) < 0.1f;  // texture: a band every metre
+        px.c = band ? Rgb{std::uint8_t(b.color[0] * 0.7f), std::uint8_t(b.color[1] * 0.7f),
+                          std::uint8_t(b.color[2] * 0.7f)}
+                    : b.color;
       }
-      for (int i : row_people) {
-        if (!person_screen[i].Contains(u, v)) continue;
-        const SimPerson& p = world.people[i];
-        const Eigen::Matrix3f Rt = R_world_person[i].transpose();
-        const Ray local{Rt * (ray.o - Eigen::Vector3f(p.position.x(), p.position.y(), 0)),
-                        Rt * ray.d};
+    }
+    for (std::size_t i = 0; i < world.people.size(); ++i) {
+      const ScreenBox& sb = person_screen[i];
+      const SimPerson& p = world.people[i];
+      if (p.model || v < sb.v0 || v > sb.v1) continue;
+      const float c = cos_sin[i].x(), sn = cos_sin[i].y();
+      for (int u = sb.u0; u <= sb.u1; ++u) {
+        PixelHit& px = row[u];
+        // World → person frame is a rotation by −yaw about z.
+        const Ray local{local_origin[i],
+                        {c * px.d.x() + sn * px.d.y(), -sn * px.d.x() + c * px.d.y(), px.d.z()}};
         const Span in = InsideBound(local, bodies[i].reach, p.height_m + 0.01f);
         if (in.empty()) continue;  // misses the person's bounding cylinder
-        const float z_in = local.o.z() + in.s0 * local.d.z(),
-                    z_out = local.o.z() + in.s1 * local.d.z();
+        const float z_in = local.o.z() + in.s0 * local.d.z();
+        const float z_out = local.o.z() + in.s1 * local.d.z();
         Rgb pc;
         const float s =
             bodies[i].Hit(local, std::min(z_in, z_out), std::max(z_in, z_out), p.look, &n, &pc);
         if (s == kInf) continue;
         ++out.people[i].total;
-        if (s < best) best = s, normal = R_world_person[i] * n, c = pc, who = i;
+        if (s < px.best) {
+          px.best = s, px.c = pc, px.who = int(i);
+          px.normal = {c * n.x() - sn * n.y(), sn * n.x() + c * n.y(), n.z()};
+        }
       }
-      if (best == kInf) continue;
+    }
+    for (int u = 0; u < W; ++u) {
+      const PixelHit& px = row[u];
+      if (px.best == kInf) continue;
       const std::size_t k = std::size_t(v) * W + u;
-      depth[k] = best / len;
-      valid[k] = std::fabs(normal.dot(ray.d)) >= cos_max_incidence;
-      color[k] = c;
-      shade[k] = 0.45f + 0.55f * std::max(0.0f, normal.dot(light));
-      out.labels[k] = std::int16_t(who);
+      depth[k] = px.best / px.len;
+      valid[k] = std::fabs(px.normal.dot(px.d)) >= cos_max_incidence;
+      color[k] = px.c;
+      shade[k] = 0.45f + 0.55f * std::max(0.0f, px.normal.dot(light));
+      out.labels[k] = std::int16_t(px.who);
     }
   }
 
@@ -450,8 +479,8 @@ SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
         const float k_d = sensor.disparity_factor;
         z = k_d / float(std::max(1, FastFloor(k_d / z + 0.5f)));
       }
-      pt.x = (u - K.cx) / K.fx * z;
-      pt.y = (v - K.cy) / K.fy * z;
+      pt.x = xs[u] * z;
+      pt.y = ys[v] * z;
       pt.z = z;
     }
   }
