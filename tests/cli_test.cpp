@@ -70,7 +70,8 @@ TEST_F(CliTest, BuiltInDefaultIsTheSimulatorAndRuns) {
 TEST_F(CliTest, SimulateWritesFramesPosesGroundTruthAndScene) {
   const RunResult r = Pptrack("simulate occlusion --seed 3 --frames 4 --out " + Path("sim"));
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* f : {"frame_000000.pcd", "frame_000003.pcd", "poses.txt", "gt.csv", "scene.json"})
+  for (const char* f :
+       {"frame_000000.pcd", "frame_000003.pcd", "poses.txt", "gt.csv", "scene.json"})
     EXPECT_TRUE(fs::exists(dir_ / "sim" / f)) << f;
   EXPECT_FALSE(fs::exists(dir_ / "sim" / "frame_000004.pcd"));
   std::ifstream gt(Path("sim/gt.csv"));

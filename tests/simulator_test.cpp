@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 
+#include "pipeline/pcd_source.hpp"
 #include "pipeline/people_detector.hpp"
 #include "pipeline/real_people.hpp"
 #include "pipeline/sim_render.hpp"
 #include "test_util.hpp"
-#include "pipeline/pcd_source.hpp"
-#include <iostream>
 
 namespace pptrack {
 namespace {

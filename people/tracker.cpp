@@ -1,0 +1,216 @@
+#include "people/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "people/hungarian.hpp"
+#include "people/search.hpp"
+
+namespace pptrack {
+
+struct Tracker::Track {
+  int id;
+  TrackState state = TrackState::kTentative;
+  ParticleFilter filter;
+  ColorHistogram model;
+  double last_seen = 0, lost_since = 0;
+  int hits = 1, age = 1;  // frames since creation
+  float height_m = 1.7f, width_m = 0.5f;
+  Track(int id_, const TrackerConfig& c) : id(id_), filter(c.filter, c.seed * 7919u + id_) {}
+};
+
+const char* ToString(TrackState s) {
+  switch (s) {
+    case TrackState::kTentative:
+      return "tentative";
+    case TrackState::kConfirmed:
+      return "confirmed";
+    case TrackState::kOccluded:
+      return "occluded";
+    case TrackState::kLost:
+      return "lost";
+  }
+  return "?";
+}
+
+bool TrackerConfig::IsValid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = std::string("Violated constraint: ") + what;
+    return false;
+  };
+  if (!filter.IsValid(error)) return false;
+  if (gamma < 0 || alpha < 0 || beta < 0) return fail("tracker gamma, alpha, beta >= 0");
+  if (!(gate_chi2 > 0)) return fail("tracker gate_chi2 > 0");
+  if (!(voxel_m > 0)) return fail("tracker voxel_m > 0");
+  if (!(body_sigma_m >= 0)) return fail("tracker body_sigma_m >= 0");
+  if (confirm_hits < 1 || confirm_window < confirm_hits)
+    return fail("1 <= tracker confirm_hits <= confirm_window");
+  if (!(lost_after_s > 0) || !(delete_after_s >= lost_after_s) ||
+      !(target_forget_s >= lost_after_s))
+    return fail("0 < lost_after_s <= delete_after_s, target_forget_s");
+  if (!(model_rate >= 0 && model_rate <= 1)) return fail("0 <= tracker model_rate <= 1");
+  if (target_id < -1 || target_id == 0) return fail("tracker target_id >= 1 (or -1: automatic)");
+  return true;
+}
+
+Tracker::Tracker(const TrackerConfig& config) : config_(config) {}
+Tracker::~Tracker() = default;
+
+TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
+                             const Probe& occluded, const Probe& in_view) {
+  const TrackerConfig& c = config_;
+  // A gap in frames is elapsed time; a repeated or backward stamp predicts nothing.
+  const double dt = std::isnan(last_t_) ? 0.0 : std::max(0.0, t - last_t_);
+  last_t_ = std::max(std::isnan(last_t_) ? t : last_t_, t);
+  for (auto& tr : tracks_) {
+    ++tr->age;
+    if (tr->state != TrackState::kLost && dt > 0) tr->filter.Predict(dt);
+  }
+
+  // Cost of every track × detection pair: Eq. (20) with the weights of the track's state.
+  const double kForbidden = 1e9;
+  std::vector<std::vector<double>> cost(tracks_.size(),
+                                        std::vector<double>(dets.size(), kForbidden));
+  std::vector<std::vector<TrackReport>> pair(tracks_.size(), std::vector<TrackReport>(dets.size()));
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& tr = *tracks_[i];
+    float g = c.gamma, a = c.alpha, b = c.beta;
+    if (tr.state == TrackState::kOccluded) g *= 0.5f, a = 0.0f, b *= 0.5f;      // §6.3
+    if (tr.state == TrackState::kLost) a += 0.5f * g, b += 0.5f * g, g = 0.0f;  // §6.2
+    const Eigen::Vector2f predicted = tr.filter.Mean().head<2>();
+    for (std::size_t j = 0; j < dets.size(); ++j) {
+      const TrackDetection& d = dets[j];
+      const Eigen::Matrix2f S =
+          tr.filter.InnovationCovariance(ObservationNoise(c.voxel_m, d.range_m, c.body_sigma_m));
+      const float dm = MahalanobisSquared(d.position, predicted, S);
+      const bool colour = tr.model.mass > 0 && d.color.mass > 0;
+      const float rho_c = colour ? BhattacharyyaCoefficient(tr.model, d.color) : 0.5f;
+      const float dist_c = colour ? BhattacharyyaDistance(tr.model, d.color) : 0.5f;
+      const float rho_h = std::isnan(d.rho_hog) ? 0.5f : float(d.rho_hog);
+      if (tr.state == TrackState::kLost) {
+        // Recovery: colour first, then HOG (§4.2 ③); motion is not trusted.
+        if (!colour || dist_c > c.recover_max_color_distance || rho_h < c.recover_min_rho_hog)
+          continue;
+      } else if (dm > c.gate_chi2) {
+        continue;
+      }
+      TrackReport& r = pair[i][j];
+      r.rho_motion = std::clamp(1.0f - dm / c.gate_chi2, 0.0f, 1.0f);  // Eq. (15) on the gate
+      r.rho_color = rho_c;
+      r.rho_hog = rho_h;
+      r.joint = r.rho_motion * r.rho_color * r.rho_hog;   // Eq. (19)
+      r.cost = g * dm + a * dist_c + b * (1.0f - rho_h);  // Eq. (20)
+      // Confirmed tracks are served before tentative ones claim a detection.
+      cost[i][j] = r.cost + (tr.state == TrackState::kTentative ? 100.0 : 0.0);
+    }
+  }
+  const std::vector<int> assigned = SolveAssignment(cost, kForbidden);
+
+  std::vector<char> taken(dets.size(), 0);
+  TrackerFrame out;
+  out.t = t;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    Track& tr = *tracks_[i];
+    const int j = assigned[i];
+    TrackReport report;
+    if (j >= 0) {
+      taken[j] = 1;
+      report = pair[i][j];
+      report.detection = j;
+      const TrackDetection& d = dets[j];
+      const Eigen::Matrix2f R = ObservationNoise(c.voxel_m, d.range_m, c.body_sigma_m);
+      if (tr.state == TrackState::kLost) {
+        tr.filter.Init(d.position, R);  // back after a loss: the old motion says nothing
+      } else {
+        tr.filter.Update(d.position, R);
+      }
+      if (report.rho_color >= c.model_min_rho) tr.model.Blend(d.color, c.model_rate);
+      tr.last_seen = t;
+      tr.height_m = d.height_m;
+      tr.width_m = d.width_m;
+      ++tr.hits;
+      if (tr.state != TrackState::kTentative || tr.hits >= c.confirm_hits)
+        tr.state = TrackState::kConfirmed;
+    } else if (tr.state != TrackState::kTentative) {
+      const Eigen::Vector2f p = tr.filter.Mean().head<2>();
+      const bool hidden = tr.state != TrackState::kLost && in_view(p) && occluded(p);
+      if (tr.state != TrackState::kLost) {
+        if (hidden) {
+          tr.state = TrackState::kOccluded;  // the model is frozen while occluded
+        } else if (t - tr.last_seen > c.lost_after_s) {
+          tr.state = TrackState::kLost;
+          tr.lost_since = t;
+          if (tr.id == target_) {
+            const Eigen::Vector4f x = tr.filter.Mean();
+            const float heading = std::atan2(x[3], x[2]) * 180.0f / float(M_PI);
+            search_ = SearchPoints(x.head<2>(), heading, tr.width_m, tr.height_m);  // §5
+          }
+        }
+      }
+    }
+    report.id = tr.id;
+    report.state = tr.state;
+    report.x = tr.filter.Mean();
+    report.covariance = tr.filter.Covariance();
+    out.tracks.push_back(report);
+  }
+
+  // Deletion: tentative tracks that miss within their window, others unseen for too long.
+  std::vector<std::unique_ptr<Track>> kept;
+  std::vector<TrackReport> kept_reports;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    Track& tr = *tracks_[i];
+    const double unseen = t - tr.last_seen;
+    const bool drop =
+        (tr.state == TrackState::kTentative && (assigned[i] < 0 || tr.age > c.confirm_window)) ||
+        (tr.id != target_ && unseen > c.delete_after_s) ||
+        (tr.id == target_ && unseen > c.target_forget_s);
+    if (drop) continue;
+    kept.push_back(std::move(tracks_[i]));
+    kept_reports.push_back(out.tracks[i]);
+  }
+  tracks_.swap(kept);
+  out.tracks.swap(kept_reports);
+
+  // New tentative tracks for the detections nobody took.
+  for (std::size_t j = 0; j < dets.size(); ++j) {
+    if (taken[j]) continue;
+    auto tr = std::make_unique<Track>(next_id_++, c);
+    tr->filter.Init(dets[j].position, ObservationNoise(c.voxel_m, dets[j].range_m, c.body_sigma_m));
+    tr->model = dets[j].color;
+    tr->last_seen = t;
+    tr->height_m = dets[j].height_m;
+    tr->width_m = dets[j].width_m;
+    if (c.confirm_hits <= 1) tr->state = TrackState::kConfirmed;
+    TrackReport r;
+    r.id = tr->id;
+    r.state = tr->state;
+    r.detection = int(j);
+    r.x = tr->filter.Mean();
+    r.covariance = tr->filter.Covariance();
+    out.tracks.push_back(r);
+    tracks_.push_back(std::move(tr));
+  }
+
+  // The target: the one asked for, else the first person confirmed.
+  if (target_ < 0) {
+    for (const auto& tr : tracks_) {
+      if (c.target_id > 0 ? tr->id == c.target_id : tr->state == TrackState::kConfirmed) {
+        target_ = tr->id;
+        break;
+      }
+    }
+  }
+  out.target_id = target_;
+  for (auto& r : out.tracks) r.is_target = r.id == target_;
+  const auto it = std::find_if(tracks_.begin(), tracks_.end(),
+                               [&](const auto& tr) { return tr->id == target_; });
+  if (it != tracks_.end() && (*it)->state == TrackState::kLost) {
+    out.target_lost = true;
+    out.search_points = search_;
+    out.alert = t - (*it)->lost_since > c.search_alert_s;
+  }
+  return out;
+}
+
+}  // namespace pptrack

@@ -1,0 +1,100 @@
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "people/color_histogram.hpp"
+#include "people/particle_filter.hpp"
+
+namespace pptrack {
+
+/// @brief One detection handed to the tracker, on the floor of the world frame.
+struct TrackDetection {
+  Eigen::Vector2f position{0, 0};  ///< world floor position [m]
+  float range_m = 3.0f;            ///< distance from the camera (depth error of Eq. 7) [m]
+  float height_m = 1.7f, width_m = 0.5f;
+  double rho_hog = std::numeric_limits<double>::quiet_NaN();  ///< Eq. (18); NaN: no HOG
+  ColorHistogram color;  ///< empty (mass 0) when the frame has no colour
+};
+
+/// @brief Settings of the multi-person tracker (robot-person-tracking.txt §3–§5).
+struct TrackerConfig {
+  ParticleFilterConfig filter;
+  float gamma = 0.9f, alpha = 0.9f, beta = 0.7f;  ///< Eq. (20) weights of motion, colour, HOG
+  float gate_chi2 = 9.21f;                        ///< D_M gate: χ²(2 dof) at 99 %
+  float voxel_m = 0.06f;                          ///< σ_v of Eq. (7) is voxel / √12
+  float body_sigma_m = 0.08f;      ///< σ_b added to Eq. (7): a walking body's position jitter [m]
+  int confirm_hits = 3;            ///< tentative → confirmed after this many hits ...
+  int confirm_window = 5;          ///< ... within this many frames
+  double lost_after_s = 0.5;       ///< confirmed and unseen (not occluded) this long → lost [s]
+  double delete_after_s = 3.0;     ///< other people unseen this long are deleted [s]
+  double target_forget_s = 120.0;  ///< the target is kept lost this long [s]
+  double search_alert_s = 8.0;     ///< lost this long: the first search layer failed → alert [s]
+  float model_rate = 0.05f;        ///< colour model adaptation per confident match
+  float model_min_rho = 0.75f;     ///< adapt only when ρ_color is at least this
+  float recover_max_color_distance = 0.45f;  ///< a lost track takes back only a similar colour ...
+  float recover_min_rho_hog = 0.2f;  ///< ... on something that looks like a person (§4.2 ③)
+  int target_id = -1;                ///< the target track; −1: the first confirmed person
+  std::uint32_t seed = 1;            ///< particle filter seeds derive from it
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class TrackState { kTentative, kConfirmed, kOccluded, kLost };
+const char* ToString(TrackState s);
+
+/// @brief One track after a frame.
+struct TrackReport {
+  int id = 0;
+  TrackState state = TrackState::kTentative;
+  bool is_target = false;
+  Eigen::Vector4f x = Eigen::Vector4f::Zero();  ///< x, y, vx, vy (world) [m, m/s]
+  Eigen::Matrix4f covariance = Eigen::Matrix4f::Zero();
+  int detection = -1;  ///< index of the detection it took this frame, −1 none
+  // Similarities of that detection (Eqs. 15, 16, 18) and their product (Eq. 19); NaN when none.
+  float rho_motion = std::numeric_limits<float>::quiet_NaN();
+  float rho_color = std::numeric_limits<float>::quiet_NaN();
+  float rho_hog = std::numeric_limits<float>::quiet_NaN();
+  float joint = std::numeric_limits<float>::quiet_NaN();
+  double cost = std::numeric_limits<double>::quiet_NaN();  ///< Eq. (20)
+};
+
+/// @brief What the tracker concluded from one frame.
+struct TrackerFrame {
+  double t = 0;
+  std::vector<TrackReport> tracks;  ///< every live track (tentative ones too)
+  int target_id = -1;               ///< −1 while no target is chosen
+  bool target_lost = false;
+  std::vector<Eigen::Vector2f> search_points;  ///< §5, while the target is lost
+  bool alert = false;  ///< the first search layer failed: waiting for the target
+};
+
+/// @brief Tracks every person, one of them the target, with joint-likelihood data association.
+class Tracker {
+ public:
+  /// @brief `occluded(p)`: something stands between the camera and floor point p (from the
+  /// frame's depth); `in_view(p)`: p is inside the camera's field of view.
+  using Probe = std::function<bool(const Eigen::Vector2f&)>;
+
+  explicit Tracker(const TrackerConfig& config);
+  ~Tracker();
+  TrackerFrame Update(double t, const std::vector<TrackDetection>& detections,
+                      const Probe& occluded, const Probe& in_view);
+  /// @brief Whether a track with this id was ever created.
+  bool Existed(int id) const { return id >= 1 && id < next_id_; }
+
+ private:
+  struct Track;
+  TrackerConfig config_;
+  std::vector<std::unique_ptr<Track>> tracks_;
+  int next_id_ = 1;
+  int target_ = -1;
+  double last_t_ = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Eigen::Vector2f> search_;
+};
+
+}  // namespace pptrack

@@ -1,0 +1,342 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "people/color_histogram.hpp"
+#include "people/hungarian.hpp"
+#include "people/particle_filter.hpp"
+#include "people/search.hpp"
+#include "people/tracker.hpp"
+
+namespace pptrack {
+namespace {
+
+TEST(ParticleFilter, ConvergesOnAConstantVelocityWalk) {
+  ParticleFilter pf(ParticleFilterConfig{}, 3);
+  const Eigen::Matrix2f R = ObservationNoise(0.06f, 3.0f);
+  pf.Init({0, 0}, R);
+  std::mt19937 rng(1);
+  std::normal_distribution<float> noise(0.0f, std::sqrt(R(0, 0)));
+  for (int k = 1; k <= 60; ++k) {
+    pf.Predict(1.0 / 30);
+    const float t = k / 30.0f;
+    pf.Update({1.0f * t + noise(rng), -0.5f * t + noise(rng)}, R);
+  }
+  const Eigen::Vector4f x = pf.Mean();
+  EXPECT_NEAR(x[0], 2.0f, 0.06f);
+  EXPECT_NEAR(x[1], -1.0f, 0.06f);
+  EXPECT_NEAR(x[2], 1.0f, 0.25f);
+  EXPECT_NEAR(x[3], -0.5f, 0.25f);
+  EXPECT_GT(pf.resamples(), 0) << "ESS < N/2 must trigger systematic resampling";
+  EXPECT_GT(pf.EffectiveSampleSize(), 1.0);
+}
+
+TEST(ParticleFilter, SameSeedSameEstimate) {
+  auto run = [](std::uint32_t seed) {
+    ParticleFilter pf(ParticleFilterConfig{}, seed);
+    const Eigen::Matrix2f R = ObservationNoise(0.06f, 3.0f);
+    pf.Init({1, 1}, R);
+    for (int k = 0; k < 10; ++k) {
+      pf.Predict(0.1);
+      pf.Update({1.0f + 0.1f * k, 1.0f}, R);
+    }
+    return pf.Mean();
+  };
+  EXPECT_EQ(run(5), run(5));
+  EXPECT_NE(run(5), run(6));
+}
+
+TEST(MotionModel, NoiseMatricesFollowEqs6And7) {
+  const Eigen::Matrix4f Q = ProcessNoise(0.1, 2.0f, 3.0f);
+  // G diag(4, 9) Gᵀ with G = [dt²/2 0; 0 dt²/2; dt 0; 0 dt].
+  EXPECT_NEAR(Q(0, 0), 0.005f * 0.005f * 4, 1e-9f);
+  EXPECT_NEAR(Q(0, 2), 0.005f * 0.1f * 4, 1e-8f);
+  EXPECT_NEAR(Q(3, 3), 0.01f * 9, 1e-7f);
+  EXPECT_NEAR(Q(0, 1), 0.0f, 1e-12f);
+  const Eigen::Matrix2f R = ObservationNoise(0.06f, 2.0f, 0.0f);  // Eq. (7) alone
+  EXPECT_NEAR(R(0, 0), 0.06f * 0.06f / 12 + std::pow(1.4e-3f * 4, 2), 1e-9f);
+  EXPECT_NEAR(ObservationNoise(0.06f, 2.0f, 0.08f)(1, 1), R(1, 1) + 0.0064f, 1e-7f);
+  EXPECT_EQ(R(0, 1), 0.0f);
+  Eigen::Matrix2f S;
+  S << 4, 0, 0, 1;
+  EXPECT_NEAR(MahalanobisSquared({2, 1}, {0, 0}, S), 1.0f + 1.0f, 1e-6f);  // Eq. (12)
+}
+
+double BruteForce(const std::vector<std::vector<double>>& c, double forbidden) {
+  const int rows = int(c.size()), cols = int(c[0].size());
+  std::vector<int> perm(std::max(rows, cols));
+  std::iota(perm.begin(), perm.end(), 0);
+  double best = 1e300;
+  do {
+    double s = 0;
+    for (int i = 0; i < rows; ++i)
+      s += perm[i] < cols ? std::min(c[i][perm[i]], forbidden) : forbidden;
+    best = std::min(best, s);
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return best;
+}
+
+TEST(Hungarian, MatchesBruteForceOnRandomRectangularProblems) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0, 10);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int rows = 1 + trial % 5, cols = 1 + (trial / 5) % 5;
+    std::vector<std::vector<double>> c(rows, std::vector<double>(cols));
+    for (auto& r : c)
+      for (auto& x : r) x = u(rng) < 1.5 ? 1e9 : u(rng);  // some pairs forbidden
+    const std::vector<int> a = SolveAssignment(c, 1e9);
+    double s = 0;
+    std::vector<char> used(cols, 0);
+    for (int i = 0; i < rows; ++i) {
+      if (a[i] < 0) {
+        s += 1e9;
+        continue;
+      }
+      ASSERT_FALSE(used[a[i]]) << "a column assigned twice";
+      used[a[i]] = 1;
+      ASSERT_LT(c[i][a[i]], 1e9) << "a forbidden pair assigned";
+      s += c[i][a[i]];
+    }
+    ASSERT_NEAR(s, BruteForce(c, 1e9), 1e-6) << "trial " << trial;
+  }
+  EXPECT_TRUE(SolveAssignment({}, 1e9).empty());
+}
+
+TEST(ColorHistogram, BinsAgreeWithOpenCvHsv) {
+  std::mt19937 rng(4);
+  int compared = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const std::uint8_t r = rng(), g = rng(), b = rng();
+    cv::Mat px(1, 1, CV_8UC3, cv::Scalar(r, g, b)), hsv;
+    cv::Mat px32;
+    px.convertTo(px32, CV_32F, 1.0 / 255);
+    cv::cvtColor(px32, hsv, cv::COLOR_RGB2HSV);  // H [0, 360), S, V in [0, 1]
+    const cv::Vec3f h = hsv.at<cv::Vec3f>(0, 0);
+    const int bin = ColorHistogram::BinOf(r, g, b);
+    if (h[1] < 0.2f || h[2] < 0.15f) {
+      EXPECT_GE(bin, ColorHistogram::kHueBins * ColorHistogram::kSatBins);
+      continue;
+    }
+    // Skip colours within a hair of a bin edge, where float rounding may pick either side.
+    const float hue_pos = h[0] / 360.0f * ColorHistogram::kHueBins;
+    const float sat_pos = (h[1] - 0.2f) / 0.8f * ColorHistogram::kSatBins;
+    if (std::fabs(hue_pos - std::round(hue_pos)) < 1e-3f ||
+        std::fabs(sat_pos - std::round(sat_pos)) < 1e-3f)
+      continue;
+    EXPECT_EQ(bin / ColorHistogram::kSatBins, std::min(7, int(hue_pos)))
+        << int(r) << " " << int(g) << " " << int(b);
+    EXPECT_EQ(bin % ColorHistogram::kSatBins, std::min(3, int(sat_pos)));
+    ++compared;
+  }
+  EXPECT_GT(compared, 2500);
+}
+
+RgbImage Stripes(std::uint8_t r1, std::uint8_t g1, std::uint8_t b1, std::uint8_t r2,
+                 std::uint8_t g2, std::uint8_t b2) {
+  RgbImage img{100, 200, std::vector<std::uint8_t>(100 * 200 * 3)};
+  for (int v = 0; v < 200; ++v)
+    for (int u = 0; u < 100; ++u) {
+      std::uint8_t* p = &img.rgb[3 * (v * 100 + u)];
+      const bool inner = std::abs(u - 50) < 20 && std::abs(v - 100) < 40;
+      p[0] = inner ? r1 : r2, p[1] = inner ? g1 : g2, p[2] = inner ? b1 : b2;
+    }
+  return img;
+}
+
+TEST(ColorHistogram, BhattacharyyaMatchesOpenCvAndTheKernelFavoursTheCentre) {
+  const RgbImage img = Stripes(220, 30, 30, 30, 30, 220);  // red centre, blue surround
+  const ColorHistogram h = ComputeColorHistogram(img, {0, 0, 100, 200});
+  const int red = ColorHistogram::BinOf(220, 30, 30), blue = ColorHistogram::BinOf(30, 30, 220);
+  // The red square (|x|, |y| < 0.4 of the half-axes) is 0.64/π = 20 % of the ellipse's area; the
+  // Epanechnikov weight gives it (0.64 − 0.0683) / (π/2) = 36 %.
+  EXPECT_NEAR(h.bins[red], 0.364f, 0.02f);
+  EXPECT_NEAR(h.bins[red] + h.bins[blue], 1.0f, 1e-5f);
+  const ColorHistogram other =
+      ComputeColorHistogram(Stripes(30, 30, 220, 220, 30, 30), {0, 0, 100, 200});
+  cv::Mat a(1, ColorHistogram::kBins, CV_32F, const_cast<float*>(h.bins.data()));
+  cv::Mat b(1, ColorHistogram::kBins, CV_32F, const_cast<float*>(other.bins.data()));
+  EXPECT_NEAR(BhattacharyyaDistance(h, other), cv::compareHist(a, b, cv::HISTCMP_BHATTACHARYYA),
+              1e-4);
+  EXPECT_NEAR(BhattacharyyaDistance(h, h), 0.0f, 1e-3f);
+  EXPECT_NEAR(BhattacharyyaCoefficient(h, h), 1.0f, 1e-5f);
+}
+
+TEST(ColorHistogram, DepthMaskKeepsTheBackgroundOut) {
+  const RgbImage img = Stripes(220, 30, 30, 30, 30, 220);
+  std::vector<float> depth(100 * 200, 6.0f);  // the blue surround is a wall 6 m away
+  for (int v = 61; v < 140; ++v)
+    for (int u = 31; u < 70; ++u) depth[v * 100 + u] = 3.0f;  // the red person at 3 m
+  const ColorHistogram h = ComputeColorHistogram(img, {0, 0, 100, 200}, depth.data(), 3.0f);
+  EXPECT_NEAR(h.bins[ColorHistogram::BinOf(220, 30, 30)], 1.0f, 1e-5f);
+}
+
+TEST(Search, FollowsThePapersWorkedExample) {
+  EXPECT_EQ(SearchOrder(1, 45.0f), (std::vector<int>{1, 0, 2, 7, 3, 6, 4, 5}));
+  EXPECT_EQ(SearchOrder(1, -45.0f), (std::vector<int>{1, 0, 2, 7, 3, 6, 4, 5}));
+  EXPECT_EQ(SearchOrder(1, 0.0f), (std::vector<int>{0, 7, 1, 6, 2, 5, 3, 4}));
+  std::vector<int> two = SearchOrder(2, 100.0f);
+  EXPECT_EQ(two.size(), 16u);
+  EXPECT_EQ(two[0], 4);  // floor(100 / 22.5)
+  std::sort(two.begin(), two.end());
+  EXPECT_EQ(std::unique(two.begin(), two.end()) - two.begin(), 16);
+
+  const auto p = SearchPoints({1, 2}, 45.0f, 0.5f, 1.7f);
+  ASSERT_EQ(p.size(), 8u);
+  EXPECT_NEAR((p[0] - Eigen::Vector2f(1, 2)).norm(), 2.0f * 1.1f, 1e-5f);       // (N+1)·(w+h)/2
+  EXPECT_NEAR(std::atan2(p[0].y() - 2, p[0].x() - 1), float(M_PI) / 4, 1e-5f);  // direction 1
+  const auto m = SearchPoints({1, 2}, -45.0f, 0.5f, 1.7f);
+  EXPECT_NEAR(m[0].y() - 2, -(p[0].y() - 2), 1e-5f);  // mirrored for φ < 0
+}
+
+// A small world for the tracker: people as (position, colour) per frame.
+struct Walker {
+  Eigen::Vector2f start, velocity;
+  ColorHistogram color;
+  bool visible_from = true;
+};
+
+ColorHistogram Solid(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  ColorHistogram h;
+  h.bins[ColorHistogram::BinOf(r, g, b)] = 1.0f;
+  h.mass = 1.0f;
+  return h;
+}
+
+const Tracker::Probe kNever = [](const Eigen::Vector2f&) { return false; };
+const Tracker::Probe kAlways = [](const Eigen::Vector2f&) { return true; };
+
+std::map<int, int> TrackIdsOf(const TrackerFrame& f) {  // detection index → track id
+  std::map<int, int> m;
+  for (const auto& r : f.tracks)
+    if (r.detection >= 0) m[r.detection] = r.id;
+  return m;
+}
+
+TEST(Tracker, CrossingPeopleKeepTheirIdentities) {
+  Tracker tracker(TrackerConfig{});
+  std::mt19937 rng(2);
+  std::normal_distribution<float> n(0.0f, 0.03f);
+  std::map<int, int> first;
+  for (int k = 0; k < 120; ++k) {
+    const float t = k / 30.0f;
+    // Two people cross paths at t = 2 s, one in red, one in blue.
+    std::vector<TrackDetection> d(2);
+    d[0].position = {3.0f + n(rng), -1.0f + 1.0f * t + n(rng)};
+    d[0].color = Solid(220, 30, 30);
+    d[1].position = {3.3f + n(rng), 1.0f - 1.0f * t + n(rng)};
+    d[1].color = Solid(30, 30, 220);
+    for (auto& x : d) x.rho_hog = 0.7;
+    const TrackerFrame f = tracker.Update(t, d, kNever, kAlways);
+    const auto ids = TrackIdsOf(f);
+    if (k == 10) first = ids;
+    if (k > 10) EXPECT_EQ(ids, first) << "frame " << k;
+  }
+}
+
+TEST(Tracker, LookAlikesAreKeptApartByMotion) {
+  Tracker tracker(TrackerConfig{});
+  std::map<int, int> first;
+  for (int k = 0; k < 90; ++k) {
+    const float t = k / 30.0f;
+    std::vector<TrackDetection> d(2);  // same clothes, 0.6 m apart, walking side by side
+    d[0].position = {2.0f + 0.8f * t, 0.0f};
+    d[1].position = {2.0f + 0.8f * t, 0.6f};
+    for (auto& x : d) x.color = Solid(220, 30, 30), x.rho_hog = 0.7;
+    // The order of detections changes from frame to frame: identity must come from motion.
+    if (k % 2) std::swap(d[0], d[1]);
+    const TrackerFrame f = tracker.Update(t, d, kNever, kAlways);
+    std::map<int, int> by_side;  // side (0 / 1) → id
+    for (const auto& r : f.tracks)
+      if (r.detection >= 0) by_side[d[r.detection].position.y() > 0.3f] = r.id;
+    if (k == 10) first = by_side;
+    if (k > 10) EXPECT_EQ(by_side, first) << "frame " << k;
+  }
+}
+
+TEST(Tracker, TargetLostThenSearchedForThenRecoveredByColour) {
+  TrackerConfig cfg;
+  Tracker tracker(cfg);
+  int target = -1;
+  bool searched = false, alerted = false;
+  for (int k = 0; k < 600; ++k) {
+    const float t = k / 30.0f;
+    std::vector<TrackDetection> d;
+    const bool present = t < 3.0f || t > 12.0f;  // gone for 9 s
+    TrackDetection other;                        // someone else in green stays in view all along
+    other.position = {4.0f, -1.5f};
+    other.color = Solid(30, 200, 30);
+    other.rho_hog = 0.7;
+    if (present) {
+      TrackDetection me;
+      me.position = t < 3.0f ? Eigen::Vector2f(2.0f + 0.5f * t, 0.0f) : Eigen::Vector2f(1.0f, 2.0f);
+      me.color = Solid(220, 30, 30);
+      me.rho_hog = 0.7;
+      d.push_back(me);
+    }
+    d.push_back(other);
+    const TrackerFrame f =
+        tracker.Update(t, d, kNever, [&](const Eigen::Vector2f&) { return false; });
+    if (k == 20) target = f.target_id;
+    if (t > 4.0f && t < 12.0f) {
+      EXPECT_TRUE(f.target_lost) << t;
+      searched |= f.search_points.size() == 8;
+      alerted |= f.alert;
+    }
+    if (t > 12.5f) {
+      EXPECT_FALSE(f.target_lost) << t;
+      EXPECT_EQ(f.target_id, target);
+      const auto it = std::find_if(f.tracks.begin(), f.tracks.end(),
+                                   [&](const TrackReport& r) { return r.id == target; });
+      ASSERT_NE(it, f.tracks.end());
+      EXPECT_NEAR(it->x[0], 1.0f, 0.1f);  // re-acquired where it came back, far from where it left
+    }
+  }
+  EXPECT_GT(target, 0);
+  EXPECT_TRUE(searched);
+  EXPECT_TRUE(alerted) << "after 8 s lost the first search layer has failed";
+}
+
+TEST(Tracker, OccludedTracksCoastWithoutColour) {
+  Tracker tracker(TrackerConfig{});
+  bool occluded_seen = false;
+  for (int k = 0; k < 90; ++k) {
+    const float t = k / 30.0f;
+    std::vector<TrackDetection> d;
+    const bool hidden = k >= 40 && k < 55;
+    if (!hidden) {
+      TrackDetection me;
+      me.position = {2.0f + 0.6f * t, 0.0f};
+      me.color = Solid(220, 30, 30);
+      me.rho_hog = 0.7;
+      d.push_back(me);
+    }
+    const TrackerFrame f = tracker.Update(t, d, hidden ? kAlways : kNever, kAlways);
+    ASSERT_EQ(f.tracks.size(), 1u) << "frame " << k << ": one person, one track";
+    if (hidden) {
+      EXPECT_EQ(f.tracks[0].state, TrackState::kOccluded);
+      occluded_seen = true;
+    }
+    if (k > 60) EXPECT_EQ(f.tracks[0].state, TrackState::kConfirmed);
+  }
+  EXPECT_TRUE(occluded_seen);
+}
+
+TEST(TrackerConfig, Validation) {
+  TrackerConfig c;
+  std::string error;
+  EXPECT_TRUE(c.IsValid(&error));
+  c.target_id = 0;
+  EXPECT_FALSE(c.IsValid(&error));
+  c = TrackerConfig{};
+  c.filter.particles = 1;
+  EXPECT_FALSE(c.IsValid(&error));
+  EXPECT_NE(error.find("particles"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pptrack
