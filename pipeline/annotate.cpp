@@ -1,4 +1,5 @@
 // The one translation unit of pipeline/ that includes OpenCV (drawing and image writing).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/core.hpp>
@@ -43,6 +44,55 @@ bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const Dete
     return false;
   }
   return true;
+}
+
+bool WriteSimilarityPlot(const std::string& path, const std::vector<SimilaritySample>& samples,
+                         std::string* error) {
+  const int W = 960, H = 420, left = 60, right = 20, top = 40, bottom = 50;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar::all(255));
+  const double t0 = samples.empty() ? 0.0 : samples.front().t;
+  const double t1 = samples.empty() ? 1.0 : std::max(samples.back().t, t0 + 1e-3);
+  auto X = [&](double t) { return int(left + (t - t0) / (t1 - t0) * (W - left - right)); };
+  auto Y = [&](double v) { return int(H - bottom - v * (H - top - bottom)); };
+  for (int k = 0; k <= 10; ++k) {  // grid and labels
+    const double v = k / 10.0;
+    cv::line(img, {left, Y(v)}, {W - right, Y(v)}, cv::Scalar::all(k % 5 ? 235 : 200), 1);
+    if (k % 5 == 0)
+      cv::putText(img, cv::format("%.1f", v), {10, Y(v) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                  cv::Scalar::all(60), 1, cv::LINE_AA);
+  }
+  for (int k = 0; k <= 5; ++k) {
+    const double t = t0 + k * (t1 - t0) / 5;
+    cv::putText(img, cv::format("%.1f s", t), {X(t) - 18, H - bottom + 20},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar::all(60), 1, cv::LINE_AA);
+  }
+  struct Curve {
+    const char* name;
+    float SimilaritySample::*field;
+    cv::Scalar color;
+  };
+  const Curve curves[] = {{"joint (Eq. 19)", &SimilaritySample::joint, {0, 0, 0}},
+                          {"motion (Eq. 15)", &SimilaritySample::motion, {200, 80, 0}},
+                          {"colour (Eq. 16)", &SimilaritySample::color, {0, 0, 220}},
+                          {"HOG (Eq. 18)", &SimilaritySample::hog, {0, 160, 0}}};
+  for (int c = 0; c < 4; ++c) {
+    std::vector<cv::Point> line;
+    for (const auto& s : samples) {
+      const float v = s.*(curves[c].field);
+      line.push_back({X(s.t), Y(std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f)});
+    }
+    if (line.size() > 1)
+      cv::polylines(img, line, false, curves[c].color, c == 0 ? 2 : 1, cv::LINE_AA);
+    cv::line(img, {left + 10 + 190 * c, 20}, {left + 40 + 190 * c, 20}, curves[c].color, 2);
+    cv::putText(img, curves[c].name, {left + 46 + 190 * c, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar::all(30), 1, cv::LINE_AA);
+  }
+  try {
+    if (cv::imwrite(path, img)) return true;
+  } catch (const cv::Exception&) {
+  }
+  *error = path + ": cannot write image";
+  return false;
 }
 
 }  // namespace pptrack

@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 #include "pipeline/frame.hpp"
 #include "pipeline/people_detector.hpp"
@@ -13,6 +14,17 @@ std::string DetectionJson(const Frame& frame, const DetectionResult& result);
 
 /// @brief A one-line JSON error record for a frame that could not be read or processed.
 std::string ErrorJson(int frame_index, const std::string& source, const std::string& error);
+
+/// @brief One sample of the target's similarities over time (NaN where it took no detection).
+struct SimilaritySample {
+  double t = 0;
+  float joint = 0, motion = 0, color = 0, hog = 0;
+};
+
+/// @brief The target's joint similarity and its three terms over time, as the paper's Figs. 5
+/// and 7, written as a PNG. False + *error when it cannot be written.
+bool WriteSimilarityPlot(const std::string& path, const std::vector<SimilaritySample>& samples,
+                         std::string* error);
 
 /// @brief Writes the frame's RGB image with each person's box and confidence drawn (green:
 /// confirmed, red: rejected) to `path` (format from its extension). False + *error on failure.

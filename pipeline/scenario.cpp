@@ -88,7 +88,7 @@ bool Build(const std::string& name, Scenario* s) {
     s->frames = 360;
     const Track& tt = s->people[0].track;
     const double tc = 6.5;  // the moment of the event [s]
-    const TrackState at_tc = EvaluateTrack(tt, tc), robot_tc = EvaluateTrack(s->robot, tc);
+    const WalkState at_tc = EvaluateTrack(tt, tc), robot_tc = EvaluateTrack(s->robot, tc);
     if (name == "lighting") {
       Lighting dim{0.45f, {1.0f, 0.85f, 0.65f}}, half{0.8f, {1.0f, 0.95f, 0.9f}};
       s->lighting = {{0.0, Lighting{}}, {4.0, Lighting{}}, {6.0, dim}, {9.0, dim}, {11.0, half}};
@@ -181,8 +181,8 @@ bool Build(const std::string& name, Scenario* s) {
 
 }  // namespace
 
-TrackState EvaluateTrack(const Track& tr, double t) {
-  TrackState st;
+WalkState EvaluateTrack(const Track& tr, double t) {
+  WalkState st;
   if (tr.points.empty()) return st;
   st.position = tr.points[0].p;
   if (tr.points.size() > 1) st.yaw = SegmentYaw(tr, 0);
@@ -238,7 +238,7 @@ SimWorld Scenario::WorldAt(double t) const {
   w.boxes = boxes;
   w.lighting = LightingAt(t);
   for (const auto& sp : people) {
-    const TrackState st = EvaluateTrack(sp.track, t);
+    const WalkState st = EvaluateTrack(sp.track, t);
     SimPerson p;
     p.id = sp.id;
     p.position = st.position;

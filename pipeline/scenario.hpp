@@ -21,7 +21,7 @@ struct Track {
 };
 
 /// @brief Where a walker is at one instant.
-struct TrackState {
+struct WalkState {
   Eigen::Vector2f position{0, 0};
   float yaw = 0;       ///< facing (direction of the current or last segment) [rad]
   float speed = 0;     ///< [m/s]
@@ -29,7 +29,7 @@ struct TrackState {
 };
 
 /// @brief The state of `track` at time t [s].
-TrackState EvaluateTrack(const Track& track, double t);
+WalkState EvaluateTrack(const Track& track, double t);
 /// @brief Time at which `track` reaches point i (the end of its pause excluded) [s].
 double ArrivalTime(const Track& track, std::size_t i);
 

@@ -60,7 +60,7 @@ bool Simulator::Next(Frame* frame, std::vector<GroundTruth>* truth) {
     T_world_base_ = Eigen::Translation3f(base_.x(), base_.y(), 0) *
                     Eigen::AngleAxisf(base_.z(), Eigen::Vector3f::UnitZ());
   } else {
-    const TrackState r = EvaluateTrack(scenario_.robot, t);
+    const WalkState r = EvaluateTrack(scenario_.robot, t);
     T_world_base_ = Eigen::Translation3f(r.position.x(), r.position.y(), 0) *
                     Eigen::AngleAxisf(r.yaw, Eigen::Vector3f::UnitZ());
   }
@@ -140,6 +140,19 @@ bool ParseSimSpec(const std::string& spec, std::string* name, SimOptions* option
     }
   }
   return true;
+}
+
+std::string GroundTruthCsvHeader() { return "frame,t,id,x,y,height,visible,u,v,w,h"; }
+
+std::string GroundTruthCsvRow(const GroundTruth& g) {
+  char row[256];
+  int n = std::snprintf(row, sizeof(row), "%d,%.6f,%d,%.4f,%.4f,%.3f,%.4f", g.frame, g.t, g.id,
+                        g.position.x(), g.position.y(), g.height_m, g.visible_fraction);
+  if (g.has_box)
+    std::snprintf(row + n, sizeof(row) - n, ",%d,%d,%d,%d", g.u, g.v, g.w, g.h);
+  else
+    std::snprintf(row + n, sizeof(row) - n, ",,,,");  // no pixel of this person is visible
+  return row;
 }
 
 std::string TumPoseLine(double t, const Eigen::Isometry3f& T) {

@@ -65,6 +65,10 @@ class Simulator {
 bool ParseSimSpec(const std::string& spec, std::string* name, SimOptions* options,
                   std::string* error);
 
+/// @brief gt.csv: the header, and one row (the box fields empty when nothing is visible).
+std::string GroundTruthCsvHeader();
+std::string GroundTruthCsvRow(const GroundTruth& g);
+
 /// @brief TUM trajectory line `t tx ty tz qx qy qz qw`.
 std::string TumPoseLine(double t, const Eigen::Isometry3f& T);
 /// @brief Reads a TUM trajectory file (comments with '#'); false + *error naming the line.

@@ -27,13 +27,15 @@ class SimFrameSource final : public FrameSource {
  public:
   explicit SimFrameSource(std::unique_ptr<Simulator> sim) : sim_(std::move(sim)) {}
   Status Next(Frame* frame, std::string*) override {
-    return sim_->Next(frame, nullptr) ? Status::kFrame : Status::kEnd;
+    return sim_->Next(frame, &truth_) ? Status::kFrame : Status::kEnd;
   }
+  const std::vector<GroundTruth>* truth() const override { return &truth_; }
   std::optional<std::size_t> size() const override { return std::size_t(sim_->frames()); }
   std::string NextName() const override { return "sim:" + sim_->scenario().name; }
 
  private:
   std::unique_ptr<Simulator> sim_;
+  std::vector<GroundTruth> truth_;
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "pipeline/frame.hpp"
+#include "pipeline/simulator.hpp"
 
 namespace pptrack {
 
@@ -21,6 +22,8 @@ class FrameSource {
   virtual std::optional<std::size_t> size() const = 0;
   /// @brief Name of the frame that the next call to Next reads (for error records).
   virtual std::string NextName() const = 0;
+  /// @brief Ground truth of the frame last read, when the source knows it (the simulator).
+  virtual const std::vector<GroundTruth>* truth() const { return nullptr; }
 };
 
 /// @brief `sim:SCENARIO?seed=N&frames=M&real=PATH`, a PCD file, or a directory of PCD files.

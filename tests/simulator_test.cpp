@@ -106,7 +106,7 @@ TEST(Simulator, GroundTruthBoxesEncloseEachPersonsPixels) {
   ASSERT_TRUE(MakeScenario("crowd", 5, &s, &error)) << error;
   for (double t : {0.5, 3.0, 6.0}) {
     const SimWorld w = s.WorldAt(t);
-    const TrackState rb = EvaluateTrack(s.robot, t);
+    const WalkState rb = EvaluateTrack(s.robot, t);
     const Eigen::Isometry3f base = Eigen::Translation3f(rb.position.x(), rb.position.y(), 0) *
                                    Eigen::AngleAxisf(rb.yaw, Eigen::Vector3f::UnitZ());
     const SimRender r = RenderWorld(w, s.sensor, CameraOnBase(base, s.camera_height_m, 0), 1);

@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   pptrack::cli::AddDetectCommand(&app, &exit_code);
   pptrack::cli::AddSampleCommand(&app, &exit_code);
+  pptrack::cli::AddTrackCommand(&app, &exit_code);
+  pptrack::cli::AddEvalCommand(&app, &exit_code);
   pptrack::cli::AddSimulateCommand(&app, &exit_code);
   pptrack::cli::AddBenchCommand(&app, &exit_code);
   try {

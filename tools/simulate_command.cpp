@@ -76,7 +76,7 @@ int RunSimulate(const SimulateArgs& a) {
     return 2;
   }
   poses << "# T_world_camera (optical frame) per frame: t tx ty tz qx qy qz qw\n";
-  gt << "frame,t,id,x,y,height,visible,u,v,w,h\n";
+  gt << GroundTruthCsvHeader() << "\n";
   Frame frame;
   std::vector<GroundTruth> truth;
   while (sim->Next(&frame, &truth)) {
@@ -88,16 +88,7 @@ int RunSimulate(const SimulateArgs& a) {
       return 1;
     }
     poses << TumPoseLine(frame.stamp_s, *frame.T_world_camera) << "\n";
-    for (const auto& g : truth) {
-      char row[256];
-      std::snprintf(row, sizeof(row), "%d,%.6f,%d,%.4f,%.4f,%.3f,%.4f", g.frame, g.t, g.id,
-                    g.position.x(), g.position.y(), g.height_m, g.visible_fraction);
-      gt << row;
-      if (g.has_box)
-        gt << "," << g.u << "," << g.v << "," << g.w << "," << g.h << "\n";
-      else
-        gt << ",,,,\n";  // nobody to box: no pixel of this person is visible
-    }
+    for (const auto& g : truth) gt << GroundTruthCsvRow(g) << "\n";
   }
   std::ofstream(fs::path(a.out) / "scene.json") << SceneJson(sim->scenario()).dump(2) << "\n";
   std::cerr << "pptrack simulate: " << sim->frames() << " frames of '" << a.scenario << "' (seed "

@@ -1,0 +1,81 @@
+#include "pipeline/mot_io.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace pptrack {
+namespace {
+
+/// Comma-separated fields of a line; empty fields kept.
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  for (std::string item; std::getline(ss, item, ',');) f.push_back(item);
+  if (!line.empty() && line.back() == ',') f.push_back("");
+  return f;
+}
+
+bool Number(const std::string& s, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0' && std::isfinite(*v);
+}
+
+/// Reads rows whose header starts with `header`; `row` turns the fields of one line into objects.
+template <typename Row>
+bool ReadCsv(const std::string& path, const std::string& header, std::size_t min_fields, Row row,
+             std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot open";
+    return false;
+  }
+  std::string line;
+  if (!std::getline(in, line) || line.rfind(header, 0) != 0) {
+    *error = path + ":1: expected the header '" + header + "...'";
+    return false;
+  }
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    const auto f = Split(line);
+    std::vector<double> v(min_fields);
+    bool ok = f.size() >= min_fields;
+    for (std::size_t i = 0; ok && i < min_fields; ++i) ok = Number(f[i], &v[i]);
+    if (!ok || !row(f, v)) {
+      *error = path + ":" + std::to_string(n) + ": malformed row '" + line + "'";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ReadGroundTruthCsv(const std::string& path, float min_visible, std::vector<MotObject>* out,
+                        std::string* error) {
+  out->clear();
+  return ReadCsv(
+      path, "frame,t,id,x,y,height,visible", 7,
+      [&](const std::vector<std::string>&, const std::vector<double>& v) {
+        if (v[0] < 0 || v[6] < 0 || v[6] > 1) return false;
+        if (v[6] > 0 && v[6] >= min_visible)
+          out->push_back({int(v[0]), int(v[2]), Eigen::Vector2f(float(v[3]), float(v[4]))});
+        return true;
+      },
+      error);
+}
+
+bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::string* error) {
+  out->clear();
+  return ReadCsv(
+      path, "frame,id,x,y", 4,
+      [&](const std::vector<std::string>&, const std::vector<double>& v) {
+        if (v[0] < 0) return false;
+        out->push_back({int(v[0]), int(v[1]), Eigen::Vector2f(float(v[2]), float(v[3]))});
+        return true;
+      },
+      error);
+}
+
+}  // namespace pptrack

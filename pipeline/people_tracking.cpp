@@ -1,0 +1,108 @@
+#include "pipeline/people_tracking.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pptrack {
+
+bool TrackingConfig::IsValid(std::string* error) const {
+  if (!detection.IsValid(error) || !tracker.IsValid(error)) return false;
+  if (!(occlusion_margin_m > 0)) {
+    if (error) *error = "Violated constraint: occlusion_margin_m > 0";
+    return false;
+  }
+  return true;
+}
+
+Eigen::Isometry3f FloorFrame(const GroundPlane& ground) {
+  const Eigen::Vector3f up = ground.Normal();  // camera frame
+  const Eigen::Vector3f forward = (Eigen::Vector3f::UnitZ() - up.z() * up).normalized();
+  const Eigen::Vector3f left = up.cross(forward);
+  Eigen::Matrix3f R_camera_world;  // columns: world axes in the camera frame
+  R_camera_world << forward, left, up;
+  Eigen::Isometry3f T_camera_world = Eigen::Isometry3f::Identity();
+  T_camera_world.linear() = R_camera_world;
+  T_camera_world.translation() = ground.Project(Eigen::Vector3f::Zero());  // world origin
+  return T_camera_world.inverse();
+}
+
+std::unique_ptr<PeopleTracking> PeopleTracking::Create(const TrackingConfig& config,
+                                                       std::string* error) {
+  if (!config.IsValid(error)) return nullptr;
+  auto p = std::unique_ptr<PeopleTracking>(new PeopleTracking);
+  p->config_ = config;
+  p->config_.tracker.voxel_m = config.detection.voxel.leaf_size_m;
+  p->detector_ = PeopleDetector::Create(config.detection, error);
+  if (!p->detector_) return nullptr;
+  p->tracker_ = std::make_unique<Tracker>(p->config_.tracker);
+  return p;
+}
+
+TrackingResult PeopleTracking::Process(const Frame& frame) {
+  TrackingResult out;
+  out.detection = detector_->Detect(frame);
+  const Cloud* cloud = frame.cloud.get();
+  const CameraIntrinsics& K = frame.intrinsics;
+  const bool organized =
+      cloud && cloud->height > 1 && int(cloud->width) == K.width && int(cloud->height) == K.height;
+  if (frame.T_world_camera) {
+    out.T_world_camera = *frame.T_world_camera;
+  } else if (out.detection.ok) {
+    if (!floor_frame_) floor_frame_ = FloorFrame(out.detection.ground);
+    out.T_world_camera = *floor_frame_;
+  } else if (floor_frame_) {
+    out.T_world_camera = *floor_frame_;
+  }
+  const Eigen::Isometry3f T_camera_world = out.T_world_camera.inverse();
+
+  if (organized) {
+    depth_.resize(cloud->size());
+    for (std::size_t i = 0; i < cloud->size(); ++i) depth_[i] = (*cloud)[i].z;
+  }
+  if (out.detection.ok) {
+    for (const PersonCandidate& p : out.detection.people) {
+      TrackDetection d;
+      const Eigen::Vector3f w = out.T_world_camera * p.foot;
+      d.position = w.head<2>();
+      d.range_m = p.foot.norm();
+      d.height_m = p.height_m;
+      d.width_m = p.width_m;
+      d.rho_hog = p.rho_hog;
+      if (frame.has_color && !frame.image.empty())
+        d.color = ComputeColorHistogram(frame.image, p.box, organized ? depth_.data() : nullptr,
+                                        p.centroid.z());
+      out.inputs.push_back(d);
+    }
+  }
+
+  // Probes of the world: a floor point's torso (1 m up) projected into this frame.
+  auto torso_in_camera = [&](const Eigen::Vector2f& xy) {
+    return T_camera_world * Eigen::Vector3f(xy.x(), xy.y(), 1.0f);
+  };
+  const Tracker::Probe in_view = [&](const Eigen::Vector2f& xy) {
+    const Eigen::Vector3f p = torso_in_camera(xy);
+    if (p.z() < 0.3f) return false;
+    const Eigen::Vector2f uv = K.Project(p);
+    return uv.x() >= 0 && uv.y() >= 0 && uv.x() < K.width && uv.y() < K.height;
+  };
+  const Tracker::Probe occluded = [&](const Eigen::Vector2f& xy) {
+    if (!organized) return false;
+    const Eigen::Vector3f p = torso_in_camera(xy);
+    const Eigen::Vector2f uv = K.Project(p);
+    std::vector<float> zs;
+    for (int dv = -6; dv <= 6; dv += 3)
+      for (int du = -6; du <= 6; du += 3) {
+        const int u = int(uv.x()) + du, v = int(uv.y()) + dv;
+        if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
+        const float z = depth_[std::size_t(v) * K.width + u];
+        if (std::isfinite(z)) zs.push_back(z);
+      }
+    if (zs.size() < 5) return false;
+    std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
+    return zs[zs.size() / 2] < p.z() - config_.occlusion_margin_m;  // something stands in front
+  };
+  out.tracks = tracker_->Update(frame.stamp_s, out.inputs, occluded, in_view);
+  return out;
+}
+
+}  // namespace pptrack

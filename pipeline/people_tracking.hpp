@@ -1,0 +1,49 @@
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "people/tracker.hpp"
+#include "pipeline/people_detector.hpp"
+
+namespace pptrack {
+
+/// @brief Settings of detection + tracking.
+struct TrackingConfig {
+  PipelineConfig detection;
+  TrackerConfig tracker;
+  float occlusion_margin_m = 0.4f;  ///< something this much nearer than a track hides it [m]
+  bool IsValid(std::string* error) const;
+};
+
+/// @brief One frame through detection and tracking.
+struct TrackingResult {
+  DetectionResult detection;
+  std::vector<TrackDetection> inputs;  ///< the detections in the world frame, as tracked
+  TrackerFrame tracks;
+  Eigen::Isometry3f T_world_camera = Eigen::Isometry3f::Identity();
+};
+
+/// @brief Detection → world frame → joint-likelihood tracking. The world frame is the frame's
+/// `T_world_camera` when it has one (simulator, poses file); otherwise a floor frame fixed at the
+/// first frame (z up along the ground normal, x forward, origin below the camera), so a static
+/// camera needs no pose.
+class PeopleTracking {
+ public:
+  static std::unique_ptr<PeopleTracking> Create(const TrackingConfig& config, std::string* error);
+  TrackingResult Process(const Frame& frame);
+  bool TrackExisted(int id) const { return tracker_->Existed(id); }
+
+ private:
+  TrackingConfig config_;
+  std::unique_ptr<PeopleDetector> detector_;
+  std::unique_ptr<Tracker> tracker_;
+  std::optional<Eigen::Isometry3f> floor_frame_;  // T_world_camera of a camera without pose
+  std::vector<float> depth_;                      // per-pixel z of the current frame
+};
+
+/// @brief T_world_camera of the floor frame under a camera that sees `ground` (camera frame).
+Eigen::Isometry3f FloorFrame(const GroundPlane& ground);
+
+}  // namespace pptrack
