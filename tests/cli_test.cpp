@@ -167,6 +167,46 @@ TEST_F(CliTest, AllNaNAndEmptyAndGarbage) {
   EXPECT_NE(junk.out.find("junk.pcd: not a PCD file"), std::string::npos) << junk.out;
 }
 
+TEST_F(CliTest, TrackWritesItsOutputsAndEvalScoresThem) {
+  const RunResult r = Pptrack("track 'sim:normal?frames=60' --classifier none --out " + Path("t"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"tracks.jsonl", "tracks_mot.csv", "similarity.png", "gt.csv"})
+    EXPECT_TRUE(fs::exists(dir_ / "t" / f)) << f;
+  std::ifstream jsonl(Path("t/tracks.jsonl"));
+  std::stringstream all;
+  all << jsonl.rdbuf();
+  EXPECT_EQ(CountLines(all.str(), "\"tracks\":"), 60);
+  EXPECT_GT(CountLines(all.str(), "\"is_target\":true"), 50);
+  const RunResult e =
+      Pptrack("eval --gt " + Path("t/gt.csv") + " --tracks " + Path("t/tracks_mot.csv"));
+  ASSERT_EQ(e.code, 0) << e.out;
+  EXPECT_NE(e.out.find("MOTA"), std::string::npos);
+  EXPECT_NE(e.out.find("IDSW 0"), std::string::npos) << e.out;
+}
+
+TEST_F(CliTest, TrackAndEvalRejectBadInput) {
+  const std::string scene = Scene();
+  fs::create_directories(dir_ / "seq");
+  for (const char* n : {"a.pcd", "b.pcd", "c.pcd"}) fs::copy_file(scene, dir_ / "seq" / n);
+  std::ofstream(Path("short.txt")) << "0 0 0 1 0 0 0 1\n0.1 0 0 1 0 0 0 1\n";
+  RunResult r =
+      Pptrack("track " + Path("seq") + " --poses " + Path("short.txt") + " --out " + Path("o"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("has 2 poses, the input has 3 frames"), std::string::npos) << r.out;
+  std::ofstream(Path("back.txt")) << "0 0 0 1 0 0 0 1\n0.2 0 0 1 0 0 0 1\n0.1 0 0 1 0 0 0 1\n";
+  r = Pptrack("track " + Path("seq") + " --poses " + Path("back.txt") + " --out " + Path("o"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("timestamps are not increasing at entry 3"), std::string::npos) << r.out;
+  r = Pptrack("track 'sim:normal?frames=5' --classifier none --target 42 --out " + Path("o"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("--target 42: no track 42 was ever created"), std::string::npos) << r.out;
+  std::ofstream(Path("gt.csv")) << "frame,t,id,x,y,height,visible,u,v,w,h\n0,0,0,1,zz,1.7,1,,,,\n";
+  std::ofstream(Path("tr.csv")) << "frame,id,x,y,is_target\n";
+  r = Pptrack("eval --gt " + Path("gt.csv") + " --tracks " + Path("tr.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("gt.csv:2: malformed row"), std::string::npos) << r.out;
+}
+
 TEST_F(CliTest, FivePeopleWithPclSvm) {
   PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
   PPTRACK_REQUIRE_DATA(svm, "pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml");

@@ -204,6 +204,7 @@ void AddBenchCommand(CLI::App* app, int* exit_code) {
   args->detector.AddTo(cmd);
   cmd->callback([args, exit_code] { *exit_code = RunBench(*args); });
   AddRenderBench(bench, exit_code);
+  AddTrackerBench(bench, exit_code);
 }
 
 }  // namespace pptrack::cli

@@ -1,9 +1,12 @@
 // `pptrack track` and `pptrack eval`.
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "pipeline/mot_io.hpp"
 #include "pipeline/output.hpp"
@@ -190,7 +193,77 @@ int RunEval(const EvalArgs& a) {
   return 0;
 }
 
+struct TrackerBenchArgs {
+  int people = 10;
+  int particles = 100;
+  int frames = 10000;
+};
+
+double RssMb() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * 4096.0 / (1024.0 * 1024.0);
+}
+
+int RunTrackerBench(const TrackerBenchArgs& a) {
+  if (a.people < 1 || a.particles < 2 || a.frames < 10) {
+    std::cerr << "pptrack bench tracker: need --people >= 1, --particles >= 2, --frames >= 10\n";
+    return 2;
+  }
+  TrackerConfig cfg;
+  cfg.filter.particles = a.particles;
+  Tracker tracker(cfg);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::normal_distribution<float> noise(0.0f, 0.03f);
+  // People walking in circles of their own, far enough apart to stay distinct.
+  std::vector<TrackDetection> dets(a.people);
+  for (int i = 0; i < a.people; ++i) {
+    ColorHistogram h;
+    h.bins[i % ColorHistogram::kBins] = 1;
+    h.mass = 1;
+    dets[i].color = h;
+    dets[i].rho_hog = 0.7;
+  }
+  const Tracker::Probe no = [](const Eigen::Vector2f&) { return false; };
+  const Tracker::Probe yes = [](const Eigen::Vector2f&) { return true; };
+  std::vector<double> ms;
+  double rss_at_1000 = 0;
+  std::size_t live = 0;
+  for (int k = 0; k < a.frames; ++k) {
+    const double t = k / 30.0;
+    for (int i = 0; i < a.people; ++i) {
+      const float phase = float(t) * 0.3f + i;
+      dets[i].position = {2.0f * i + std::cos(phase) + noise(rng), std::sin(phase) + noise(rng)};
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const TrackerFrame f = tracker.Update(t, dets, no, yes);
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    live = f.tracks.size();
+    if (k == 1000) rss_at_1000 = RssMb();
+  }
+  std::sort(ms.begin(), ms.end());
+  std::printf("tracker update, %d people, %d particles each, %d frames (one core):\n", a.people,
+              a.particles, a.frames);
+  std::printf("  ms per update: median %.3f, 99th percentile %.3f\n", ms[ms.size() / 2],
+              ms[ms.size() * 99 / 100]);
+  std::printf("  live tracks at the end: %zu; RSS after 1000 frames %.1f MB, at the end %.1f MB\n",
+              live, rss_at_1000, RssMb());
+  return 0;
+}
+
 }  // namespace
+
+void AddTrackerBench(CLI::App* bench, int* exit_code) {
+  auto args = std::make_shared<TrackerBenchArgs>();
+  CLI::App* cmd = bench->add_subcommand("tracker", "Tracker update time and memory");
+  cmd->add_option("--people", args->people, "people in view")->capture_default_str();
+  cmd->add_option("--particles", args->particles, "particles per person")->capture_default_str();
+  cmd->add_option("--frames", args->frames, "frames")->capture_default_str();
+  cmd->callback([args, exit_code] { *exit_code = RunTrackerBench(*args); });
+}
 
 void AddTrackCommand(CLI::App* app, int* exit_code) {
   auto args = std::make_shared<TrackArgs>();
