@@ -64,7 +64,8 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
   last_t_ = std::max(std::isnan(last_t_) ? t : last_t_, t);
   for (auto& tr : tracks_) {
     ++tr->age;
-    if (tr->state != TrackState::kLost && dt > 0) tr->filter.Predict(dt);
+    if ((tr->state != TrackState::kLost || !config_.use_appearance) && dt > 0)
+      tr->filter.Predict(dt);
   }
 
   // Cost of every track × detection pair: Eq. (20) with the weights of the track's state.
@@ -75,8 +76,11 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Track& tr = *tracks_[i];
     float g = c.gamma, a = c.alpha, b = c.beta;
-    if (tr.state == TrackState::kOccluded) g *= 0.5f, a = 0.0f, b *= 0.5f;      // §6.3
-    if (tr.state == TrackState::kLost) a += 0.5f * g, b += 0.5f * g, g = 0.0f;  // §6.2
+    const bool appearance = c.use_appearance;
+    if (!appearance) a = b = 0.0f;
+    if (appearance && tr.state == TrackState::kOccluded) g *= 0.5f, a = 0.0f, b *= 0.5f;  // §6.3
+    if (appearance && tr.state == TrackState::kLost)
+      a += 0.5f * g, b += 0.5f * g, g = 0.0f;  // §6.2
     const Eigen::Vector2f predicted = tr.filter.Mean().head<2>();
     for (std::size_t j = 0; j < dets.size(); ++j) {
       const TrackDetection& d = dets[j];
@@ -87,7 +91,7 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       const float rho_c = colour ? BhattacharyyaCoefficient(tr.model, d.color) : 0.5f;
       const float dist_c = colour ? BhattacharyyaDistance(tr.model, d.color) : 0.5f;
       const float rho_h = std::isnan(d.rho_hog) ? 0.5f : float(d.rho_hog);
-      if (tr.state == TrackState::kLost) {
+      if (appearance && tr.state == TrackState::kLost) {
         // Recovery: colour first, then HOG (§4.2 ③); motion is not trusted.
         if (!colour || dist_c > c.recover_max_color_distance || rho_h < c.recover_min_rho_hog)
           continue;
@@ -119,7 +123,7 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       report.detection = j;
       const TrackDetection& d = dets[j];
       const Eigen::Matrix2f R = ObservationNoise(c.voxel_m, d.range_m, c.body_sigma_m);
-      if (tr.state == TrackState::kLost) {
+      if (tr.state == TrackState::kLost && c.use_appearance) {
         tr.filter.Init(d.position, R);  // back after a loss: the old motion says nothing
       } else {
         tr.filter.Update(d.position, R);

@@ -38,7 +38,7 @@ std::unique_ptr<PeopleTracking> PeopleTracking::Create(const TrackingConfig& con
   return p;
 }
 
-TrackingResult PeopleTracking::Process(const Frame& frame) {
+TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tracker*>& also) {
   TrackingResult out;
   out.detection = detector_->Detect(frame);
   const Cloud* cloud = frame.cloud.get();
@@ -102,6 +102,8 @@ TrackingResult PeopleTracking::Process(const Frame& frame) {
     return zs[zs.size() / 2] < p.z() - config_.occlusion_margin_m;  // something stands in front
   };
   out.tracks = tracker_->Update(frame.stamp_s, out.inputs, occluded, in_view);
+  for (Tracker* t : also)
+    out.also.push_back(t->Update(frame.stamp_s, out.inputs, occluded, in_view));
   return out;
 }
 

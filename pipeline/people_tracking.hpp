@@ -22,6 +22,7 @@ struct TrackingResult {
   DetectionResult detection;
   std::vector<TrackDetection> inputs;  ///< the detections in the world frame, as tracked
   TrackerFrame tracks;
+  std::vector<TrackerFrame> also;  ///< the extra trackers' results, same detections and probes
   Eigen::Isometry3f T_world_camera = Eigen::Isometry3f::Identity();
 };
 
@@ -32,7 +33,8 @@ struct TrackingResult {
 class PeopleTracking {
  public:
   static std::unique_ptr<PeopleTracking> Create(const TrackingConfig& config, std::string* error);
-  TrackingResult Process(const Frame& frame);
+  /// @brief Detects and tracks; `also` are further trackers fed the same detections (baselines).
+  TrackingResult Process(const Frame& frame, const std::vector<Tracker*>& also = {});
   bool TrackExisted(int id) const { return tracker_->Existed(id); }
 
  private:

@@ -205,6 +205,7 @@ void AddBenchCommand(CLI::App* app, int* exit_code) {
   cmd->callback([args, exit_code] { *exit_code = RunBench(*args); });
   AddRenderBench(bench, exit_code);
   AddTrackerBench(bench, exit_code);
+  AddScenariosBench(bench, exit_code);
 }
 
 }  // namespace pptrack::cli

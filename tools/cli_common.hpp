@@ -39,6 +39,7 @@ void AddSimulateCommand(CLI::App* app, int* exit_code);
 void AddRenderBench(CLI::App* bench, int* exit_code);
 void AddTrackCommand(CLI::App* app, int* exit_code);
 void AddTrackerBench(CLI::App* bench, int* exit_code);
+void AddScenariosBench(CLI::App* bench, int* exit_code);
 void AddEvalCommand(CLI::App* app, int* exit_code);
 
 }  // namespace pptrack::cli

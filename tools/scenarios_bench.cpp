@@ -1,0 +1,227 @@
+// `pptrack bench scenarios`: the experiment of robot-person-tracking.txt Table 2 on the simulator —
+// pptrack's joint likelihood, a motion-only particle filter, and OpenCV's CamShift.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "pipeline/mot_eval.hpp"
+#include "pipeline/people_tracking.hpp"
+#include "pipeline/simulator.hpp"
+#include "tools/cli_common.hpp"
+
+namespace pptrack::cli {
+namespace {
+
+/// OpenCV's CamShift on the hue back-projection, started on the target's first ground-truth box.
+class CamShiftBaseline {
+ public:
+  /// Returns the window it holds now (empty before it starts).
+  cv::Rect Step(const RgbImage& image, const GroundTruth& target) {
+    const cv::Mat rgb(image.height, image.width, CV_8UC3,
+                      const_cast<std::uint8_t*>(image.rgb.data()));
+    cv::Mat hsv, mask;
+    cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV);
+    cv::inRange(hsv, cv::Scalar(0, 40, 40), cv::Scalar(180, 255, 255), mask);
+    const int channels[] = {0}, sizes[] = {30};
+    const float range[] = {0, 180};
+    const float* ranges[] = {range};
+    if (!started_) {
+      if (!target.has_box) return {};
+      window_ =
+          cv::Rect(target.u, target.v, target.w, target.h) & cv::Rect(0, 0, rgb.cols, rgb.rows);
+      cv::Mat roi = hsv(window_), roi_mask = mask(window_);
+      cv::calcHist(&roi, 1, channels, roi_mask, hist_, 1, sizes, ranges);
+      cv::normalize(hist_, hist_, 0, 255, cv::NORM_MINMAX);
+      started_ = true;
+      return window_;
+    }
+    cv::Mat back;
+    cv::calcBackProject(&hsv, 1, channels, hist_, back, ranges);
+    back &= mask;
+    if (window_.area() < 16) window_ = cv::Rect(0, 0, rgb.cols, rgb.rows);  // collapsed: look again
+    cv::CamShift(back, window_,
+                 cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 10, 1));
+    window_ &= cv::Rect(0, 0, rgb.cols, rgb.rows);
+    return window_;
+  }
+
+ private:
+  bool started_ = false;
+  cv::Rect window_;
+  cv::Mat hist_;
+};
+
+/// Per frame: is the target visible, and does a method hold it?
+struct Timeline {
+  std::vector<char> visible, held;
+};
+
+/// Success as the issue defines it: the target held in ≥ 95 % of the frames in which it is
+/// visible, and re-acquired within 2 s of (re)appearing — frames before a (re)acquisition inside
+/// that grace are not counted.
+bool Succeeded(const Timeline& tl, double fps, double* held_fraction) {
+  const int grace = int(2.0 * fps), gap = int(0.5 * fps);
+  int counted = 0, held = 0, unseen = gap;  // the start counts as an appearance
+  int waiting = -1;                         // frames since (re)appearing, until held again
+  bool ok = true;
+  for (std::size_t k = 0; k < tl.visible.size(); ++k) {
+    if (!tl.visible[k]) {
+      ++unseen;
+      continue;
+    }
+    if (unseen >= gap) waiting = 0;
+    unseen = 0;
+    if (waiting >= 0) {
+      if (tl.held[k]) {
+        waiting = -1;
+      } else if (++waiting > grace) {
+        ok = false;  // not re-acquired within 2 s
+        waiting = -1;
+      } else {
+        continue;
+      }
+    }
+    ++counted;
+    held += tl.held[k];
+  }
+  *held_fraction = counted ? double(held) / counted : 0.0;
+  return ok && *held_fraction >= 0.95;
+}
+
+bool Holds(const TrackerFrame& f, const GroundTruth& target) {
+  for (const auto& t : f.tracks)
+    if (t.is_target && (t.state == TrackState::kConfirmed || t.state == TrackState::kOccluded))
+      return (t.x.head<2>() - target.position).norm() <= 0.5f;
+  return false;
+}
+
+struct Args {
+  int trials = 30;
+  std::string scenarios = "normal,lighting,occlusion,interference,loss";
+  bool crowd = true;
+};
+
+int Run(const Args& a) {
+  std::vector<std::string> names;
+  std::stringstream ss(a.scenarios);
+  for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
+  const char* methods[] = {"joint likelihood (pptrack)", "particle filter, motion only",
+                           "CamShift"};
+  std::map<std::string, std::array<int, 3>> wins;
+  std::map<std::string, std::array<double, 3>> held_sum;
+  const auto start = std::chrono::steady_clock::now();
+  for (const std::string& name : names) {
+    for (int trial = 1; trial <= a.trials; ++trial) {
+      std::string error;
+      SimOptions o;
+      o.seed = std::uint32_t(trial);
+      auto sim = Simulator::Create(name, o, &error);
+      if (!sim) {
+        std::cerr << "pptrack bench scenarios: " << error << "\n";
+        return 2;
+      }
+      TrackingConfig cfg;
+      auto joint = PeopleTracking::Create(cfg, &error);
+      TrackerConfig motion_cfg = cfg.tracker;
+      motion_cfg.use_appearance = false;
+      Tracker motion(motion_cfg);
+      CamShiftBaseline camshift;
+      std::array<Timeline, 3> tl;
+      Frame frame;
+      std::vector<GroundTruth> truth;
+      while (sim->Next(&frame, &truth)) {
+        const GroundTruth& target = truth[0];
+        const TrackingResult r = joint->Process(frame, {&motion});
+        const bool visible = target.has_box && target.visible_fraction >= 0.25f;
+        const cv::Rect w = camshift.Step(frame.image, target);
+        const cv::Point c(w.x + w.width / 2, w.y + w.height / 2);
+        const bool cam_held = w.area() > 0 && target.has_box && c.x >= target.u &&
+                              c.x < target.u + target.w && c.y >= target.v &&
+                              c.y < target.v + target.h;
+        const bool held[3] = {Holds(r.tracks, target), Holds(r.also[0], target), cam_held};
+        for (int m = 0; m < 3; ++m) {
+          tl[m].visible.push_back(visible);
+          tl[m].held.push_back(held[m]);
+        }
+      }
+      for (int m = 0; m < 3; ++m) {
+        double f = 0;
+        wins[name][m] += Succeeded(tl[m], sim->scenario().fps, &f);
+        held_sum[name][m] += f;
+      }
+      std::cerr << "\r" << name << " trial " << trial << "/" << a.trials << std::flush;
+    }
+  }
+  std::cerr << "\n";
+  // The paper's Table 2 (successes of 30): ours, particle filter, CamShift; −1 = not reported.
+  const std::map<std::string, std::array<int, 3>> paper = {{"normal", {30, 25, 22}},
+                                                           {"lighting", {30, 11, -1}},
+                                                           {"occlusion", {28, 20, -1}},
+                                                           {"interference", {30, 21, 23}},
+                                                           {"loss", {26, 19, -1}}};
+  std::printf(
+      "successful trials of %d (target held >= 95 %% of its visible frames, re-acquired "
+      "within 2 s); paper's Table 2 (of 30) in brackets\n",
+      a.trials);
+  std::printf("  %-14s", "scenario");
+  for (const char* m : methods) std::printf(" %30s", m);
+  std::printf("\n");
+  for (const std::string& name : names) {
+    std::printf("  %-14s", name.c_str());
+    for (int m = 0; m < 3; ++m) {
+      char cell[64];
+      const auto p = paper.count(name) ? paper.at(name)[m] : -1;
+      std::snprintf(cell, sizeof(cell), "%d (%s) held %.0f%%", wins[name][m],
+                    p < 0 ? "-" : std::to_string(p).c_str(), 100 * held_sum[name][m] / a.trials);
+      std::printf(" %30s", cell);
+    }
+    std::printf("\n");
+  }
+  if (a.crowd) {  // MOTA / IDF1 on the crowd, seed 1
+    std::string error;
+    auto sim = Simulator::Create("crowd", SimOptions{}, &error);
+    TrackingConfig cfg;
+    auto joint = PeopleTracking::Create(cfg, &error);
+    TrackerConfig motion_cfg = cfg.tracker;
+    motion_cfg.use_appearance = false;
+    Tracker motion(motion_cfg);
+    std::vector<MotObject> gt, hyp[2];
+    Frame frame;
+    std::vector<GroundTruth> truth;
+    while (sim->Next(&frame, &truth)) {
+      const TrackingResult r = joint->Process(frame, {&motion});
+      for (const auto& g : truth)
+        if (g.has_box && g.visible_fraction >= 0.25f) gt.push_back({frame.index, g.id, g.position});
+      const TrackerFrame* fs[2] = {&r.tracks, &r.also[0]};
+      for (int m = 0; m < 2; ++m)
+        for (const auto& t : fs[m]->tracks)
+          if (t.state == TrackState::kConfirmed || t.state == TrackState::kOccluded)
+            hyp[m].push_back({frame.index, t.id, t.x.head<2>()});
+    }
+    for (int m = 0; m < 2; ++m)
+      std::printf("crowd, %s: %s\n", methods[m],
+                  EvaluateMot(gt, hyp[m], 0.5f).BriefReport().c_str());
+  }
+  std::printf("(%.0f s)\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return 0;
+}
+
+}  // namespace
+
+void AddScenariosBench(CLI::App* bench, int* exit_code) {
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = bench->add_subcommand(
+      "scenarios", "The paper's Table 2 on the simulator: joint likelihood vs baselines");
+  cmd->add_option("--trials", args->trials, "seeds per scenario")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--scenarios", args->scenarios, "comma-separated")->capture_default_str();
+  cmd->add_flag("!--no-crowd", args->crowd, "skip MOTA / IDF1 on the crowd");
+  cmd->callback([args, exit_code] { *exit_code = Run(*args); });
+}
+
+}  // namespace pptrack::cli
