@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "filters/validate.hpp"
+
 namespace pptrack {
 namespace {
 
@@ -52,15 +54,12 @@ bool GroundPlane::FromCoefficients(const Eigen::Vector4f& abcd, GroundPlane* pla
 }
 
 bool GroundConfig::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error) *error = std::string("Violated constraint: ") + what;
-    return false;
-  };
-  if (!(inlier_band_m > 0.0f)) return fail("ground inlier_band_m > 0");
-  if (!(max_tilt_deg > 0.0f && max_tilt_deg <= 90.0f)) return fail("0 < ground max_tilt_deg <= 90");
-  if (ransac_iterations < 1) return fail("ground ransac_iterations >= 1");
-  if (min_inliers < 3) return fail("ground min_inliers >= 3");
-  if (!(camera_up.norm() > 0.0f)) return fail("ground camera_up != 0");
+  if (!(inlier_band_m > 0.0f)) return Violation(error, "ground inlier_band_m > 0");
+  if (!(max_tilt_deg > 0.0f && max_tilt_deg <= 90.0f))
+    return Violation(error, "0 < ground max_tilt_deg <= 90");
+  if (ransac_iterations < 1) return Violation(error, "ground ransac_iterations >= 1");
+  if (min_inliers < 3) return Violation(error, "ground min_inliers >= 3");
+  if (!(camera_up.norm() > 0.0f)) return Violation(error, "ground camera_up != 0");
   return true;
 }
 

@@ -5,15 +5,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "filters/validate.hpp"
+
 namespace pptrack {
 bool VoxelGridConfig::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error) *error = std::string("Violated constraint: ") + what;
-    return false;
-  };
-  if (!(leaf_size_m > 0.0f) || !std::isfinite(leaf_size_m)) return fail("voxel leaf_size_m > 0");
-  if (!(min_depth_m >= 0.0f)) return fail("min_depth_m >= 0");
-  if (!(max_depth_m > min_depth_m)) return fail("max_depth_m > min_depth_m");
+  if (!(leaf_size_m > 0.0f) || !std::isfinite(leaf_size_m))
+    return Violation(error, "voxel leaf_size_m > 0");
+  if (!(min_depth_m >= 0.0f)) return Violation(error, "min_depth_m >= 0");
+  if (!(max_depth_m > min_depth_m)) return Violation(error, "max_depth_m > min_depth_m");
   return true;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "filters/validate.hpp"
+
 namespace pptrack {
 namespace {
 
@@ -22,13 +24,9 @@ std::uint64_t CellKey(std::int64_t i, std::int64_t j, std::int64_t k) {
 }  // namespace
 
 bool ClusterConfig::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error) *error = std::string("Violated constraint: ") + what;
-    return false;
-  };
-  if (!(tolerance_m > 0.0f)) return fail("cluster tolerance_m > 0");
-  if (min_points < 1) return fail("cluster min_points >= 1");
-  if (max_points < min_points) return fail("cluster max_points >= min_points");
+  if (!(tolerance_m > 0.0f)) return Violation(error, "cluster tolerance_m > 0");
+  if (min_points < 1) return Violation(error, "cluster min_points >= 1");
+  if (max_points < min_points) return Violation(error, "cluster max_points >= min_points");
   return true;
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "filters/validate.hpp"
+
 namespace pptrack {
 
 HogBounds DefaultHogBounds(HogClassifierKind kind) {
@@ -14,16 +16,14 @@ HogBounds DefaultHogBounds(HogClassifierKind kind) {
 }
 
 bool HogConfig::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& what) {
-    if (error) *error = "Violated constraint: " + what;
-    return false;
-  };
-  if (kind == HogClassifierKind::kPcl && svm_path.empty()) return fail("--svm FILE given for PCL");
-  if (scales.empty()) return fail("hog scales not empty");
+  if (kind == HogClassifierKind::kPcl && svm_path.empty())
+    return Violation(error, "--svm FILE given for PCL");
+  if (scales.empty()) return Violation(error, "hog scales not empty");
   for (float s : scales)
-    if (!(s > 0.1f && s < 10.0f)) return fail("0.1 < every hog scale < 10");
-  if (!(search_margin >= 0.0f && search_margin <= 2.0f)) return fail("0 <= hog search_margin <= 2");
-  if (stride_px < 1 || stride_px > 64) return fail("1 <= hog stride_px <= 64");
+    if (!(s > 0.1f && s < 10.0f)) return Violation(error, "0.1 < every hog scale < 10");
+  if (!(search_margin >= 0.0f && search_margin <= 2.0f))
+    return Violation(error, "0 <= hog search_margin <= 2");
+  if (stride_px < 1 || stride_px > 64) return Violation(error, "1 <= hog stride_px <= 64");
   return true;
 }
 

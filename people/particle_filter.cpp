@@ -5,16 +5,14 @@
 #include <cmath>
 #include <string>
 
+#include "filters/validate.hpp"
+
 namespace pptrack {
 
 bool ParticleFilterConfig::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error) *error = std::string("Violated constraint: ") + what;
-    return false;
-  };
-  if (particles < 2) return fail("tracker particles >= 2");
-  if (!(sigma_accel > 0.0f)) return fail("tracker sigma_accel > 0");
-  if (!(init_speed_sigma >= 0.0f)) return fail("tracker init_speed_sigma >= 0");
+  if (particles < 2) return Violation(error, "tracker particles >= 2");
+  if (!(sigma_accel > 0.0f)) return Violation(error, "tracker sigma_accel > 0");
+  if (!(init_speed_sigma >= 0.0f)) return Violation(error, "tracker init_speed_sigma >= 0");
   return true;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "filters/validate.hpp"
+
 namespace pptrack {
 namespace {
 
@@ -125,19 +127,15 @@ std::vector<Head> FindHeads(const Cloud& cloud, const std::vector<int>& indices,
 }  // namespace
 
 bool SubclusterConfig::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error) *error = std::string("Violated constraint: ") + what;
-    return false;
-  };
-  if (!(min_height_m > 0.0f)) return fail("person min_height_m > 0");
-  if (!(max_height_m > min_height_m)) return fail("person max_height_m > min_height_m");
-  if (!(min_width_m >= 0.0f)) return fail("person min_width_m >= 0");
-  if (!(max_width_m > min_width_m)) return fail("person max_width_m > min_width_m");
-  if (!(heads_min_distance_m > 0.0f)) return fail("person heads_min_distance_m > 0");
-  if (!(merge_distance_m >= 0.0f)) return fail("person merge_distance_m >= 0");
-  if (!(bin_size_m > 0.0f)) return fail("person bin_size_m > 0");
-  if (!(head_prominence_m >= 0.0f)) return fail("person head_prominence_m >= 0");
-  if (min_points < 0) return fail("person min_points >= 0");
+  if (!(min_height_m > 0.0f)) return Violation(error, "person min_height_m > 0");
+  if (!(max_height_m > min_height_m)) return Violation(error, "person max_height_m > min_height_m");
+  if (!(min_width_m >= 0.0f)) return Violation(error, "person min_width_m >= 0");
+  if (!(max_width_m > min_width_m)) return Violation(error, "person max_width_m > min_width_m");
+  if (!(heads_min_distance_m > 0.0f)) return Violation(error, "person heads_min_distance_m > 0");
+  if (!(merge_distance_m >= 0.0f)) return Violation(error, "person merge_distance_m >= 0");
+  if (!(bin_size_m > 0.0f)) return Violation(error, "person bin_size_m > 0");
+  if (!(head_prominence_m >= 0.0f)) return Violation(error, "person head_prominence_m >= 0");
+  if (min_points < 0) return Violation(error, "person min_points >= 0");
   return true;
 }
 

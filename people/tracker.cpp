@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "filters/validate.hpp"
 #include "people/hungarian.hpp"
 #include "people/search.hpp"
 
@@ -34,22 +35,21 @@ const char* ToString(TrackState s) {
 }
 
 bool TrackerConfig::IsValid(std::string* error) const {
-  auto fail = [&](const char* what) {
-    if (error) *error = std::string("Violated constraint: ") + what;
-    return false;
-  };
   if (!filter.IsValid(error)) return false;
-  if (gamma < 0 || alpha < 0 || beta < 0) return fail("tracker gamma, alpha, beta >= 0");
-  if (!(gate_chi2 > 0)) return fail("tracker gate_chi2 > 0");
-  if (!(voxel_m > 0)) return fail("tracker voxel_m > 0");
-  if (!(body_sigma_m >= 0)) return fail("tracker body_sigma_m >= 0");
+  if (gamma < 0 || alpha < 0 || beta < 0)
+    return Violation(error, "tracker gamma, alpha, beta >= 0");
+  if (!(gate_chi2 > 0)) return Violation(error, "tracker gate_chi2 > 0");
+  if (!(voxel_m > 0)) return Violation(error, "tracker voxel_m > 0");
+  if (!(body_sigma_m >= 0)) return Violation(error, "tracker body_sigma_m >= 0");
   if (confirm_hits < 1 || confirm_window < confirm_hits)
-    return fail("1 <= tracker confirm_hits <= confirm_window");
+    return Violation(error, "1 <= tracker confirm_hits <= confirm_window");
   if (!(lost_after_s > 0) || !(delete_after_s >= lost_after_s) ||
       !(target_forget_s >= lost_after_s))
-    return fail("0 < lost_after_s <= delete_after_s, target_forget_s");
-  if (!(model_rate >= 0 && model_rate <= 1)) return fail("0 <= tracker model_rate <= 1");
-  if (target_id < -1 || target_id == 0) return fail("tracker target_id >= 1 (or -1: automatic)");
+    return Violation(error, "0 < lost_after_s <= delete_after_s, target_forget_s");
+  if (!(model_rate >= 0 && model_rate <= 1))
+    return Violation(error, "0 <= tracker model_rate <= 1");
+  if (target_id < -1 || target_id == 0)
+    return Violation(error, "tracker target_id >= 1 (or -1: automatic)");
   return true;
 }
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "filters/validate.hpp"
+
 namespace pptrack {
 
 void PipelineConfig::DeriveFromVoxel(float v) {
@@ -21,10 +23,8 @@ bool PipelineConfig::IsValid(std::string* error) const {
   if (use_hog && !hog.IsValid(error)) return false;
   if (ground_coeffs) {
     GroundPlane p;
-    if (!GroundPlane::FromCoefficients(*ground_coeffs, &p)) {
-      if (error) *error = "Violated constraint: ground a,b,c,d finite with (a,b,c) != 0";
-      return false;
-    }
+    if (!GroundPlane::FromCoefficients(*ground_coeffs, &p))
+      return Violation(error, "ground a,b,c,d finite with (a,b,c) != 0");
   }
   return true;
 }

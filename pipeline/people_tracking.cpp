@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "filters/validate.hpp"
+
 namespace pptrack {
 
 bool TrackingConfig::IsValid(std::string* error) const {
   if (!detection.IsValid(error) || !tracker.IsValid(error)) return false;
-  if (!(occlusion_margin_m > 0)) {
-    if (error) *error = "Violated constraint: occlusion_margin_m > 0";
-    return false;
-  }
+  if (!(occlusion_margin_m > 0)) return Violation(error, "occlusion_margin_m > 0");
   return true;
 }
 

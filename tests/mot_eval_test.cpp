@@ -1,8 +1,8 @@
 #include "pipeline/mot_eval.hpp"
 
-#include <fstream>
-
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 #include "pipeline/mot_io.hpp"
 
