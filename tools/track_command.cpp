@@ -28,6 +28,7 @@ struct TrackArgs {
   std::uint32_t seed = 1;
   int particles = 100;
   double fps = 30.0;
+  TrackerConfig tracker;  // thresholds; target, seed and particles come from the fields above
   DetectorOptions detector;
 };
 
@@ -69,6 +70,7 @@ int RunTrack(const TrackArgs& a) {
     std::cerr << "pptrack track: " << error << "\n";
     return 2;
   }
+  cfg.tracker = a.tracker;
   cfg.tracker.target_id = a.target;
   cfg.tracker.seed = a.seed;
   cfg.tracker.filter.particles = a.particles;
@@ -282,11 +284,28 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--particles", args->particles, "particles per person")->capture_default_str();
   cmd->add_option("--fps", args->fps, "stamps = index / fps for files without a grabber time")
       ->capture_default_str();
+  TrackerConfig& t = args->tracker;
+  cmd->add_option("--gamma", t.gamma, "Eq. 20 weight of motion")->capture_default_str();
+  cmd->add_option("--alpha", t.alpha, "Eq. 20 weight of colour")->capture_default_str();
+  cmd->add_option("--beta", t.beta, "Eq. 20 weight of HOG")->capture_default_str();
+  cmd->add_option("--gate", t.gate_chi2, "Mahalanobis gate (chi2, 2 dof)")->capture_default_str();
+  cmd->add_option("--body-sigma", t.body_sigma_m, "sigma_b added to Eq. 7 [m]")
+      ->capture_default_str();
+  cmd->add_option("--confirm-hits", t.confirm_hits, "tentative -> confirmed after this many hits")
+      ->capture_default_str();
+  cmd->add_option("--confirm-window", t.confirm_window, "... within this many frames")
+      ->capture_default_str();
+  cmd->add_option("--lost-after", t.lost_after_s, "unseen (not occluded) this long: lost [s]")
+      ->capture_default_str();
+  cmd->add_option("--delete-after", t.delete_after_s, "others unseen this long: deleted [s]")
+      ->capture_default_str();
+  cmd->add_option("--forget-target-after", t.target_forget_s,
+                  "the target lost this long: deleted [s]")
+      ->capture_default_str();
+  cmd->add_option("--alert-after", t.search_alert_s,
+                  "target lost this long: search failed, alert [s]")
+      ->capture_default_str();
   args->detector.AddTo(cmd);
-  cmd->footer(
-      "Tracker: gamma 0.9, alpha 0.9, beta 0.7 (Eq. 20); gate chi2 9.21; confirmed after 3 hits in "
-      "5 frames; lost after 0.5 s unseen; others deleted after 3 s, the target after 120 s; search "
-      "alert after 8 s lost.");
   cmd->callback([args, exit_code] { *exit_code = RunTrack(*args); });
 }
 
