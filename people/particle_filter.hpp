@@ -9,7 +9,7 @@ namespace pptrack {
 /// @brief Settings of one person's particle filter (robot-person-tracking.txt §3.1).
 struct ParticleFilterConfig {
   int particles = 100;       ///< N; the paper uses 100
-  float sigma_accel = 1.5f;  ///< σ_ax = σ_ay of the constant-velocity model's acceleration [m/s²]
+  float sigma_accel = 3.0f;  ///< σ_ax = σ_ay of the constant-velocity model's acceleration [m/s²]
   float init_speed_sigma = 0.5f;  ///< spread of the initial velocity [m/s]
   bool IsValid(std::string* error) const;
 };
