@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 
 #include "people/euclidean_clustering.hpp"
 
@@ -15,13 +14,6 @@ double MsSince(Clock::time_point t0) {
 }
 
 }  // namespace
-
-std::string DetectionResult::BriefReport() const {
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), "%zu people, %zu rejected, %zu -> %zu points, %.2f ms",
-                people.size(), rejected.size(), points_in, points_filtered, times.total_ms);
-  return ok ? buf : "error: " + error;
-}
 
 std::unique_ptr<PeopleDetector> PeopleDetector::Create(const PipelineConfig& config,
                                                        std::string* error) {

@@ -27,9 +27,6 @@ struct DetectionResult {
   std::size_t points_in = 0, points_filtered = 0, points_above_ground = 0;
   int clusters = 0;
   StageTimes times;
-
-  /// @brief One line: people, points, ms.
-  std::string BriefReport() const;
 };
 
 /// @brief Ground-plane people detection of one frame after another:
