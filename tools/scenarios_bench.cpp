@@ -1,11 +1,14 @@
 // `pptrack bench scenarios`: the experiment of robot-person-tracking.txt Table 2 on the simulator —
 // pptrack's joint likelihood, a motion-only particle filter, and OpenCV's CamShift.
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
+#include <thread>
 
 #include "pipeline/mot_eval.hpp"
 #include "pipeline/people_tracking.hpp"
@@ -102,57 +105,95 @@ struct Args {
   int trials = 30;
   std::string scenarios = "normal,lighting,occlusion,interference,loss";
   bool crowd = true;
+  int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
 };
+
+/// One trial: did each method succeed, and what fraction of the visible frames did it hold?
+struct TrialResult {
+  std::array<bool, 3> ok{};
+  std::array<double, 3> held{};
+  std::string error;
+};
+
+TrialResult RunTrial(const std::string& name, std::uint32_t seed) {
+  TrialResult out;
+  SimOptions o;
+  o.seed = seed;
+  auto sim = Simulator::Create(name, o, &out.error);
+  if (!sim) return out;
+  TrackingConfig cfg;
+  auto joint = PeopleTracking::Create(cfg, &out.error);
+  if (!joint) return out;
+  TrackerConfig motion_cfg = cfg.tracker;
+  motion_cfg.use_appearance = false;
+  Tracker motion(motion_cfg);
+  CamShiftBaseline camshift;
+  std::array<Timeline, 3> tl;
+  Frame frame;
+  std::vector<GroundTruth> truth;
+  while (sim->Next(&frame, &truth)) {
+    const GroundTruth& target = truth[0];
+    const TrackingResult r = joint->Process(frame, {&motion});
+    const bool visible = target.has_box && target.visible_fraction >= 0.25f;
+    const cv::Rect w = camshift.Step(frame.image, target);
+    const cv::Point c(w.x + w.width / 2, w.y + w.height / 2);
+    const bool cam_held = w.area() > 0 && target.has_box && c.x >= target.u &&
+                          c.x < target.u + target.w && c.y >= target.v && c.y < target.v + target.h;
+    const bool held[3] = {Holds(r.tracks, target), Holds(r.also[0], target), cam_held};
+    for (int m = 0; m < 3; ++m) {
+      tl[m].visible.push_back(visible);
+      tl[m].held.push_back(held[m]);
+    }
+  }
+  for (int m = 0; m < 3; ++m) out.ok[m] = Succeeded(tl[m], sim->scenario().fps, &out.held[m]);
+  return out;
+}
 
 int Run(const Args& a) {
   std::vector<std::string> names;
   std::stringstream ss(a.scenarios);
   for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
+  for (const std::string& n : names) {  // fail before hours of work, not after
+    Scenario probe;
+    std::string error;
+    if (!MakeScenario(n, 1, &probe, &error)) {
+      std::cerr << "pptrack bench scenarios: " << error << "\n";
+      return 2;
+    }
+  }
   const char* methods[] = {"joint likelihood (pptrack)", "particle filter, motion only",
                            "CamShift"};
   std::map<std::string, std::array<int, 3>> wins;
   std::map<std::string, std::array<double, 3>> held_sum;
+  std::map<std::string, std::array<std::string, 3>> failed;  // the seeds each method failed
   const auto start = std::chrono::steady_clock::now();
-  for (const std::string& name : names) {
-    for (int trial = 1; trial <= a.trials; ++trial) {
-      std::string error;
-      SimOptions o;
-      o.seed = std::uint32_t(trial);
-      auto sim = Simulator::Create(name, o, &error);
-      if (!sim) {
-        std::cerr << "pptrack bench scenarios: " << error << "\n";
-        return 2;
-      }
-      TrackingConfig cfg;
-      auto joint = PeopleTracking::Create(cfg, &error);
-      TrackerConfig motion_cfg = cfg.tracker;
-      motion_cfg.use_appearance = false;
-      Tracker motion(motion_cfg);
-      CamShiftBaseline camshift;
-      std::array<Timeline, 3> tl;
-      Frame frame;
-      std::vector<GroundTruth> truth;
-      while (sim->Next(&frame, &truth)) {
-        const GroundTruth& target = truth[0];
-        const TrackingResult r = joint->Process(frame, {&motion});
-        const bool visible = target.has_box && target.visible_fraction >= 0.25f;
-        const cv::Rect w = camshift.Step(frame.image, target);
-        const cv::Point c(w.x + w.width / 2, w.y + w.height / 2);
-        const bool cam_held = w.area() > 0 && target.has_box && c.x >= target.u &&
-                              c.x < target.u + target.w && c.y >= target.v &&
-                              c.y < target.v + target.h;
-        const bool held[3] = {Holds(r.tracks, target), Holds(r.also[0], target), cam_held};
-        for (int m = 0; m < 3; ++m) {
-          tl[m].visible.push_back(visible);
-          tl[m].held.push_back(held[m]);
-        }
-      }
-      for (int m = 0; m < 3; ++m) {
-        double f = 0;
-        wins[name][m] += Succeeded(tl[m], sim->scenario().fps, &f);
-        held_sum[name][m] += f;
-      }
-      std::cerr << "\r" << name << " trial " << trial << "/" << a.trials << std::flush;
+  // Trials are independent: a pool of `jobs` threads takes them in order.
+  std::vector<std::pair<std::string, int>> work;
+  for (const std::string& name : names)
+    for (int trial = 1; trial <= a.trials; ++trial) work.emplace_back(name, trial);
+  std::vector<TrialResult> results(work.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex print;
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < work.size();) {
+      results[i] = RunTrial(work[i].first, std::uint32_t(work[i].second));
+      std::lock_guard<std::mutex> lock(print);
+      std::cerr << "\rtrial " << ++done << "/" << work.size() << std::flush;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, a.jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  for (std::size_t i = 0; i < work.size(); ++i) {
+    const TrialResult& r = results[i];
+    if (!r.error.empty()) {
+      std::cerr << "\npptrack bench scenarios: " << r.error << "\n";
+      return 2;
+    }
+    for (int m = 0; m < 3; ++m) {
+      wins[work[i].first][m] += r.ok[m];
+      held_sum[work[i].first][m] += r.held[m];
+      if (!r.ok[m]) failed[work[i].first][m] += " " + std::to_string(work[i].second);
     }
   }
   std::cerr << "\n";
@@ -180,6 +221,11 @@ int Run(const Args& a) {
     }
     std::printf("\n");
   }
+  for (const std::string& name : names)
+    for (int m = 0; m < 3; ++m)
+      if (!failed[name][m].empty())
+        std::printf("  %s, %s failed seeds:%s\n", name.c_str(), methods[m],
+                    failed[name][m].c_str());
   if (a.crowd) {  // MOTA / IDF1 on the crowd, seed 1
     std::string error;
     auto sim = Simulator::Create("crowd", SimOptions{}, &error);
@@ -220,6 +266,9 @@ void AddScenariosBench(CLI::App* bench, int* exit_code) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--scenarios", args->scenarios, "comma-separated")->capture_default_str();
+  cmd->add_option("--jobs", args->jobs, "trials run at once (threads)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("!--no-crowd", args->crowd, "skip MOTA / IDF1 on the crowd");
   cmd->callback([args, exit_code] { *exit_code = Run(*args); });
 }
