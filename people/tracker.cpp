@@ -14,11 +14,15 @@ struct Tracker::Track {
   TrackState state = TrackState::kTentative;
   ParticleFilter filter;
   ColorHistogram model;
-  double last_seen = 0, lost_since = 0;
+  double last_seen = 0, lost_since = 0, born = 0;
   int hits = 1, age = 1;  // frames since creation
   float height_m = 1.7f, width_m = 0.5f;
   Track(int id_, const TrackerConfig& c) : id(id_), filter(c.filter, c.seed * 7919u + id_) {}
 };
+
+namespace {
+bool Live(TrackState s) { return s == TrackState::kConfirmed || s == TrackState::kOccluded; }
+}  // namespace
 
 const char* ToString(TrackState s) {
   switch (s) {
@@ -48,6 +52,7 @@ bool TrackerConfig::IsValid(std::string* error) const {
     return Violation(error, "0 < lost_after_s <= delete_after_s, target_forget_s");
   if (!(model_rate >= 0 && model_rate <= 1))
     return Violation(error, "0 <= tracker model_rate <= 1");
+  if (!(merge_distance_m >= 0)) return Violation(error, "tracker merge_distance_m >= 0");
   if (target_id < -1 || target_id == 0)
     return Violation(error, "tracker target_id >= 1 (or -1: automatic)");
   return true;
@@ -104,8 +109,12 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       r.rho_hog = rho_h;
       r.joint = r.rho_motion * r.rho_color * r.rho_hog;   // Eq. (19)
       r.cost = g * dm + a * dist_c + b * (1.0f - rho_h);  // Eq. (20)
-      // Confirmed tracks are served before tentative ones claim a detection.
-      cost[i][j] = r.cost + (tr.state == TrackState::kTentative ? 100.0 : 0.0);
+      // Tracks whose motion explains a detection are served first, then lost tracks taking a
+      // person back by appearance alone, then tentative ones.
+      const double tier = tr.state == TrackState::kTentative ? 200.0
+                          : tr.state == TrackState::kLost    ? 100.0
+                                                             : 0.0;
+      cost[i][j] = r.cost + tier;
     }
   }
   const std::vector<int> assigned = SolveAssignment(cost, kForbidden);
@@ -159,6 +168,47 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
     out.tracks.push_back(report);
   }
 
+  // One person seen as two tracks (a duplicate started while its track missed a manoeuvre, then
+  // the old one taken back): two live tracks on the same spot with similar colour. The target,
+  // else the older track, keeps the person.
+  // Likewise a lost target whose return started a new track (the recovery gate was not met on
+  // the first, partial views): a track born after the target was last seen, with its colour, is the target
+  // come back, and the target takes it over (§4.2 ③, colour first; motion is not trusted).
+  std::vector<char> merged(tracks_.size(), 0);
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    Track& lost = *tracks_[i];
+    if (lost.id != target_ || lost.state != TrackState::kLost || !c.use_appearance) continue;
+    for (std::size_t k = 0; k < tracks_.size(); ++k) {
+      Track& back = *tracks_[k];
+      if (k == i || !Live(back.state) || back.born <= lost.last_seen || back.model.mass <= 0 ||
+          lost.model.mass <= 0 ||
+          BhattacharyyaDistance(lost.model, back.model) > c.recover_max_color_distance)
+        continue;
+      lost.filter = back.filter;
+      lost.state = back.state;
+      lost.last_seen = back.last_seen;
+      lost.height_m = back.height_m;
+      lost.width_m = back.width_m;
+      out.tracks[i] = out.tracks[k];
+      out.tracks[i].id = lost.id;
+      merged[k] = 1;
+      break;
+    }
+  }
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    for (std::size_t k = i + 1; k < tracks_.size(); ++k) {
+      Track &a = *tracks_[i], &b = *tracks_[k];
+      if (merged[i] || merged[k] || !Live(a.state) || !Live(b.state)) continue;
+      if ((a.filter.Mean().head<2>() - b.filter.Mean().head<2>()).norm() > c.merge_distance_m)
+        continue;
+      const bool colour = c.use_appearance && a.model.mass > 0 && b.model.mass > 0;
+      if (colour && BhattacharyyaDistance(a.model, b.model) > c.recover_max_color_distance)
+        continue;
+      const bool drop_a = b.id == target_ || (a.id != target_ && a.id > b.id);
+      merged[drop_a ? i : k] = 1;
+    }
+  }
+
   // Deletion: tentative tracks that miss within their window, others unseen for too long.
   std::vector<std::unique_ptr<Track>> kept;
   std::vector<TrackReport> kept_reports;
@@ -169,7 +219,7 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
         (tr.state == TrackState::kTentative && (assigned[i] < 0 || tr.age > c.confirm_window)) ||
         (tr.id != target_ && unseen > c.delete_after_s) ||
         (tr.id == target_ && unseen > c.target_forget_s);
-    if (drop) continue;
+    if (drop || merged[i]) continue;
     kept.push_back(std::move(tracks_[i]));
     kept_reports.push_back(out.tracks[i]);
   }
@@ -182,7 +232,7 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
     auto tr = std::make_unique<Track>(next_id_++, c);
     tr->filter.Init(dets[j].position, ObservationNoise(c.voxel_m, dets[j].range_m, c.body_sigma_m));
     tr->model = dets[j].color;
-    tr->last_seen = t;
+    tr->last_seen = tr->born = t;
     tr->height_m = dets[j].height_m;
     tr->width_m = dets[j].width_m;
     if (c.confirm_hits <= 1) tr->state = TrackState::kConfirmed;

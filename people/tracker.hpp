@@ -38,11 +38,14 @@ struct TrackerConfig {
   float model_min_rho = 0.75f;     ///< adapt only when ρ_color is at least this
   float recover_max_color_distance = 0.45f;  ///< a lost track takes back only a similar colour ...
   float recover_min_rho_hog = 0.2f;  ///< ... on something that looks like a person (§4.2 ③)
-  int target_id = -1;                ///< the target track; −1: the first confirmed person
+  /// Two confirmed tracks closer than this, of similar colour, are one person seen twice: the
+  /// target (else the older track) keeps it and the other is dropped [m].
+  float merge_distance_m = 0.35f;
+  int target_id = -1;  ///< the target track; −1: the first confirmed person
   /// false: motion only (alpha = beta = 0; lost tracks keep predicting and are taken back by the
   /// motion gate): the "particle filter" baseline of the paper's Table 2.
   bool use_appearance = true;
-  std::uint32_t seed = 1;            ///< particle filter seeds derive from it
+  std::uint32_t seed = 1;  ///< particle filter seeds derive from it
 
   bool IsValid(std::string* error) const;
 };

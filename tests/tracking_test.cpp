@@ -326,6 +326,64 @@ TEST(Tracker, OccludedTracksCoastWithoutColour) {
   EXPECT_TRUE(occluded_seen);
 }
 
+TEST(Tracker, ADuplicateStartedOnASharpTurnIsMergedIntoTheTarget) {
+  // A person walking 0.7 m/s along x turns 90° at t = 2 s into a 1.5 m/s sprint along y: the
+  // target's constant-velocity prediction misses the turn and a second track starts on them.
+  Tracker tracker(TrackerConfig{});
+  std::mt19937 rng(4);
+  std::normal_distribution<float> n(0.0f, 0.03f);
+  int target = -1;
+  std::size_t most_live = 0;
+  for (int k = 0; k < 150; ++k) {
+    const float t = k / 30.0f;
+    TrackDetection me;
+    me.position = t < 2.0f ? Eigen::Vector2f(3.0f + 0.7f * t, 0.0f)
+                           : Eigen::Vector2f(4.4f, 1.5f * (t - 2.0f));
+    const Eigen::Vector2f truth = me.position;
+    me.position += Eigen::Vector2f(n(rng), n(rng));
+    me.color = Solid(220, 30, 30);
+    me.rho_hog = 0.7;
+    const TrackerFrame f = tracker.Update(t, {me}, kNever, kAlways);
+    if (k == 20) target = f.target_id;
+    std::vector<int> live;
+    for (const auto& r : f.tracks)
+      if (r.state == TrackState::kConfirmed || r.state == TrackState::kOccluded)
+        live.push_back(r.id);
+    most_live = std::max(most_live, live.size());
+    if (k >= 90) {  // 1 s after the turn: one track, the target's, on the person
+      ASSERT_EQ(live, std::vector<int>{target}) << "frame " << k;
+      EXPECT_LT((f.tracks[0].x.head<2>() - truth).norm(), 0.3f) << "frame " << k;
+    }
+  }
+  ASSERT_GT(target, 0);
+  EXPECT_EQ(most_live, 2u) << "the turn did start a second track (the case under test)";
+}
+
+TEST(Tracker, ALostTargetTakesOverTheTrackItsReturnStarted) {
+  Tracker tracker(TrackerConfig{});
+  int target = -1;
+  TrackerFrame f;
+  for (int k = 0; k < 300; ++k) {
+    const float t = k / 30.0f;
+    std::vector<TrackDetection> d;
+    if (t < 2.0f || t > 6.0f) {  // gone for 4 s, back 1.5 m away
+      TrackDetection me;
+      me.position = t < 2.0f ? Eigen::Vector2f(3.0f, 0.0f) : Eigen::Vector2f(3.0f, 1.5f);
+      me.color = Solid(220, 30, 30);
+      me.rho_hog = t < 7.0f ? 0.1 : 0.7;  // the first second back: below the recovery gate
+      d.push_back(me);
+    }
+    f = tracker.Update(t, d, kNever, kAlways);
+    if (k == 20) target = f.target_id;
+  }
+  ASSERT_GT(target, 0);
+  EXPECT_EQ(f.target_id, target);
+  EXPECT_FALSE(f.target_lost);
+  ASSERT_EQ(f.tracks.size(), 1u) << "the track the return started is merged away";
+  EXPECT_EQ(f.tracks[0].id, target);
+  EXPECT_NEAR(f.tracks[0].x[1], 1.5f, 0.1f);
+}
+
 TEST(TrackerConfig, Validation) {
   TrackerConfig c;
   std::string error;
