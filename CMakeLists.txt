@@ -24,11 +24,13 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect video
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(octomap 1.9 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
 
 add_subdirectory(filters)
 add_subdirectory(people)
+add_subdirectory(mapping)
 add_subdirectory(pipeline)
 add_subdirectory(tools)
 

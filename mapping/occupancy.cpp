@@ -1,0 +1,136 @@
+#include "mapping/occupancy.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "filters/validate.hpp"
+
+namespace pptrack {
+
+bool OccupancyConfig::IsValid(std::string* error) const {
+  if (!(resolution_m >= 0.01f && resolution_m <= 1.0f))
+    return Violation(error, "0.01 <= map resolution_m <= 1");
+  if (!(max_range_m > 0)) return Violation(error, "map max_range_m > 0");
+  if (!(floor_margin_m >= 0 && robot_height_m > floor_margin_m))
+    return Violation(error, "0 <= map floor_margin_m < robot_height_m");
+  if (!(person_radius_m >= 0)) return Violation(error, "map person_radius_m >= 0");
+  return true;
+}
+
+OccupancyMap::OccupancyMap(const OccupancyConfig& config)
+    : config_(config), tree_(std::make_unique<octomap::OcTree>(config.resolution_m)) {}
+
+OccupancyMap::~OccupancyMap() = default;
+
+void OccupancyMap::Insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
+                          const std::vector<Eigen::Vector2f>& people) {
+  octomap::Pointcloud scan;
+  scan.reserve(points.size());
+  const float r2 = config_.person_radius_m * config_.person_radius_m;
+  for (const Eigen::Vector3f& p : points) {
+    if (!p.allFinite()) continue;
+    bool person = false;
+    for (const Eigen::Vector2f& q : people)
+      if ((p.head<2>() - q).squaredNorm() < r2) {
+        person = true;
+        break;
+      }
+    if (!person) scan.push_back(p.x(), p.y(), p.z());
+  }
+  // discretize: one ray per end voxel, the same map for fewer rays.
+  tree_->insertPointCloud(scan, octomap::point3d(sensor.x(), sensor.y(), sensor.z()),
+                          config_.max_range_m, /*lazy_eval=*/false, /*discretize=*/true);
+  ++scans_;
+}
+
+Grid2D OccupancyMap::Project() const {
+  if (tree_->size() == 0) return Grid2D{};
+  double x0, y0, z0, x1, y1, z1;
+  tree_->getMetricMin(x0, y0, z0);
+  tree_->getMetricMax(x1, y1, z1);
+  return Project(Eigen::Vector2f(float(x0), float(y0)), Eigen::Vector2f(float(x1), float(y1)));
+}
+
+Grid2D OccupancyMap::Project(const Eigen::Vector2f& min, const Eigen::Vector2f& max) const {
+  const float res = float(tree_->getResolution());
+  GridGeometry g;
+  g.resolution = res;
+  g.origin = {std::floor(min.x() / res) * res, std::floor(min.y() / res) * res};
+  g.width = std::max(0, int(std::ceil((max.x() - g.origin.x()) / res - 1e-4f)));
+  g.height = std::max(0, int(std::ceil((max.y() - g.origin.y()) / res - 1e-4f)));
+  Grid2D grid(g, Cell::kUnknown);
+  if (g.width == 0 || g.height == 0) return grid;
+  const double z_lo = config_.floor_margin_m, z_hi = config_.robot_height_m;
+  // Leaves may be pruned cubes of many cells: each marks the footprint it covers. Occupied wins
+  // over free within a column.
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    const double half = 0.5 * it.getSize(), cz = it.getZ();
+    if (cz + half <= z_lo || cz - half >= z_hi) continue;
+    // Voxels are counted by their centre being inside the band (a leaf larger than one cell
+    // counts where it overlaps the band).
+    if (it.getSize() <= res * 1.001 && (cz < z_lo || cz > z_hi)) continue;
+    const bool occupied = tree_->isNodeOccupied(*it);
+    const Eigen::Vector2i a =
+        g.CellOf({float(it.getX() - half + 1e-4), float(it.getY() - half + 1e-4)});
+    const Eigen::Vector2i b =
+        g.CellOf({float(it.getX() + half - 1e-4), float(it.getY() + half - 1e-4)});
+    for (int y = std::max(0, a.y()); y <= std::min(g.height - 1, b.y()); ++y) {
+      for (int x = std::max(0, a.x()); x <= std::min(g.width - 1, b.x()); ++x) {
+        Cell& c = grid.at({x, y});
+        if (occupied) {
+          c = Cell::kOccupied;
+        } else if (c == Cell::kUnknown) {
+          c = Cell::kFree;
+        }
+      }
+    }
+  }
+  return grid;
+}
+
+Cell OccupancyMap::Query(const Eigen::Vector3f& p) const {
+  const octomap::OcTreeNode* n = tree_->search(double(p.x()), double(p.y()), double(p.z()));
+  if (!n) return Cell::kUnknown;
+  return tree_->isNodeOccupied(n) ? Cell::kOccupied : Cell::kFree;
+}
+
+bool OccupancyMap::Save(const std::string& path, std::string* error) const {
+  std::ofstream out(path, std::ios::binary);
+  if (!out || !tree_->writeBinaryConst(out) || !out.flush()) {
+    *error = "cannot write the map to '" + path + "'";
+    return false;
+  }
+  return true;
+}
+
+std::unique_ptr<OccupancyMap> OccupancyMap::Load(const std::string& path,
+                                                 const OccupancyConfig& config,
+                                                 std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "cannot open the map '" + path + "'";
+    return nullptr;
+  }
+  std::string first;
+  std::getline(in, first);
+  in.seekg(0);
+  if (first.rfind("# Octomap OcTree binary file", 0) != 0) {
+    *error = "'" + path + "' is not an OctoMap binary (.bt) file";
+    return nullptr;
+  }
+  auto map = std::make_unique<OccupancyMap>(config);
+  if (!map->tree_->readBinary(in)) {
+    *error = "'" + path + "': the OctoMap data is corrupt or truncated";
+    return nullptr;
+  }
+  map->config_.resolution_m = float(map->tree_->getResolution());
+  return map;
+}
+
+std::size_t OccupancyMap::MemoryBytes() const { return tree_->memoryUsage(); }
+std::size_t OccupancyMap::Leaves() const { return tree_->getNumLeafNodes(); }
+
+}  // namespace pptrack

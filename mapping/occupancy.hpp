@@ -1,0 +1,65 @@
+#pragma once
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mapping/grid.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace pptrack {
+
+/// @brief Settings of the occupancy map. The world frame has z up and the floor at z = 0.
+struct OccupancyConfig {
+  float resolution_m = 0.05f;     ///< octree leaf size
+  float max_range_m = 5.0f;       ///< rays longer than this clear space up to it, mark nothing
+  float floor_margin_m = 0.05f;   ///< obstacles start this far above the floor ...
+  float robot_height_m = 1.2f;    ///< ... and end at the robot's height
+  float person_radius_m = 0.45f;  ///< points this close (on the floor) to a person are left out
+  bool IsValid(std::string* error) const;
+};
+
+/// @brief OctoMap occupancy of what the robot has seen (robot-person-tracking.txt §5–§6), and
+/// its projection to the floor. The only place that includes OctoMap's headers.
+class OccupancyMap {
+ public:
+  explicit OccupancyMap(const OccupancyConfig& config);
+  ~OccupancyMap();
+  OccupancyMap(const OccupancyMap&) = delete;
+  OccupancyMap& operator=(const OccupancyMap&) = delete;
+
+  /// @brief Inserts one scan (world-frame points seen from `sensor`) with ray casting, so the
+  /// space between the sensor and each point is cleared. Points of `people` (floor positions)
+  /// are left out, so people do not become walls; NaN points are skipped.
+  void Insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
+              const std::vector<Eigen::Vector2f>& people = {});
+  /// @brief The floor grid over everything known: a cell is occupied when an occupied voxel
+  /// lies between floor + margin and the robot's height above it, free when only free voxels do,
+  /// unknown otherwise.
+  Grid2D Project() const;
+  /// @brief The same over a fixed window [min, max] (world x, y).
+  Grid2D Project(const Eigen::Vector2f& min, const Eigen::Vector2f& max) const;
+  /// @brief What the map says about one point.
+  Cell Query(const Eigen::Vector3f& p) const;
+
+  /// @brief Writes the binary `.bt` file OctoMap's `octovis` opens; false + *error when not.
+  bool Save(const std::string& path, std::string* error) const;
+  /// @brief Reads a `.bt` file (the map's resolution comes from the file).
+  static std::unique_ptr<OccupancyMap> Load(const std::string& path, const OccupancyConfig& config,
+                                            std::string* error);
+
+  std::size_t MemoryBytes() const;
+  std::size_t Leaves() const;
+  std::size_t Scans() const { return scans_; }
+  const OccupancyConfig& config() const { return config_; }
+
+ private:
+  OccupancyConfig config_;
+  std::unique_ptr<octomap::OcTree> tree_;
+  std::size_t scans_ = 0;
+};
+
+}  // namespace pptrack

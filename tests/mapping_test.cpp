@@ -1,0 +1,282 @@
+// The map: BFS on handmade grids, and an OctoMap of a generated room seen by the simulated sensor.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include "mapping/bfs.hpp"
+#include "mapping/occupancy.hpp"
+#include "pipeline/sim_render.hpp"
+
+namespace pptrack {
+namespace {
+
+BoolGrid Parse(const std::vector<std::string>& rows) {
+  BoolGrid g;
+  std::string error;
+  EXPECT_TRUE(ParseBoolGrid(rows, 1.0f, &g, &error)) << error;
+  return g;
+}
+
+TEST(Bfs, ShortestPathsOnHandmadeGrids) {
+  // Open 5 × 5: corner to corner is 4 diagonal moves.
+  const BoolGrid open = Parse({".....", ".....", ".....", ".....", "....."});
+  Plan p = PlanBfsCells(open, {0, 0}, {4, 4});
+  ASSERT_TRUE(p.reachable) << p.reason;
+  EXPECT_EQ(p.steps, 4);
+  EXPECT_NEAR(p.length_m, 4 * std::sqrt(2.0f), 1e-5f);
+  EXPECT_EQ(p.cells.front(), Eigen::Vector2i(0, 0));
+  EXPECT_EQ(p.cells.back(), Eigen::Vector2i(4, 4));
+
+  // A wall with one gap: around through it. Rows are listed top (y = 4) first.
+  const BoolGrid wall = Parse({"..#..",  //
+                               "..#..",  //
+                               "..#..",  //
+                               "..#..",  //
+                               "....."});
+  p = PlanBfsCells(wall, {0, 4}, {4, 4});
+  ASSERT_TRUE(p.reachable);
+  // The gap (2,0) can only be entered from (1,0): the diagonal from (1,1) would cut the wall's
+  // corner (2,1). (0,4) → (1,0) is 4 moves, through the gap to (3,0) 2, up to (4,4) 4: 10.
+  EXPECT_EQ(p.steps, 10);
+  for (std::size_t k = 1; k < p.cells.size(); ++k) {
+    const Eigen::Vector2i a = p.cells[k - 1], b = p.cells[k];
+    ASSERT_LE((b - a).cwiseAbs().maxCoeff(), 1);
+    ASSERT_TRUE(wall.Free(b));
+    if (a.x() != b.x() && a.y() != b.y()) {  // diagonal: no corner cut
+      EXPECT_TRUE(wall.Free({a.x(), b.y()}) && wall.Free({b.x(), a.y()})) << k;
+    }
+  }
+
+  // Two blocked corners touch diagonally: the diagonal between them is no passage.
+  const BoolGrid corner = Parse({"#.", ".#"});
+  p = PlanBfsCells(corner, {0, 0}, {1, 1});
+  EXPECT_FALSE(p.reachable);
+  EXPECT_NE(p.reason.find("unreachable"), std::string::npos) << p.reason;
+}
+
+/// Shortest move counts by repeated relaxation over the same moves: an independent check of BFS.
+std::vector<int> Relaxed(const BoolGrid& g, const Eigen::Vector2i& from) {
+  const int w = g.geometry.width, h = g.geometry.height, inf = 1 << 29;
+  std::vector<int> d(std::size_t(w * h), inf);
+  d[g.geometry.Index(from)] = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector2i a(x, y), b(x + dx, y + dy);
+            if ((dx || dy) && g.Free(b) && d[g.geometry.Index(a)] < inf &&
+                (!dx || !dy || (g.Free({x + dx, y}) && g.Free({x, y + dy}))) &&
+                d[g.geometry.Index(a)] + 1 < d[g.geometry.Index(b)]) {
+              d[g.geometry.Index(b)] = d[g.geometry.Index(a)] + 1;
+              changed = true;
+            }
+          }
+  }
+  return d;
+}
+
+TEST(Bfs, MoveCountsEqualAnIndependentRelaxationOnRandomGrids) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    BoolGrid g;
+    g.geometry.width = 23;
+    g.geometry.height = 17;
+    g.geometry.resolution = 0.1f;
+    g.free.resize(23 * 17);
+    for (auto& f : g.free) f = std::uniform_real_distribution<float>(0, 1)(rng) > 0.3f;
+    const Eigen::Vector2i from(0, 0);
+    g.free[0] = 1;
+    const std::vector<int> d = Relaxed(g, from);
+    for (int y = 0; y < 17; ++y)
+      for (int x = 0; x < 23; ++x) {
+        const Plan p = PlanBfsCells(g, from, {x, y});
+        const int want = d[g.geometry.Index({x, y})];
+        if (want >= (1 << 29)) {
+          EXPECT_FALSE(p.reachable) << trial << " " << x << "," << y;
+        } else {
+          ASSERT_TRUE(p.reachable) << trial << " " << x << "," << y << ": " << p.reason;
+          EXPECT_EQ(p.steps, want) << trial << " " << x << "," << y;
+        }
+      }
+  }
+}
+
+TEST(Bfs, ClearReasonsAndFirstReachableGoal) {
+  const BoolGrid g = Parse({"...#.", "...#.", "...#."});
+  Plan p = PlanBfsCells(g, {0, 0}, {9, 0});
+  EXPECT_FALSE(p.reachable);
+  EXPECT_NE(p.reason.find("outside"), std::string::npos) << p.reason;
+  p = PlanBfsCells(g, {0, 0}, {3, 1});
+  EXPECT_NE(p.reason.find("not traversable"), std::string::npos) << p.reason;
+  p = PlanBfsCells(g, {0, 0}, {4, 1});
+  EXPECT_NE(p.reason.find("unreachable"), std::string::npos) << p.reason;
+  // Goals in order (world coordinates, 1 m cells): the first two cannot be reached.
+  int index = -2;
+  p = PlanFirstReachable(g, {0.5f, 0.5f}, {{4.5f, 0.5f}, {3.5f, 2.5f}, {2.5f, 2.5f}, {0.5f, 2.5f}},
+                         &index);
+  ASSERT_TRUE(p.reachable) << p.reason;
+  EXPECT_EQ(index, 2);
+  EXPECT_EQ(p.cells.back(), Eigen::Vector2i(2, 2));
+  p = PlanFirstReachable(g, {0.5f, 0.5f}, {{4.5f, 0.5f}}, &index);
+  EXPECT_FALSE(p.reachable);
+  EXPECT_EQ(index, -1);
+  BoolGrid bad;
+  std::string error;
+  EXPECT_FALSE(ParseBoolGrid({"..", "..."}, 1.0f, &bad, &error));
+  EXPECT_NE(error.find("row 2"), std::string::npos) << error;
+}
+
+// A generated flat: room A x ∈ [0, 4]; beyond the wall x = 4 two small rooms split by y = 0:
+// B2 (y > 0) through a 1.0 m doorway, B1 (y < 0) only through a 0.3 m gap.
+std::vector<SimBox> Flat() {
+  const Rgb c{200, 190, 170};
+  const float t = 0.1f, h = 2.4f;
+  return {
+      {{-t, -2 - t, 0}, {6 + t, -2, h}, c},    // y = −2
+      {{-t, 2, 0}, {6 + t, 2 + t, h}, c},      // y = +2
+      {{-t, -2, 0}, {0, 2, h}, c},             // x = 0
+      {{6, -2, 0}, {6 + t, 2, h}, c},          // x = 6
+      {{4, -2, 0}, {4 + t, -1.2f, h}, c},      // x = 4, below the gap
+      {{4, -0.9f, 0}, {4 + t, 0.5f, h}, c},    // between the gap and the doorway
+      {{4, 1.5f, 0}, {4 + t, 2, h}, c},        // above the doorway
+      {{4 + t, -t / 2, 0}, {6, t / 2, h}, c},  // y = 0 between B1 and B2
+  };
+}
+
+struct Survey {
+  std::unique_ptr<OccupancyMap> map;
+};
+
+/// The sensor (1 m high, level) turns on the spot at `spots`, 8 views each, into `map`.
+void Scan(OccupancyMap* map, const SimWorld& world, const std::vector<Eigen::Vector2f>& spots,
+          const std::vector<Eigen::Vector2f>& people_to_leave_out) {
+  SensorModel sensor;
+  SimRenderer renderer;
+  int k = 0;
+  for (const Eigen::Vector2f& s : spots) {
+    for (int view = 0; view < 8; ++view) {
+      Eigen::Isometry3f base = Eigen::Isometry3f::Identity();
+      base.translation() << s.x(), s.y(), 0.0f;
+      base.linear() = Eigen::AngleAxisf(float(view) * float(M_PI) / 4, Eigen::Vector3f::UnitZ())
+                          .toRotationMatrix();
+      const Eigen::Isometry3f T = CameraOnBase(base, 1.0f, 0.25f);
+      const SimRender r = renderer.Render(world, sensor, T, std::uint64_t(++k));
+      std::vector<Eigen::Vector3f> pts;
+      for (std::size_t i = 0; i < r.cloud.size(); i += 2) {  // every other pixel is plenty
+        const auto& p = r.cloud[i];
+        if (std::isfinite(p.z)) pts.push_back(T * p.getVector3fMap());
+      }
+      map->Insert(pts, T.translation(), people_to_leave_out);
+    }
+  }
+}
+
+class RoomMap : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    SimWorld world;
+    world.boxes = Flat();
+    SimPerson someone;
+    someone.position = {2.0f, -1.2f};
+    world.people.push_back(someone);
+    const std::vector<Eigen::Vector2f> spots = {
+        {1.0f, 0.0f}, {3.0f, 0.5f}, {5.0f, 1.0f}, {5.0f, -1.0f}};
+    with_person_ = new OccupancyMap(OccupancyConfig{});
+    Scan(with_person_, world, spots, {});
+    map_ = new OccupancyMap(OccupancyConfig{});
+    Scan(map_, world, spots, {someone.position});
+  }
+  static void TearDownTestSuite() {
+    delete map_;
+    delete with_person_;
+  }
+  static OccupancyMap* map_;          // the person left out
+  static OccupancyMap* with_person_;  // the person inserted like anything else
+};
+OccupancyMap* RoomMap::map_ = nullptr;
+OccupancyMap* RoomMap::with_person_ = nullptr;
+
+TEST_F(RoomMap, RaysClearFreeSpaceWallsAreOccupiedTheOutsideUnknown) {
+  EXPECT_EQ(map_->Query({2.0f, 0.0f, 0.6f}), Cell::kFree);
+  EXPECT_EQ(map_->Query({5.0f, 1.0f, 1.5f}), Cell::kFree);
+  EXPECT_EQ(map_->Query({3.97f, -1.6f, 0.8f}), Cell::kOccupied);  // the x = 4 wall's face
+  EXPECT_EQ(map_->Query({-0.6f, 0.0f, 0.8f}), Cell::kUnknown);    // behind the wall x = 0
+
+  const Grid2D grid = map_->Project();
+  int occupied = 0, free = 0;
+  for (Cell c : grid.cells) occupied += c == Cell::kOccupied, free += c == Cell::kFree;
+  // Room A and B are 6 × 4 m = 9600 cells of 5 cm; walls a few hundred.
+  EXPECT_GT(free, 7000);
+  EXPECT_GT(occupied, 500);
+  EXPECT_EQ(grid.at(grid.geometry.CellOf({2.0f, 0.0f})), Cell::kFree);
+  EXPECT_EQ(grid.at(grid.geometry.CellOf({3.98f, -1.6f})), Cell::kOccupied);
+}
+
+TEST_F(RoomMap, TheDoorwayIsPassableTheNarrowGapIsNot) {
+  const BoolGrid grid = Traversable(map_->Project(), TraversabilityConfig{});  // r = 0.25 m
+  const Plan to_b2 = PlanBfs(grid, {1.0f, 0.0f}, {5.0f, 1.0f});
+  ASSERT_TRUE(to_b2.reachable) << to_b2.reason;
+  bool through_door = false;
+  for (const auto& p : to_b2.points)
+    through_door |= std::abs(p.x() - 4.05f) < 0.06f && p.y() > 0.5f && p.y() < 1.5f;
+  EXPECT_TRUE(through_door);
+  // Straight-line lower bound 4.12 m; the path detours through the door, by BFS steps.
+  EXPECT_GT(to_b2.length_m, 4.1f);
+  EXPECT_LT(to_b2.length_m, 6.0f);
+  const Plan to_b1 = PlanBfs(grid, {1.0f, 0.0f}, {5.0f, -1.0f});
+  EXPECT_FALSE(to_b1.reachable) << "a 0.3 m gap is no way for a robot of radius 0.25 m";
+  // A thin robot fits through the gap (the wall ends blur by a voxel: 0.2 m of it is free).
+  TraversabilityConfig thin;
+  thin.robot_radius_m = 0.05f;
+  EXPECT_TRUE(PlanBfs(Traversable(map_->Project(), thin), {1.0f, 0.0f}, {5.0f, -1.0f}).reachable);
+}
+
+TEST_F(RoomMap, PeopleDoNotBecomeWalls) {
+  const Grid2D with = with_person_->Project(), without = map_->Project();
+  const Eigen::Vector2i at = without.geometry.CellOf({2.0f, -1.2f});
+  int with_occ = 0, without_occ = 0;
+  for (int dy = -6; dy <= 6; ++dy)
+    for (int dx = -6; dx <= 6; ++dx) {
+      with_occ +=
+          with.at(with.geometry.CellOf({2.0f + 0.05f * dx, -1.2f + 0.05f * dy})) == Cell::kOccupied;
+      without_occ += without.at(at + Eigen::Vector2i(dx, dy)) == Cell::kOccupied;
+    }
+  EXPECT_GT(with_occ, 10) << "inserted like anything else, the person is an obstacle";
+  EXPECT_EQ(without_occ, 0);
+}
+
+TEST_F(RoomMap, SavesAndLoadsABtFileAndNamesBadFiles) {
+  const std::string path = testing::TempDir() + "/room.bt";
+  std::string error;
+  ASSERT_TRUE(map_->Save(path, &error)) << error;
+  auto back = OccupancyMap::Load(path, OccupancyConfig{}, &error);
+  ASSERT_TRUE(back) << error;
+  EXPECT_EQ(back->Leaves(), map_->Leaves());
+  const Grid2D a = map_->Project({-0.5f, -2.5f}, {6.5f, 2.5f});
+  const Grid2D b = back->Project({-0.5f, -2.5f}, {6.5f, 2.5f});
+  int differ = 0;
+  for (std::size_t i = 0; i < a.cells.size(); ++i) differ += a.cells[i] != b.cells[i];
+  EXPECT_EQ(differ, 0);
+
+  EXPECT_FALSE(OccupancyMap::Load(testing::TempDir() + "/none.bt", OccupancyConfig{}, &error));
+  EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
+  const std::string junk = testing::TempDir() + "/junk.bt";
+  std::ofstream(junk) << "hello\n";
+  EXPECT_FALSE(OccupancyMap::Load(junk, OccupancyConfig{}, &error));
+  EXPECT_NE(error.find("not an OctoMap"), std::string::npos) << error;
+  // Truncated: the header and half the data.
+  std::ifstream in(path, std::ios::binary);
+  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string cut = testing::TempDir() + "/cut.bt";
+  std::ofstream(cut, std::ios::binary) << all.substr(0, all.size() / 2);
+  EXPECT_FALSE(OccupancyMap::Load(cut, OccupancyConfig{}, &error));
+  EXPECT_NE(error.find("corrupt or truncated"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace pptrack
