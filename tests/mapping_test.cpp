@@ -7,6 +7,7 @@
 #include <random>
 
 #include "mapping/bfs.hpp"
+#include "mapping/controller.hpp"
 #include "mapping/occupancy.hpp"
 #include "pipeline/sim_render.hpp"
 
@@ -276,6 +277,84 @@ TEST_F(RoomMap, SavesAndLoadsABtFileAndNamesBadFiles) {
   std::ofstream(cut, std::ios::binary) << all.substr(0, all.size() / 2);
   EXPECT_FALSE(OccupancyMap::Load(cut, OccupancyConfig{}, &error));
   EXPECT_NE(error.find("corrupt or truncated"), std::string::npos) << error;
+}
+
+/// Unicycle integration of a command over dt.
+void Move(BasePose* p, const Command& c, float dt) {
+  p->position += dt * c.v * Eigen::Vector2f(std::cos(p->yaw), std::sin(p->yaw));
+  p->yaw += dt * c.w;
+}
+
+TEST(Controller, FollowsAStandingTargetToTheFollowDistanceWithinTheLimits) {
+  ControlConfig cfg;
+  Controller ctl(cfg);
+  BasePose robot;  // at the origin facing +x; the target ahead-left
+  const Eigen::Vector2f target(3.0f, 1.5f);
+  const float dt = 1.0f / 30;
+  Command prev;
+  for (int k = 0; k < 600; ++k) {
+    const Command c = ctl.Follow(k * dt, robot, target);
+    EXPECT_LE(std::abs(c.v), cfg.v_max + 1e-6f);
+    EXPECT_LE(std::abs(c.w), cfg.w_max + 1e-6f);
+    EXPECT_LE(std::abs(c.v - prev.v), cfg.a_max * dt + 1e-5f) << k;
+    EXPECT_LE(std::abs(c.w - prev.w), cfg.dw_max * dt + 1e-5f) << k;
+    EXPECT_EQ(c.mode, DriveMode::kFollow);
+    Move(&robot, c, dt);
+    prev = c;
+  }
+  EXPECT_NEAR((target - robot.position).norm(), cfg.follow_distance_m, 0.15f);
+  const Eigen::Vector2f d = target - robot.position;
+  EXPECT_NEAR(std::remainder(std::atan2(d.y(), d.x()) - robot.yaw, 2 * M_PI), 0.0, 0.12);
+  EXPECT_NEAR(FollowGoal(target, {0, 0}, 0.8f).norm(), target.norm() - 0.8f, 1e-5f);
+}
+
+TEST(Controller, ATurnChangesOnlyAfterAlphaAgreeingFrames) {
+  ControlConfig cfg;
+  cfg.action_frames = 4;
+  Controller ctl(cfg);
+  const BasePose robot;
+  const Eigen::Vector2f left(2.0f, 1.0f), right(2.0f, -1.0f);
+  // Left for 3 frames: below α, no turn yet.
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(ctl.Follow(k / 30.0, robot, left).w, 0.0f) << k;
+  EXPECT_GT(ctl.Follow(3 / 30.0, robot, left).w, 0.0f) << "the 4th agreeing frame turns";
+  // One frame judging "right" (a glitch) does not reverse the turn; the set-point is dropped.
+  const Command glitch = ctl.Follow(4 / 30.0, robot, right);
+  EXPECT_GE(glitch.w, 0.0f);
+  float w = 0;
+  for (int k = 5; k < 5 + 4 + 10; ++k) w = ctl.Follow(k / 30.0, robot, right).w;
+  EXPECT_LT(w, 0.0f) << "four agreeing frames later it turns right";
+}
+
+TEST(Controller, DrivesAPlannedPathToItsEndAndStops) {
+  const BoolGrid g = Parse({"..........", "..........", "######....", "..........",
+                            ".........."});  // 1 m cells, a wall to go around
+  const Plan plan = PlanBfs(g, {0.5f, 0.5f}, {0.5f, 4.5f});
+  ASSERT_TRUE(plan.reachable) << plan.reason;
+  ControlConfig cfg;
+  cfg.v_max = 1.0f;
+  Controller ctl(cfg);
+  BasePose robot;
+  robot.position = {0.5f, 0.5f};
+  const float dt = 1.0f / 30;
+  Command c;
+  c.mode = DriveMode::kGoto;
+  float closest_to_wall = 1e9f;
+  for (int k = 0; k < 1800 && c.mode != DriveMode::kStop; ++k) {
+    c = ctl.Drive(k * dt, robot, plan, DriveMode::kGoto, "test");
+    Move(&robot, c, dt);
+    if (robot.position.x() < 6.0f)  // the wall occupies y in [2, 3) for x < 6
+      closest_to_wall = std::min(closest_to_wall, std::min(std::abs(robot.position.y() - 2.0f),
+                                                           std::abs(robot.position.y() - 3.0f)));
+    EXPECT_FALSE(robot.position.x() < 6.0f && robot.position.y() > 2.0f &&
+                 robot.position.y() < 3.0f)
+        << "drove through the wall at " << robot.position.transpose();
+  }
+  EXPECT_EQ(c.mode, DriveMode::kStop);
+  EXPECT_GT(closest_to_wall, 0.2f) << "kept to the path, clear of the wall";
+  EXPECT_NE(c.reason.find("reached"), std::string::npos) << c.reason;
+  EXPECT_LT((robot.position - Eigen::Vector2f(0.5f, 4.5f)).norm(), cfg.goal_reached_m + 0.05f);
+  const Plan none = PlanBfs(g, {0.5f, 0.5f}, {2.5f, 2.5f});
+  EXPECT_EQ(ctl.Drive(100.0, robot, none, DriveMode::kGoto, "x").mode, DriveMode::kStop);
 }
 
 }  // namespace

@@ -1,0 +1,82 @@
+#pragma once
+#include <Eigen/Core>
+#include <string>
+
+#include "mapping/bfs.hpp"
+
+namespace pptrack {
+
+/// @brief Why the robot moves.
+enum class DriveMode { kFollow, kSearch, kGoto, kStop };
+const char* ToString(DriveMode m);
+
+/// @brief The robot base on the floor of the world frame.
+struct BasePose {
+  Eigen::Vector2f position{0, 0};
+  float yaw = 0;  ///< heading [rad]
+};
+
+/// @brief Settings of the velocity controller.
+struct ControlConfig {
+  float follow_distance_m = 0.8f;  ///< kept from the target (robot-person-tracking.txt §6.1)
+  /// Action threshold α (cooperative-surveillance.txt §3.3): a turn or a move changes only after
+  /// this many consecutive frames judge the same.
+  int action_frames = 3;
+  float v_max = 0.7f;               ///< [m/s]
+  float w_max = 1.2f;               ///< [rad/s]
+  float a_max = 0.8f;               ///< linear acceleration limit [m/s²]
+  float dw_max = 3.0f;              ///< angular acceleration limit [rad/s²]
+  float k_v = 1.0f, k_w = 2.0f;     ///< proportional gains on distance [1/s] and bearing [1/s]
+  float turn_deadband_rad = 0.08f;  ///< |bearing| below this: the judgement is "no turn"
+  float move_deadband_m = 0.1f;     ///< |distance error| below this: "no move"
+  float turn_in_place_rad = 1.0f;   ///< a waypoint further off than this: turn before moving
+  float lookahead_m = 0.5f;         ///< driving a path: steer at the point this far along it
+  float goal_reached_m = 0.25f;     ///< a path's goal counts as reached this close
+  bool IsValid(std::string* error) const;
+};
+
+/// @brief A velocity command, as the robot interface receives it.
+struct Command {
+  double t = 0;
+  float v = 0, w = 0;  ///< forward [m/s], turn rate [rad/s] (counter-clockwise positive)
+  DriveMode mode = DriveMode::kStop;
+  std::string reason;
+};
+
+/// @brief The point `distance` from the target on the line from the target to the robot.
+Eigen::Vector2f FollowGoal(const Eigen::Vector2f& target, const Eigen::Vector2f& robot,
+                           float distance);
+
+/// @brief Turns judgements into smooth (v, ω): proportional set-points, gated by the action
+/// threshold, then limited in speed and acceleration.
+class Controller {
+ public:
+  explicit Controller(const ControlConfig& config) : config_(config) {}
+  /// @brief Keep the target centred (turn) and at the follow distance (forward / backward).
+  /// With a `path` to the follow goal (an obstacle in between), steer along it instead.
+  Command Follow(double t, const BasePose& robot, const Eigen::Vector2f& target,
+                 const Plan* path = nullptr);
+  /// @brief Drive along a planned path (search, go-to); stops at its end.
+  Command Drive(double t, const BasePose& robot, const Plan& path, DriveMode mode,
+                const std::string& reason);
+  /// @brief Decelerate to a stop (within the acceleration limits).
+  Command Stop(double t, const std::string& reason);
+  /// @brief Whether the path's goal is within goal_reached_m.
+  bool Reached(const BasePose& robot, const Plan& path) const;
+  const ControlConfig& config() const { return config_; }
+
+ private:
+  /// The action threshold on one axis: the action follows the judgement after α agreeing frames.
+  struct Axis {
+    int judgement = 0, count = 0, action = 0;
+    int Judge(int j, int alpha);
+  };
+  Command Shape(double t, float v_set, float w_set, int move_judgement, int turn_judgement,
+                DriveMode mode, const std::string& reason);
+  ControlConfig config_;
+  Axis move_, turn_;
+  float v_ = 0, w_ = 0;
+  double last_t_ = -1;
+};
+
+}  // namespace pptrack
