@@ -11,40 +11,59 @@ std::string Where(const Eigen::Vector2i& c) {
   return "(" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ")";
 }
 
-/// parent[i]: the cell BFS reached i from (the start is its own parent); −1 unvisited. Stops
-/// when `goal` (≥ 0) is reached. One array and one queue (the visiting order), no per-cell
-/// allocation.
-std::vector<std::int32_t> BfsTree(const BoolGrid& grid, std::int32_t start, std::int32_t goal) {
+/// The BFS tree on a copy of the grid with a blocked one-cell border, so that the inner loop needs
+/// no bounds checks and no division: parent[i] is the padded index BFS reached i from (the start
+/// is its own parent), −1 unvisited.
+struct Tree {
+  int pw = 0;  // padded width
+  std::vector<std::int32_t> parent;
+  std::int32_t Pad(const Eigen::Vector2i& c) const { return (c.y() + 1) * pw + c.x() + 1; }
+  Eigen::Vector2i Cell(std::int32_t i) const { return {i % pw - 1, i / pw - 1}; }
+};
+
+/// BFS from `from`; stops when `goal` (a cell inside the grid, or none) is reached. One array,
+/// one queue (the visiting order), no per-cell allocation.
+Tree BfsTree(const BoolGrid& grid, const Eigen::Vector2i& from, const Eigen::Vector2i* goal) {
   const GridGeometry& g = grid.geometry;
-  std::vector<std::int32_t> parent(std::size_t(g.width) * std::size_t(g.height), -1), queue;
-  queue.reserve(1024);
-  parent[std::size_t(start)] = start;
+  Tree t;
+  t.pw = g.width + 2;
+  const int ph = g.height + 2;
+  std::vector<std::uint8_t> free(std::size_t(t.pw) * std::size_t(ph), 0);
+  for (int y = 0; y < g.height; ++y)
+    std::copy_n(grid.free.begin() + std::ptrdiff_t(y) * g.width, g.width,
+                free.begin() + std::ptrdiff_t(y + 1) * t.pw + 1);
+  t.parent.assign(free.size(), -1);
+  const std::int32_t start = t.Pad(from), end = goal ? t.Pad(*goal) : -1;
+  t.parent[std::size_t(start)] = start;
+  if (start == end) return t;
+  std::vector<std::int32_t> queue;
+  queue.reserve(4096);
   queue.push_back(start);
-  static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  static const int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  for (std::size_t head = 0; head < queue.size() && start != goal; ++head) {
+  const std::int32_t pw = t.pw;
+  // Orthogonal moves, then diagonals with the two orthogonal cells each one passes between.
+  const std::int32_t step[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};
+  const std::int32_t side_a[8] = {0, 0, 0, 0, 1, -1, 1, -1};
+  const std::int32_t side_b[8] = {0, 0, 0, 0, pw, pw, -pw, -pw};
+  std::int32_t* parent = t.parent.data();
+  const std::uint8_t* f = free.data();
+  for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::int32_t i = queue[head];
-    const int x = i % g.width, y = i / g.width;
     for (int k = 0; k < 8; ++k) {
-      const int nx = x + kDx[k], ny = y + kDy[k];
-      if (nx < 0 || ny < 0 || nx >= g.width || ny >= g.height) continue;
-      const std::int32_t j = ny * g.width + nx;
-      if (parent[std::size_t(j)] >= 0 || !grid.free[std::size_t(j)]) continue;
+      const std::int32_t j = i + step[k];
+      if (parent[j] >= 0 || !f[j]) continue;
       // No corner cutting: both orthogonal neighbours of a diagonal move must be free.
-      if (k >= 4 &&
-          (!grid.free[std::size_t(y * g.width + nx)] || !grid.free[std::size_t(ny * g.width + x)]))
-        continue;
-      parent[std::size_t(j)] = i;
-      if (j == goal) return parent;
+      if (k >= 4 && (!f[i + side_a[k]] || !f[i + side_b[k]])) continue;
+      parent[j] = i;
+      if (j == end) return t;
       queue.push_back(j);
     }
   }
-  return parent;
+  return t;
 }
 
-/// The path to `goal` in a BFS tree (reachable when visited), or why not.
-Plan Extract(const BoolGrid& grid, const std::vector<std::int32_t>& parent,
-             const Eigen::Vector2i& from, const Eigen::Vector2i& to) {
+/// The path to `to` in a BFS tree (reachable when visited), or why not.
+Plan Extract(const BoolGrid& grid, const Tree* tree, const Eigen::Vector2i& from,
+             const Eigen::Vector2i& to) {
   const GridGeometry& g = grid.geometry;
   Plan plan;
   if (!g.Contains(to)) {
@@ -55,14 +74,13 @@ Plan Extract(const BoolGrid& grid, const std::vector<std::int32_t>& parent,
     plan.reason = "goal cell " + Where(to) + " is not traversable";
     return plan;
   }
-  const std::int32_t goal = std::int32_t(g.Index(to));
-  if (parent[std::size_t(goal)] < 0) {
+  if (!tree || tree->parent[std::size_t(tree->Pad(to))] < 0) {
     plan.reason = "goal cell " + Where(to) + " is unreachable from " + Where(from);
     return plan;
   }
-  for (std::int32_t i = goal;; i = parent[std::size_t(i)]) {
-    plan.cells.emplace_back(i % g.width, i / g.width);
-    if (parent[std::size_t(i)] == i) break;
+  for (std::int32_t i = tree->Pad(to);; i = tree->parent[std::size_t(i)]) {
+    plan.cells.push_back(tree->Cell(i));
+    if (tree->parent[std::size_t(i)] == i) break;
   }
   std::reverse(plan.cells.begin(), plan.cells.end());
   plan.reachable = true;
@@ -87,10 +105,9 @@ Plan PlanBfsCells(const BoolGrid& grid, const Eigen::Vector2i& from, const Eigen
     return plan;
   }
   if (!g.Contains(to) || (!grid.Free(to) && to != from))
-    return Extract(grid, {}, from, to);  // names the reason before any search
-  const std::vector<std::int32_t> parent =
-      BfsTree(grid, std::int32_t(g.Index(from)), std::int32_t(g.Index(to)));
-  return Extract(grid, parent, from, to);
+    return Extract(grid, nullptr, from, to);  // names the reason before any search
+  const Tree tree = BfsTree(grid, from, &to);
+  return Extract(grid, &tree, from, to);
 }
 
 Plan PlanBfs(const BoolGrid& grid, const Eigen::Vector2f& from, const Eigen::Vector2f& to) {
@@ -112,10 +129,10 @@ Plan PlanFirstReachable(const BoolGrid& grid, const Eigen::Vector2f& from,
     return none;
   }
   // One search from the robot answers every goal.
-  const std::vector<std::int32_t> parent = BfsTree(grid, std::int32_t(g.Index(start)), -1);
+  const Tree tree = BfsTree(grid, start, nullptr);
   std::string reasons;
   for (std::size_t k = 0; k < goals.size(); ++k) {
-    Plan p = Extract(grid, parent, start, g.CellOf(goals[k]));
+    Plan p = Extract(grid, &tree, start, g.CellOf(goals[k]));
     if (p.reachable) {
       *index = int(k);
       return p;

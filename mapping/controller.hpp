@@ -18,7 +18,11 @@ struct BasePose {
 
 /// @brief Settings of the velocity controller.
 struct ControlConfig {
-  float follow_distance_m = 0.8f;  ///< kept from the target (robot-person-tracking.txt §6.1)
+  /// Kept from the target. robot-person-tracking.txt §6.1 keeps 0.8 m, but a Kinect-class camera
+  /// (49° vertical field of view) sees a whole 1.8 m person only from about 2 m on — at 1 m
+  /// height its feet leave the image below 2.2 m and the detector's HOG confirmation fails — so
+  /// the default keeps 2.5 m. [m]
+  float follow_distance_m = 2.5f;
   /// Action threshold α (cooperative-surveillance.txt §3.3): a turn or a move changes only after
   /// this many consecutive frames judge the same.
   int action_frames = 3;

@@ -40,9 +40,8 @@ void OccupancyMap::Insert(const std::vector<Eigen::Vector3f>& points, const Eige
       }
     if (!person) scan.push_back(p.x(), p.y(), p.z());
   }
-  // discretize: one ray per end voxel, the same map for fewer rays.
   tree_->insertPointCloud(scan, octomap::point3d(sensor.x(), sensor.y(), sensor.z()),
-                          config_.max_range_m, /*lazy_eval=*/false, /*discretize=*/true);
+                          config_.max_range_m, /*lazy_eval=*/false, config_.discretize);
   ++scans_;
 }
 

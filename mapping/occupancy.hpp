@@ -19,6 +19,9 @@ struct OccupancyConfig {
   float floor_margin_m = 0.05f;   ///< obstacles start this far above the floor ...
   float robot_height_m = 1.2f;    ///< ... and end at the robot's height
   float person_radius_m = 0.45f;  ///< points this close (on the floor) to a person are left out
+  /// One ray per end voxel (OctoMap's `discretize`). Off: the pipeline inserts voxel-filtered
+  /// clouds, one point per voxel already (`pptrack bench map`: no gain, 0.3 % of cells differ).
+  bool discretize = false;
   bool IsValid(std::string* error) const;
 };
 

@@ -109,12 +109,8 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       r.rho_hog = rho_h;
       r.joint = r.rho_motion * r.rho_color * r.rho_hog;   // Eq. (19)
       r.cost = g * dm + a * dist_c + b * (1.0f - rho_h);  // Eq. (20)
-      // Tracks whose motion explains a detection are served first, then lost tracks taking a
-      // person back by appearance alone, then tentative ones.
-      const double tier = tr.state == TrackState::kTentative ? 200.0
-                          : tr.state == TrackState::kLost    ? 100.0
-                                                             : 0.0;
-      cost[i][j] = r.cost + tier;
+      // Confirmed tracks are served before tentative ones claim a detection.
+      cost[i][j] = r.cost + (tr.state == TrackState::kTentative ? 100.0 : 0.0);
     }
   }
   const std::vector<int> assigned = SolveAssignment(cost, kForbidden);

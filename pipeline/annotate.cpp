@@ -95,4 +95,44 @@ bool WriteSimilarityPlot(const std::string& path, const std::vector<SimilaritySa
   return false;
 }
 
+bool WriteMapImage(const std::string& path, const Grid2D& grid,
+                   const std::vector<Eigen::Vector2f>& robot,
+                   const std::vector<Eigen::Vector2f>& target, const Plan& plan,
+                   const std::vector<Eigen::Vector2f>& search, int scale, std::string* error) {
+  const GridGeometry& g = grid.geometry;
+  if (g.width == 0 || g.height == 0) {
+    *error = "the map is empty: nothing to draw in '" + path + "'";
+    return false;
+  }
+  cv::Mat img(g.height * scale, g.width * scale, CV_8UC3);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      const Cell c = grid.at({x, y});
+      const cv::Scalar colour = c == Cell::kOccupied ? cv::Scalar(0, 0, 0)
+                                : c == Cell::kFree   ? cv::Scalar(255, 255, 255)
+                                                     : cv::Scalar(170, 170, 170);
+      const int row = (g.height - 1 - y) * scale;
+      img(cv::Rect(x * scale, row, scale, scale)).setTo(colour);
+    }
+  auto px = [&](const Eigen::Vector2f& p) {
+    const Eigen::Vector2f q = (p - g.origin) / g.resolution * float(scale);
+    return cv::Point(int(q.x()), int(g.height * scale - q.y()));
+  };
+  auto polyline = [&](const std::vector<Eigen::Vector2f>& pts, const cv::Scalar& colour) {
+    for (std::size_t k = 1; k < pts.size(); ++k)
+      cv::line(img, px(pts[k - 1]), px(pts[k]), colour, 1, cv::LINE_AA);
+  };
+  polyline(plan.points, cv::Scalar(0, 170, 0));
+  polyline(target, cv::Scalar(0, 0, 220));
+  polyline(robot, cv::Scalar(220, 80, 0));
+  for (const auto& p : search) cv::circle(img, px(p), 3, cv::Scalar(0, 140, 255), -1);
+  if (!robot.empty()) cv::circle(img, px(robot.back()), 4, cv::Scalar(220, 80, 0), -1);
+  if (!target.empty()) cv::circle(img, px(target.back()), 4, cv::Scalar(0, 0, 220), -1);
+  if (!cv::imwrite(path, img)) {
+    *error = "cannot write '" + path + "'";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace pptrack

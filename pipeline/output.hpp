@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "mapping/bfs.hpp"
 #include "pipeline/frame.hpp"
 #include "pipeline/people_detector.hpp"
 
@@ -30,5 +31,13 @@ bool WriteSimilarityPlot(const std::string& path, const std::vector<SimilaritySa
 /// confirmed, red: rejected) to `path` (format from its extension). False + *error on failure.
 bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const DetectionResult& result,
                          std::string* error);
+
+/// @brief map.png: the floor grid (free white, occupied black, unknown grey) with the robot's
+/// (blue) and the target's (red) trajectories, the current plan (green) and the search points
+/// (orange), `scale` pixels per cell, +y up.
+bool WriteMapImage(const std::string& path, const Grid2D& grid,
+                   const std::vector<Eigen::Vector2f>& robot,
+                   const std::vector<Eigen::Vector2f>& target, const Plan& plan,
+                   const std::vector<Eigen::Vector2f>& search, int scale, std::string* error);
 
 }  // namespace pptrack

@@ -150,6 +150,27 @@ bool Build(const std::string& name, Scenario* s) {
     s->robot.points[1].pause_s = float(std::max(0.0, back + 0.5 - ArrivalTime(s->robot, 1)));
     return true;
   }
+  if (name == "follow") {
+    // Closed loop: the target walks a loop around a table in a 10 × 8 m room and the robot, which
+    // starts 2.5 m behind, has to follow it (driven by velocity commands, not by a script).
+    s->frames = 750;
+    AddWalls(&s->boxes, 0.0f, 10.0f, -4.0f, 4.0f, {205, 195, 175});
+    s->boxes.push_back(Furniture(5.2f, 0.3f, 1.4f, 0.8f, 0.75f, {130, 95, 60}));   // table
+    s->boxes.push_back(Furniture(9.3f, -3.3f, 0.8f, 0.8f, 1.2f, {90, 100, 120}));  // cupboard
+    ScriptedPerson target;
+    target.height_m = ex.Uniform(1.70f, 1.82f);
+    target.look = kTargetLook;
+    const float j = ex.Uniform(-0.2f, 0.2f);
+    const float v = ex.Uniform(0.5f, 0.7f);
+    target.track.points = {{{3.0f, 0.0f}, 0, 0}, {{7.5f, -1.6f + j}, v, 0},
+                           {{8.2f, 1.8f}, v, 0}, {{5.0f, 2.6f - j}, v, 1.0f},
+                           {{2.6f, 1.4f}, v, 0}, {{3.0f, -1.2f + j}, v, 0},
+                           {{6.5f, -2.2f}, v, 0}};
+    target.track.start_s = 1.0f;
+    s->people.push_back(target);
+    s->robot.points = {{{0.5f, 0.0f}, 0, 0}};  // waits for its first command
+    return true;
+  }
   if (name == "crowd") {
     // Six people walking independently 2.4–5.4 m in front of the robot in an 8 × 6 m room; they
     // stop, turn, and pass behind each other and the furniture. The robot creeps forward.
@@ -255,8 +276,8 @@ SimWorld Scenario::WorldAt(double t) const {
 }
 
 const std::vector<std::string>& ScenarioNames() {
-  static const std::vector<std::string> names = {"normal",       "lighting", "occlusion",
-                                                 "interference", "loss",     "crowd"};
+  static const std::vector<std::string> names = {"normal", "lighting", "occlusion", "interference",
+                                                 "loss",   "crowd",    "follow"};
   return names;
 }
 

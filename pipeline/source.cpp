@@ -30,6 +30,10 @@ class SimFrameSource final : public FrameSource {
     return sim_->Next(frame, &truth_) ? Status::kFrame : Status::kEnd;
   }
   const std::vector<GroundTruth>* truth() const override { return &truth_; }
+  bool Drive(double v, double w) override {
+    sim_->SetVelocity(v, w);
+    return true;
+  }
   std::optional<std::size_t> size() const override { return std::size_t(sim_->frames()); }
   std::string NextName() const override { return "sim:" + sim_->scenario().name; }
 

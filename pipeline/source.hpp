@@ -24,6 +24,9 @@ class FrameSource {
   virtual std::string NextName() const = 0;
   /// @brief Ground truth of the frame last read, when the source knows it (the simulator).
   virtual const std::vector<GroundTruth>* truth() const { return nullptr; }
+  /// @brief Sends a velocity command to the robot that carries the sensor; false when the source
+  /// cannot move (recordings). The simulator executes it from the next frame on (closed loop).
+  virtual bool Drive(double /*v*/, double /*w*/) { return false; }
 };
 
 /// @brief `sim:SCENARIO?seed=N&frames=M&real=PATH`, a PCD file, or a directory of PCD files.

@@ -207,6 +207,38 @@ TEST_F(CliTest, TrackAndEvalRejectBadInput) {
   EXPECT_NE(r.out.find("gt.csv:2: malformed row"), std::string::npos) << r.out;
 }
 
+TEST_F(CliTest, TrackWithMapDrivesTheSimulatedRobotAndPlanUsesItsMap) {
+  const RunResult r = Pptrack("track 'sim:follow?frames=90' --map --out " + Path("m"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"map.bt", "map.png", "commands.jsonl"})
+    EXPECT_TRUE(fs::exists(dir_ / "m" / f)) << f;
+  std::ifstream in(Path("m/commands.jsonl"));
+  std::stringstream all;
+  all << in.rdbuf();
+  EXPECT_EQ(CountLines(all.str(), "\"mode\":"), 90);
+  EXPECT_GT(CountLines(all.str(), "\"mode\":\"follow\""), 30) << "it follows the target";
+  // The robot moved: the last pose is not where it started (0.5, 0).
+  const std::string last = all.str().substr(all.str().rfind("\"robot\":["));
+  EXPECT_EQ(last.find("\"robot\":[0.5,0.0"), std::string::npos) << last.substr(0, 40);
+
+  // The free floor between the robot's start and the target's is a plan.
+  RunResult p = Pptrack("plan --map " + Path("m/map.bt") + " --from 0.8,0 --to 2.5,0");
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_NE(p.out.find("BFS path"), std::string::npos) << p.out;
+  p = Pptrack("plan --map " + Path("m/map.bt") + " --from 0.8,0 --to 40,0");
+  EXPECT_EQ(p.code, 1);
+  EXPECT_NE(p.out.find("outside the map"), std::string::npos) << p.out;
+  p = Pptrack("plan --map " + Path("m/map.bt") + " --from 0.8 --to 2,0");
+  EXPECT_EQ(p.code, 2);
+  EXPECT_NE(p.out.find("--from and --to take x,y"), std::string::npos) << p.out;
+  p = Pptrack("plan --map " + Path("nothing.bt") + " --from 0,0 --to 2,0");
+  EXPECT_EQ(p.code, 2);
+  EXPECT_NE(p.out.find("cannot open the map"), std::string::npos) << p.out;
+  p = Pptrack("track 'sim:follow?frames=3' --map --map-every 0 --out " + Path("bad"));
+  EXPECT_EQ(p.code, 2);
+  EXPECT_NE(p.out.find("map_every"), std::string::npos) << p.out;
+}
+
 TEST_F(CliTest, FivePeopleWithPclSvm) {
   PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
   PPTRACK_REQUIRE_DATA(svm, "pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml");

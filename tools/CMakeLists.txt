@@ -3,7 +3,7 @@ target_link_libraries(pptrack_pcl_reference PUBLIC pptrack_filters pptrack_peopl
   PRIVATE ${PCL_LIBRARIES})
 
 add_executable(pptrack pptrack.cpp cli_common.cpp detect_command.cpp bench_command.cpp
-  simulate_command.cpp track_command.cpp scenarios_bench.cpp)
+  simulate_command.cpp track_command.cpp scenarios_bench.cpp map_command.cpp)
 target_link_libraries(pptrack PRIVATE pptrack_pipeline pptrack_pcl_reference CLI11::CLI11
   nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_video
   ${PCL_IO_LIBRARIES})

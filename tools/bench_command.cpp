@@ -206,6 +206,8 @@ void AddBenchCommand(CLI::App* app, int* exit_code) {
   AddRenderBench(bench, exit_code);
   AddTrackerBench(bench, exit_code);
   AddScenariosBench(bench, exit_code);
+  AddMapBench(bench, exit_code);
+  AddFollowBench(bench, exit_code);
 }
 
 }  // namespace pptrack::cli

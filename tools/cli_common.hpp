@@ -41,5 +41,8 @@ void AddTrackCommand(CLI::App* app, int* exit_code);
 void AddTrackerBench(CLI::App* bench, int* exit_code);
 void AddScenariosBench(CLI::App* bench, int* exit_code);
 void AddEvalCommand(CLI::App* app, int* exit_code);
+void AddPlanCommand(CLI::App* app, int* exit_code);
+void AddMapBench(CLI::App* bench, int* exit_code);
+void AddFollowBench(CLI::App* bench, int* exit_code);
 
 }  // namespace pptrack::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   pptrack::cli::AddSampleCommand(&app, &exit_code);
   pptrack::cli::AddTrackCommand(&app, &exit_code);
   pptrack::cli::AddEvalCommand(&app, &exit_code);
+  pptrack::cli::AddPlanCommand(&app, &exit_code);
   pptrack::cli::AddSimulateCommand(&app, &exit_code);
   pptrack::cli::AddBenchCommand(&app, &exit_code);
   try {

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "pipeline/mot_io.hpp"
+#include "pipeline/navigation.hpp"
 #include "pipeline/output.hpp"
 #include "pipeline/people_tracking.hpp"
 #include "pipeline/simulator.hpp"
@@ -30,7 +31,21 @@ struct TrackArgs {
   double fps = 30.0;
   TrackerConfig tracker;  // thresholds; target, seed and particles come from the fields above
   DetectorOptions detector;
+  bool map = false;   // map.bt, map.png, commands.jsonl
+  bool drive = true;  // the simulator executes the commands
+  NavigationConfig navigation;
 };
+
+nlohmann::json CommandJson(const NavigationStep& s) {
+  return {{"t", s.command.t},
+          {"v", s.command.v},
+          {"w", s.command.w},
+          {"mode", ToString(s.command.mode)},
+          {"reason", s.command.reason},
+          {"robot", {s.robot.position.x(), s.robot.position.y(), s.robot.yaw}},
+          {"plan_steps", s.plan.reachable ? s.plan.steps : -1},
+          {"map_updated", s.map_updated}};
+}
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
@@ -110,7 +125,21 @@ int RunTrack(const TrackArgs& a) {
     std::cerr << "pptrack track: " << a.out << ": cannot write there\n";
     return 2;
   }
-  std::ofstream gt;
+  std::ofstream gt, commands;
+  std::unique_ptr<Navigator> navigator;
+  if (a.map) {
+    navigator = Navigator::Create(a.navigation, &error);
+    if (!navigator) {
+      std::cerr << "pptrack track: " << error << "\n";
+      return 2;
+    }
+    commands.open(fs::path(a.out) / "commands.jsonl");
+    if (!commands) {
+      std::cerr << "pptrack track: " << a.out << ": cannot write commands.jsonl there\n";
+      return 2;
+    }
+  }
+  std::vector<Eigen::Vector2f> last_search;
   mot << "frame,id,x,y,is_target\n";
   std::vector<SimilaritySample> similarity;
   int frames = 0, failed = 0, target_frames = 0;
@@ -129,6 +158,12 @@ int RunTrack(const TrackArgs& a) {
     const TrackingResult r = tracking->Process(frame);
     if (!r.detection.ok) ++failed;
     jsonl << FrameJson(frame.index, r).dump() << std::endl;  // a line at a time, flushed
+    if (navigator) {
+      const NavigationStep step = navigator->Step(r);
+      commands << CommandJson(step).dump() << std::endl;
+      if (a.drive) source->Drive(step.command.v, step.command.w);
+      if (!r.tracks.search_points.empty()) last_search = r.tracks.search_points;
+    }
     for (const auto& t : r.tracks.tracks) {
       if (t.state != TrackState::kConfirmed && t.state != TrackState::kOccluded) continue;
       char row[128];
@@ -158,15 +193,25 @@ int RunTrack(const TrackArgs& a) {
     std::cerr << "pptrack track: " << error << "\n";
     ++failed;
   }
+  std::string outputs = "tracks.jsonl, tracks_mot.csv, similarity.png";
+  if (navigator) {
+    const fs::path bt = fs::path(a.out) / "map.bt", png = fs::path(a.out) / "map.png";
+    if (!navigator->map().Save(bt.string(), &error) ||
+        !WriteMapImage(png.string(), navigator->Floor(), navigator->robot_path(),
+                       navigator->target_path(), navigator->plan(), last_search, 3, &error)) {
+      std::cerr << "pptrack track: " << error << "\n";
+      ++failed;
+    }
+    outputs += ", commands.jsonl, map.bt, map.png";
+  }
   if (a.target > 0 && !tracking->TrackExisted(a.target)) {
     std::cerr << "pptrack track: --target " << a.target << ": no track " << a.target
               << " was ever created\n";
     return 1;
   }
   std::cerr << "pptrack track: " << frames << " frames, " << failed << " failed, target tracked in "
-            << target_frames << "; results in " << a.out
-            << ": tracks.jsonl, tracks_mot.csv, similarity.png" << (gt.is_open() ? ", gt.csv" : "")
-            << "\n";
+            << target_frames << "; results in " << a.out << ": " << outputs
+            << (gt.is_open() ? ", gt.csv" : "") << "\n";
   return failed ? 1 : 0;
 }
 
@@ -302,9 +347,33 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--forget-target-after", t.target_forget_s,
                   "the target lost this long: deleted [s]")
       ->capture_default_str();
+  cmd->add_option("--merge-distance", t.merge_distance_m,
+                  "two live tracks this close with similar colour are one person [m]; 0: off")
+      ->capture_default_str();
   cmd->add_option("--alert-after", t.search_alert_s,
                   "target lost this long: search failed, alert [s]")
       ->capture_default_str();
+  NavigationConfig& n = args->navigation;
+  cmd->add_flag("--map", args->map,
+                "build the OctoMap and drive: also writes map.bt, map.png, commands.jsonl");
+  cmd->add_flag("!--no-drive", args->drive,
+                "with --map on sim: write the commands but keep the scripted robot path");
+  cmd->add_option("--follow-distance", n.control.follow_distance_m, "kept from the target [m]")
+      ->capture_default_str();
+  cmd->add_option("--action-frames", n.control.action_frames,
+                  "alpha: frames that must agree before a turn / move changes")
+      ->capture_default_str();
+  cmd->add_option("--map-every", n.map_every, "every n-th frame goes into the map")
+      ->capture_default_str();
+  cmd->add_option("--map-resolution", n.map.resolution_m, "octree leaf [m]")->capture_default_str();
+  cmd->add_option("--max-range", n.map.max_range_m, "rays beyond this mark nothing [m]")
+      ->capture_default_str();
+  cmd->add_option("--robot-radius", n.traversability.robot_radius_m, "obstacle inflation [m]")
+      ->capture_default_str();
+  cmd->add_option("--robot-height", n.map.robot_height_m, "obstacles below this height [m]")
+      ->capture_default_str();
+  cmd->add_flag("--unknown-free", n.traversability.unknown_traversable,
+                "unknown cells are traversable");
   args->detector.AddTo(cmd);
   cmd->callback([args, exit_code] { *exit_code = RunTrack(*args); });
 }

@@ -1,0 +1,151 @@
+#include "pipeline/navigation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "filters/validate.hpp"
+
+namespace pptrack {
+
+bool NavigationConfig::IsValid(std::string* error) const {
+  if (!map.IsValid(error) || !traversability.IsValid(error) || !control.IsValid(error))
+    return false;
+  if (map_every < 1 || replan_every < 1)
+    return Violation(error, "navigation map_every, replan_every >= 1");
+  return true;
+}
+
+BasePose BaseFromCamera(const Eigen::Isometry3f& T) {
+  BasePose p;
+  p.position = T.translation().head<2>();
+  const Eigen::Vector3f z = T.linear().col(2);
+  p.yaw = std::atan2(z.y(), z.x());
+  return p;
+}
+
+Navigator::Navigator(const NavigationConfig& config)
+    : config_(config), map_(config.map), controller_(config.control) {}
+
+std::unique_ptr<Navigator> Navigator::Create(const NavigationConfig& config, std::string* error) {
+  if (!config.IsValid(error)) return nullptr;
+  return std::make_unique<Navigator>(config);
+}
+
+const Grid2D& Navigator::Floor() {
+  if (stale_) {
+    floor_ = map_.Project();
+    free_ = Traversable(floor_, config_.traversability);
+    stale_ = false;
+  }
+  return floor_;
+}
+
+const BoolGrid& Navigator::Traversability() {
+  Floor();
+  return free_;
+}
+
+NavigationStep Navigator::Step(const TrackingResult& r) {
+  NavigationStep out;
+  const Eigen::Isometry3f& T = r.T_world_camera;
+  out.robot = BaseFromCamera(T);
+  robot_path_.push_back(out.robot.position);
+  const double t = r.tracks.t;
+
+  // The map: this frame's filtered cloud in the world frame, without the people in it.
+  if (frames_++ % config_.map_every == 0 && r.detection.filtered &&
+      !r.detection.filtered->empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<Eigen::Vector3f> points;
+    points.reserve(r.detection.filtered->size());
+    for (const auto& p : *r.detection.filtered) points.push_back(T * p.getVector3fMap());
+    std::vector<Eigen::Vector2f> people;
+    for (const auto& d : r.inputs) people.push_back(d.position);
+    for (const auto& tr : r.tracks.tracks) people.push_back(tr.x.head<2>());
+    map_.Insert(points, T.translation(), people);
+    stale_ = true;
+    out.map_updated = true;
+    out.map_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  const TrackReport* target = nullptr;
+  for (const auto& tr : r.tracks.tracks)
+    if (tr.is_target) target = &tr;
+  const bool seen =
+      target && (target->state == TrackState::kConfirmed || target->state == TrackState::kOccluded);
+  if (seen) target_path_.push_back(target->x.head<2>());
+
+  ++plan_age_;
+  if (seen) {
+    goto_.reset();
+    search_.clear();
+    const Eigen::Vector2f p = target->x.head<2>();
+    const Eigen::Vector2f goal =
+        FollowGoal(p, out.robot.position, config_.control.follow_distance_m);
+    // Straight at the target while the way is clear; around obstacles by BFS otherwise.
+    const BoolGrid& g = Traversability();
+    bool clear = true;
+    const float len = (goal - out.robot.position).norm();
+    for (float s = 0.3f; s < len && clear && !g.free.empty(); s += 0.5f * g.geometry.resolution) {
+      const Eigen::Vector2i c =
+          g.geometry.CellOf(out.robot.position + (goal - out.robot.position) * (s / len));
+      clear = !g.geometry.Contains(c) || g.Free(c);
+    }
+    if (clear) {
+      plan_ = Plan{};
+      out.command = controller_.Follow(t, out.robot, p);
+    } else {
+      if (plan_age_ >= config_.replan_every) {
+        plan_ = PlanBfs(g, out.robot.position, goal);
+        plan_age_ = 0;
+      }
+      out.command = plan_.reachable
+                        ? controller_.Follow(t, out.robot, p, &plan_)
+                        : controller_.Stop(t, "target behind an obstacle, no way: " + plan_.reason);
+    }
+  } else if (r.tracks.target_lost && !r.tracks.alert && !r.tracks.search_points.empty()) {
+    // §5: visit the search points in their order, the first reachable one first.
+    if (search_ != r.tracks.search_points) {
+      search_ = r.tracks.search_points;
+      search_index_ = 0;
+      plan_age_ = 1 << 20;
+    }
+    if (plan_.reachable && controller_.Reached(out.robot, plan_)) {
+      ++search_index_;
+      plan_age_ = 1 << 20;
+    }
+    if (plan_age_ >= config_.replan_every && search_index_ < int(search_.size())) {
+      int k = -1;
+      const std::vector<Eigen::Vector2f> rest(search_.begin() + search_index_, search_.end());
+      plan_ = PlanFirstReachable(Traversability(), out.robot.position, rest, &k);
+      if (k >= 0) search_index_ += k;
+      plan_age_ = 0;
+    }
+    out.command = search_index_ >= int(search_.size())
+                      ? controller_.Stop(t, "searched every point of the first layer")
+                  : plan_.reachable
+                      ? controller_.Drive(t, out.robot, plan_, DriveMode::kSearch,
+                                          "searching: point " + std::to_string(search_index_ + 1) +
+                                              " of " + std::to_string(search_.size()))
+                      : controller_.Stop(t, "no search point is reachable: " + plan_.reason);
+  } else if (goto_) {
+    if (plan_age_ >= config_.replan_every) {
+      plan_ = PlanBfs(Traversability(), out.robot.position, *goto_);
+      plan_age_ = 0;
+    }
+    out.command =
+        controller_.Drive(t, out.robot, plan_, DriveMode::kGoto, "going to the hand-off place");
+    if (out.command.mode == DriveMode::kStop) goto_.reset();
+  } else {
+    plan_ = Plan{};
+    out.command =
+        controller_.Stop(t, r.tracks.alert ? "target lost, first search layer failed: waiting"
+                            : target       ? "target not in view"
+                                           : "no target yet");
+  }
+  out.plan = plan_;
+  return out;
+}
+
+}  // namespace pptrack

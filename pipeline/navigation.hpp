@@ -1,0 +1,76 @@
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mapping/controller.hpp"
+#include "mapping/occupancy.hpp"
+#include "pipeline/people_tracking.hpp"
+
+namespace pptrack {
+
+/// @brief Settings of mapping + planning + control.
+struct NavigationConfig {
+  OccupancyConfig map;
+  TraversabilityConfig traversability;
+  ControlConfig control;
+  /// The map takes every this-many-th frame: ray casting a VGA frame costs more than detecting
+  /// people in it (../shared/ANCHORS.md), and the room changes slower than the people.
+  int map_every = 5;
+  int replan_every = 10;  ///< search / go-to paths are planned again this often [frames]
+  bool IsValid(std::string* error) const;
+};
+
+/// @brief What the navigation did with one frame.
+struct NavigationStep {
+  Command command;
+  BasePose robot;
+  Plan plan;                 ///< the path being driven (empty when none)
+  bool map_updated = false;  ///< this frame went into the map
+  double map_ms = 0;         ///< time spent inserting it
+};
+
+/// @brief The robot's map and motion: OctoMap from the filtered clouds (people left out), the
+/// floor grid, BFS plans and velocity commands — follow the target while it is seen, drive to the
+/// search points while it is lost (robot-person-tracking.txt §5), go to a given place (hand-off,
+/// cooperative-surveillance.txt §3.2), stop otherwise. The world frame is the tracking's: z up,
+/// floor at z = 0.
+class Navigator {
+ public:
+  explicit Navigator(const NavigationConfig& config);
+  /// @brief nullptr + *error for a bad config.
+  static std::unique_ptr<Navigator> Create(const NavigationConfig& config, std::string* error);
+
+  NavigationStep Step(const TrackingResult& tracking);
+  /// @brief Drive to this place (world floor) until reached or the target is seen.
+  void GoTo(const Eigen::Vector2f& goal) { goto_ = goal; }
+
+  const OccupancyMap& map() const { return map_; }
+  /// @brief The traversable grid of the current map (projected when the map changed).
+  const BoolGrid& Traversability();
+  const Grid2D& Floor();
+  const std::vector<Eigen::Vector2f>& robot_path() const { return robot_path_; }
+  const std::vector<Eigen::Vector2f>& target_path() const { return target_path_; }
+  const Plan& plan() const { return plan_; }
+
+ private:
+  NavigationConfig config_;
+  OccupancyMap map_;
+  Controller controller_;
+  Grid2D floor_;
+  BoolGrid free_;
+  bool stale_ = true;
+  int frames_ = 0;
+  Plan plan_;
+  int plan_age_ = 1 << 20;
+  int search_index_ = 0;  // the search point being driven to
+  std::vector<Eigen::Vector2f> search_;
+  std::optional<Eigen::Vector2f> goto_;
+  std::vector<Eigen::Vector2f> robot_path_, target_path_;
+};
+
+/// @brief The robot base's pose on the floor from the camera's: its position under the camera,
+/// heading along the optical axis.
+BasePose BaseFromCamera(const Eigen::Isometry3f& T_world_camera);
+
+}  // namespace pptrack
