@@ -67,7 +67,11 @@ Command Controller::Shape(double t, float v_set, float w_set, int move_judgement
   // The action gives the direction; the set-point its size (zero when the two disagree).
   const float v_want = move == 0 || move * v_set <= 0 ? 0.0f : v_set;
   const float w_want = turn == 0 || turn * w_set <= 0 ? 0.0f : w_set;
-  v_ = StepTowards(v_, std::clamp(v_want, -config_.v_max, config_.v_max), config_.a_max * dt);
+  float v_lo = -config_.v_max, v_hi = config_.v_max;
+  if (block_fwd_) v_lo = std::min(v_lo, 0.0f), v_hi = 0.0f, v_ = std::min(v_, 0.0f);
+  if (block_back_) v_lo = 0.0f, v_ = std::max(v_, 0.0f);
+  block_fwd_ = block_back_ = false;
+  v_ = StepTowards(v_, std::clamp(v_want, v_lo, v_hi), config_.a_max * dt);
   w_ = StepTowards(w_, std::clamp(w_want, -config_.w_max, config_.w_max), config_.dw_max * dt);
   Command c;
   c.t = t;
@@ -79,14 +83,15 @@ Command Controller::Shape(double t, float v_set, float w_set, int move_judgement
 }
 
 Command Controller::Follow(double t, const BasePose& robot, const Eigen::Vector2f& target,
-                           const Plan* path) {
+                           const Eigen::Vector2f& target_velocity, const Plan* path) {
   if (path && path->reachable && path->points.size() > 2)
     return Drive(t, robot, *path, DriveMode::kFollow, "following the target around an obstacle");
   const Eigen::Vector2f d = target - robot.position;
   const float bearing = WrapAngle(std::atan2(d.y(), d.x()) - robot.yaw);
   // Distance along the heading: backing off only makes sense for a target in front.
   const float error = d.norm() * std::cos(bearing) - config_.follow_distance_m;
-  const float v = config_.k_v * error;
+  const Eigen::Vector2f heading(std::cos(robot.yaw), std::sin(robot.yaw));
+  const float v = config_.k_v * error + target_velocity.dot(heading);
   const float w = config_.k_w * bearing;
   return Shape(t, std::abs(bearing) > config_.turn_in_place_rad ? 0.0f : v, w,
                Sign(error, config_.move_deadband_m), Sign(bearing, config_.turn_deadband_rad),

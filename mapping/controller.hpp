@@ -21,8 +21,8 @@ struct ControlConfig {
   /// Kept from the target. robot-person-tracking.txt §6.1 keeps 0.8 m, but a Kinect-class camera
   /// (49° vertical field of view) sees a whole 1.8 m person only from about 2 m on — at 1 m
   /// height its feet leave the image below 2.2 m and the detector's HOG confirmation fails — so
-  /// the default keeps 2.5 m. [m]
-  float follow_distance_m = 2.5f;
+  /// the default keeps 3 m (2.5 m came within 2.2 m when the target turned: `bench follow`). [m]
+  float follow_distance_m = 3.0f;
   /// Action threshold α (cooperative-surveillance.txt §3.3): a turn or a move changes only after
   /// this many consecutive frames judge the same.
   int action_frames = 3;
@@ -58,13 +58,20 @@ class Controller {
   explicit Controller(const ControlConfig& config) : config_(config) {}
   /// @brief Keep the target centred (turn) and at the follow distance (forward / backward).
   /// With a `path` to the follow goal (an obstacle in between), steer along it instead.
+  /// `target_velocity` (world, from the track) feeds forward: the robot matches the target's
+  /// speed along the line of sight instead of lagging by speed / k_v.
   Command Follow(double t, const BasePose& robot, const Eigen::Vector2f& target,
+                 const Eigen::Vector2f& target_velocity = Eigen::Vector2f::Zero(),
                  const Plan* path = nullptr);
   /// @brief Drive along a planned path (search, go-to); stops at its end.
   Command Drive(double t, const BasePose& robot, const Plan& path, DriveMode mode,
                 const std::string& reason);
   /// @brief Decelerate to a stop (within the acceleration limits).
   Command Stop(double t, const std::string& reason);
+  /// @brief For the next command only: no motion forward / backward (an obstacle or unknown
+  /// space within the stopping distance). A blocked direction stops at once, past the
+  /// acceleration limit: a collision costs more than a jerk.
+  void Block(bool forward, bool backward) { block_fwd_ = forward, block_back_ = backward; }
   /// @brief Whether the path's goal is within goal_reached_m.
   bool Reached(const BasePose& robot, const Plan& path) const;
   const ControlConfig& config() const { return config_; }
@@ -81,6 +88,7 @@ class Controller {
   Axis move_, turn_;
   float v_ = 0, w_ = 0;
   double last_t_ = -1;
+  bool block_fwd_ = false, block_back_ = false;
 };
 
 }  // namespace pptrack

@@ -19,6 +19,7 @@ Eigen::Vector2f GridGeometry::CenterOf(const Eigen::Vector2i& c) const {
 bool TraversabilityConfig::IsValid(std::string* error) const {
   if (!(robot_radius_m >= 0 && robot_radius_m < 5))
     return Violation(error, "0 <= robot_radius_m < 5");
+  if (!(clearance_m >= 0 && clearance_m < 5)) return Violation(error, "0 <= clearance_m < 5");
   return true;
 }
 
@@ -32,7 +33,8 @@ BoolGrid Traversable(const Grid2D& grid, const TraversabilityConfig& config) {
   for (std::size_t i = 0; i < grid.cells.size(); ++i)
     occupied.data[i] = grid.cells[i] == Cell::kOccupied ? 255 : 0;
   // A cell is blocked when an obstacle lies within the robot's radius of its centre.
-  const int r = int(std::floor(config.robot_radius_m / g.resolution + 1e-4f));
+  const int r =
+      int(std::floor((config.robot_radius_m + config.clearance_m) / g.resolution + 1e-4f));
   if (r > 0) {
     const cv::Mat disc =
         cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));

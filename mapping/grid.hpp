@@ -50,7 +50,8 @@ struct BoolGrid {
 
 /// @brief How the floor grid becomes the boolean array.
 struct TraversabilityConfig {
-  float robot_radius_m = 0.25f;      ///< obstacles are inflated by this much
+  float robot_radius_m = 0.25f;      ///< obstacles are inflated by this much ...
+  float clearance_m = 0.1f;          ///< ... plus this margin, so that paths keep clear of them
   bool unknown_traversable = false;  ///< unknown cells count as free (exploring) or not (safe)
   bool IsValid(std::string* error) const;
 };

@@ -35,6 +35,10 @@ const Grid2D& Navigator::Floor() {
   if (stale_) {
     floor_ = map_.Project();
     free_ = Traversable(floor_, config_.traversability);
+    TraversabilityConfig body = config_.traversability;
+    body.clearance_m = 0.0f;
+    body.unknown_traversable = false;
+    safe_ = Traversable(floor_, body);
     stale_ = false;
   }
   return floor_;
@@ -43,6 +47,18 @@ const Grid2D& Navigator::Floor() {
 const BoolGrid& Navigator::Traversability() {
   Floor();
   return free_;
+}
+
+bool Navigator::ClearAhead(const BasePose& robot, float distance) {
+  Floor();
+  if (safe_.free.empty()) return false;  // no map yet: nothing is known to be clear
+  const Eigen::Vector2f dir(std::cos(robot.yaw), std::sin(robot.yaw));
+  const float step = 0.5f * safe_.geometry.resolution;
+  for (float s = 0.0f; s <= std::abs(distance); s += step) {
+    const Eigen::Vector2i c = safe_.geometry.CellOf(robot.position + dir * (distance < 0 ? -s : s));
+    if (!safe_.Free(c) && c != safe_.geometry.CellOf(robot.position)) return false;
+  }
+  return true;
 }
 
 NavigationStep Navigator::Step(const TrackingResult& r) {
@@ -77,6 +93,10 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
   if (seen) target_path_.push_back(target->x.head<2>());
 
   ++plan_age_;
+  // Stop check: the stopping distance at full speed, plus a margin, must be clear.
+  const ControlConfig& cc = config_.control;
+  const float stop_m = cc.v_max * cc.v_max / (2 * cc.a_max) + 0.15f;
+  controller_.Block(!ClearAhead(out.robot, stop_m), !ClearAhead(out.robot, -stop_m));
   if (seen) {
     goto_.reset();
     search_.clear();
@@ -94,14 +114,14 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
     }
     if (clear) {
       plan_ = Plan{};
-      out.command = controller_.Follow(t, out.robot, p);
+      out.command = controller_.Follow(t, out.robot, p, target->x.tail<2>());
     } else {
       if (plan_age_ >= config_.replan_every) {
         plan_ = PlanBfs(g, out.robot.position, goal);
         plan_age_ = 0;
       }
       out.command = plan_.reachable
-                        ? controller_.Follow(t, out.robot, p, &plan_)
+                        ? controller_.Follow(t, out.robot, p, target->x.tail<2>(), &plan_)
                         : controller_.Stop(t, "target behind an obstacle, no way: " + plan_.reason);
     }
   } else if (r.tracks.target_lost && !r.tracks.alert && !r.tracks.search_points.empty()) {

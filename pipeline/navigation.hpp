@@ -52,13 +52,17 @@ class Navigator {
   const std::vector<Eigen::Vector2f>& robot_path() const { return robot_path_; }
   const std::vector<Eigen::Vector2f>& target_path() const { return target_path_; }
   const Plan& plan() const { return plan_; }
+  /// @brief Whether the robot may move `distance` metres forward (+) or backward (−) in a
+  /// straight line without touching an obstacle or entering unknown space.
+  bool ClearAhead(const BasePose& robot, float distance);
 
  private:
   NavigationConfig config_;
   OccupancyMap map_;
   Controller controller_;
   Grid2D floor_;
-  BoolGrid free_;
+  BoolGrid free_;  // for planning: inflated by radius + clearance, unknown as configured
+  BoolGrid safe_;  // for the stop check: inflated by the radius, unknown blocked
   bool stale_ = true;
   int frames_ = 0;
   Plan plan_;

@@ -219,7 +219,9 @@ TEST_F(RoomMap, RaysClearFreeSpaceWallsAreOccupiedTheOutsideUnknown) {
 }
 
 TEST_F(RoomMap, TheDoorwayIsPassableTheNarrowGapIsNot) {
-  const BoolGrid grid = Traversable(map_->Project(), TraversabilityConfig{});  // r = 0.25 m
+  TraversabilityConfig robot;  // r = 0.25 m, no clearance: the gap test is about the robot itself
+  robot.clearance_m = 0.0f;
+  const BoolGrid grid = Traversable(map_->Project(), robot);
   const Plan to_b2 = PlanBfs(grid, {1.0f, 0.0f}, {5.0f, 1.0f});
   ASSERT_TRUE(to_b2.reachable) << to_b2.reason;
   bool through_door = false;
@@ -234,6 +236,7 @@ TEST_F(RoomMap, TheDoorwayIsPassableTheNarrowGapIsNot) {
   // A thin robot fits through the gap (the wall ends blur by a voxel: 0.2 m of it is free).
   TraversabilityConfig thin;
   thin.robot_radius_m = 0.05f;
+  thin.clearance_m = 0.0f;
   EXPECT_TRUE(PlanBfs(Traversable(map_->Project(), thin), {1.0f, 0.0f}, {5.0f, -1.0f}).reachable);
 }
 
@@ -287,6 +290,7 @@ void Move(BasePose* p, const Command& c, float dt) {
 
 TEST(Controller, FollowsAStandingTargetToTheFollowDistanceWithinTheLimits) {
   ControlConfig cfg;
+  cfg.follow_distance_m = 0.8f;  // the paper's distance: 2.55 m to close
   Controller ctl(cfg);
   BasePose robot;  // at the origin facing +x; the target ahead-left
   const Eigen::Vector2f target(3.0f, 1.5f);

@@ -210,6 +210,7 @@ float BoxDistance(const SimBox& b, const Eigen::Vector2f& p) {
 struct FollowTrial {
   double in_view = 0, median_distance = 0;
   int collisions = 0, losses = 0, reacquired = 0, search_frames = 0;
+  std::string first_collision;  // what was hit, when
   std::string error;
 };
 
@@ -238,13 +239,22 @@ FollowTrial RunClosedLoop(const std::string& scenario, std::uint32_t seed,
     ++frames;
     seen += target.has_box && target.visible_fraction >= 0.25f;
     distance.push_back((target.position - robot).norm());
-    bool hit = false;
-    for (const SimBox& b : sim->scenario().boxes)
-      hit |= b.min.z() < nav.map.robot_height_m &&
-             BoxDistance(b, robot) < nav.traversability.robot_radius_m;
-    for (std::size_t i = 0; i < truth.size(); ++i)
-      hit |= (truth[i].position - robot).norm() < nav.traversability.robot_radius_m + 0.2f;
-    out.collisions += hit && !colliding;  // count contacts, not frames in contact
+    std::string with;
+    for (std::size_t b = 0; b < sim->scenario().boxes.size(); ++b) {
+      const SimBox& box = sim->scenario().boxes[b];
+      if (box.min.z() < nav.map.robot_height_m &&
+          BoxDistance(box, robot) < nav.traversability.robot_radius_m)
+        with = "box " + std::to_string(b);
+    }
+    for (const GroundTruth& g : truth)  // a person's body: 0.2 m around their floor position
+      if ((g.position - robot).norm() < nav.traversability.robot_radius_m + 0.2f)
+        with = "person " + std::to_string(g.id);
+    const bool hit = !with.empty();
+    if (hit && !colliding) {  // count contacts, not frames in contact
+      ++out.collisions;
+      out.first_collision += (out.first_collision.empty() ? "" : ", ") + with +
+                             " at t=" + std::to_string(int(truth[0].t)) + " s";
+    }
     colliding = hit;
     out.search_frames += step.command.mode == DriveMode::kSearch;
     if (r.tracks.target_lost && !was_lost) ++out.losses;
@@ -283,9 +293,9 @@ int RunFollowBench(const FollowArgs& a) {
         std::cerr << "pptrack bench follow: " << f.error << "\n";
         return 2;
       }
-      std::printf("  %-8s %5d %8.1f%% %14.2f %11d %7d %11d %14d   (%.0f s)\n", scenario, s,
+      std::printf("  %-8s %5d %8.1f%% %14.2f %11d %7d %11d %14d   (%.0f s) %s\n", scenario, s,
                   100 * f.in_view, f.median_distance, f.collisions, f.losses, f.reacquired,
-                  f.search_frames, Ms(t0) / 1000);
+                  f.search_frames, Ms(t0) / 1000, f.first_collision.c_str());
       std::fflush(stdout);
       if (std::string(scenario) == "follow")
         follow_ok += f.in_view >= 0.95 && f.collisions == 0 &&
