@@ -25,6 +25,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(octomap 1.9 REQUIRED)
+find_package(yaml-cpp 0.7 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
 

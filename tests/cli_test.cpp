@@ -239,6 +239,42 @@ TEST_F(CliTest, TrackWithMapDrivesTheSimulatedRobotAndPlanUsesItsMap) {
   EXPECT_NE(p.out.find("map_every"), std::string::npos) << p.out;
 }
 
+TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {
+  RunResult d = Pptrack("config dump");
+  ASSERT_EQ(d.code, 0) << d.out;
+  EXPECT_NE(d.out.find("gamma: 0.9  # Eq. 20 weight of motion"), std::string::npos) << d.out;
+  std::ofstream(Path("c.yaml")) << "tracker:\n  gamma: 0.5\n  particles: 50\nconfirm-hits: 2\n";
+  RunResult r = Pptrack("track 'sim:normal?frames=5' --classifier none --config " + Path("c.yaml") +
+                        " --particles 70 --out " + Path("o"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(Path("o/config.yaml"));
+  std::stringstream used;
+  used << in.rdbuf();
+  EXPECT_NE(used.str().find("\ngamma: 0.5 "), std::string::npos) << "from the file";
+  EXPECT_NE(used.str().find("\nparticles: 70 "), std::string::npos) << "the flag wins";
+  EXPECT_NE(used.str().find("\nconfirm-hits: 2 "), std::string::npos);
+  // The recorded file runs again as it is.
+  r = Pptrack("track 'sim:normal?frames=5' --config " + Path("o/config.yaml") + " --out " +
+              Path("o2"));
+  EXPECT_EQ(r.code, 0) << r.out;
+
+  std::ofstream(Path("typo.yaml")) << "gamma: 0.5\ngama: 0.4\n";
+  r = Pptrack("track sim:normal --config " + Path("typo.yaml") + " --out " + Path("x"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("typo.yaml:2: unknown key 'gama'"), std::string::npos) << r.out;
+  std::ofstream(Path("range.yaml")) << "gamma: -1\n";
+  r = Pptrack("track sim:normal --config " + Path("range.yaml") + " --out " + Path("x"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("gamma, alpha, beta >= 0"), std::string::npos) << r.out;
+  std::ofstream(Path("flag.yaml")) << "map: sometimes\n";
+  r = Pptrack("track sim:normal --config " + Path("flag.yaml") + " --out " + Path("x"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("'map' is a flag"), std::string::npos) << r.out;
+  r = Pptrack("track sim:normal --config " + Path("missing.yaml") + " --out " + Path("x"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("cannot open the config file"), std::string::npos) << r.out;
+}
+
 TEST_F(CliTest, FivePeopleWithPclSvm) {
   PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
   PPTRACK_REQUIRE_DATA(svm, "pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml");

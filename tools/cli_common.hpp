@@ -42,6 +42,7 @@ void AddTrackerBench(CLI::App* bench, int* exit_code);
 void AddScenariosBench(CLI::App* bench, int* exit_code);
 void AddEvalCommand(CLI::App* app, int* exit_code);
 void AddPlanCommand(CLI::App* app, int* exit_code);
+void AddConfigCommand(CLI::App* app, int* exit_code);
 void AddMapBench(CLI::App* bench, int* exit_code);
 void AddFollowBench(CLI::App* bench, int* exit_code);
 

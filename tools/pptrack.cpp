@@ -1,7 +1,11 @@
 // pptrack: the command line. Each subcommand lives in its own file.
 #include <pcl/console/print.h>
 
+#include <algorithm>
+#include <iostream>
+
 #include "tools/cli_common.hpp"
+#include "tools/config_file.hpp"
 
 int main(int argc, char** argv) {
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // pptrack reports errors itself
@@ -15,8 +19,18 @@ int main(int argc, char** argv) {
   pptrack::cli::AddPlanCommand(&app, &exit_code);
   pptrack::cli::AddSimulateCommand(&app, &exit_code);
   pptrack::cli::AddBenchCommand(&app, &exit_code);
+  pptrack::cli::AddConfigCommand(&app, &exit_code);
+  // `track --config FILE`: the file's settings become flags placed before the user's own, so the
+  // command line overrides the file.
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string error;
+  if (!pptrack::cli::ExpandConfig(app, "track", &args, &error)) {
+    std::cerr << "pptrack track: " << error << "\n";
+    return 2;
+  }
+  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
   try {
-    app.parse(argc, argv);
+    app.parse(args);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }

@@ -15,6 +15,7 @@
 #include "pipeline/simulator.hpp"
 #include "pipeline/source.hpp"
 #include "tools/cli_common.hpp"
+#include "tools/config_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,8 +32,10 @@ struct TrackArgs {
   double fps = 30.0;
   TrackerConfig tracker;  // thresholds; target, seed and particles come from the fields above
   DetectorOptions detector;
-  bool map = false;   // map.bt, map.png, commands.jsonl
-  bool drive = true;  // the simulator executes the commands
+  std::string config_path;  // read before parsing (ExpandConfig); declared for --help
+  std::string config_yaml;  // every option's value in use, written to the results
+  bool map = false;         // map.bt, map.png, commands.jsonl
+  bool drive = true;        // the simulator executes the commands
   NavigationConfig navigation;
 };
 
@@ -125,6 +128,7 @@ int RunTrack(const TrackArgs& a) {
     std::cerr << "pptrack track: " << a.out << ": cannot write there\n";
     return 2;
   }
+  std::ofstream(fs::path(a.out) / "config.yaml") << a.config_yaml;  // the run can be repeated
   std::ofstream gt, commands;
   std::unique_ptr<Navigator> navigator;
   if (a.map) {
@@ -193,7 +197,7 @@ int RunTrack(const TrackArgs& a) {
     std::cerr << "pptrack track: " << error << "\n";
     ++failed;
   }
-  std::string outputs = "tracks.jsonl, tracks_mot.csv, similarity.png";
+  std::string outputs = "config.yaml, tracks.jsonl, tracks_mot.csv, similarity.png";
   if (navigator) {
     const fs::path bt = fs::path(a.out) / "map.bt", png = fs::path(a.out) / "map.png";
     if (!navigator->map().Save(bt.string(), &error) ||
@@ -316,6 +320,11 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   auto args = std::make_shared<TrackArgs>();
   CLI::App* cmd = app->add_subcommand(
       "track", "Detect and track people in the world frame; one of them is the target");
+  // A flag given twice (by --config and on the command line) keeps the last: the command line.
+  cmd->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  cmd->add_option("--config", args->config_path,
+                  "YAML file of these options (option: value, names as the flags without --, "
+                  "optionally in sections); flags override it; `pptrack config dump` prints one");
   cmd->add_option("input", args->input, "PCD file, directory, or sim:SCENARIO?seed=N")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();
@@ -375,7 +384,10 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   cmd->add_flag("--unknown-free", n.traversability.unknown_traversable,
                 "unknown cells are traversable");
   args->detector.AddTo(cmd);
-  cmd->callback([args, exit_code] { *exit_code = RunTrack(*args); });
+  cmd->callback([args, exit_code, cmd] {
+    args->config_yaml = ConfigYaml(*cmd, false);
+    *exit_code = RunTrack(*args);
+  });
 }
 
 void AddEvalCommand(CLI::App* app, int* exit_code) {
@@ -389,6 +401,17 @@ void AddEvalCommand(CLI::App* app, int* exit_code) {
                   "ground truth counts when at least this fraction is visible")
       ->capture_default_str();
   cmd->callback([args, exit_code] { *exit_code = RunEval(*args); });
+}
+
+void AddConfigCommand(CLI::App* app, int* exit_code) {
+  CLI::App* config = app->add_subcommand("config", "Configuration files");
+  config->require_subcommand(1);
+  CLI::App* dump = config->add_subcommand(
+      "dump", "Print a YAML file of every `pptrack track` option with its default and meaning");
+  dump->callback([app, exit_code] {
+    std::cout << ConfigYaml(*app->get_subcommand("track"), true);
+    *exit_code = 0;
+  });
 }
 
 }  // namespace pptrack::cli

@@ -1,0 +1,130 @@
+#include "tools/config_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace pptrack::cli {
+namespace {
+
+bool Skipped(const CLI::Option* o) {
+  return o->get_lnames().empty() || o->check_lname("help") || o->check_lname("config");
+}
+
+std::string Scalar(const std::string& v) {
+  YAML::Emitter e;
+  e << v;
+  return e.c_str();
+}
+
+bool Flatten(const YAML::Node& map, const std::string& path, const CLI::App& cmd,
+             std::vector<std::string>* tokens, std::string* error) {
+  for (const auto& kv : map) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    const std::string where = path + ":" + std::to_string(kv.first.Mark().line + 1);
+    if (v.IsMap()) {  // a section: its keys are options too
+      if (!Flatten(v, path, cmd, tokens, error)) return false;
+      continue;
+    }
+    const CLI::Option* o = cmd.get_option_no_throw("--" + key);
+    if (!o || Skipped(o)) {
+      *error = where + ": unknown key '" + key + "' (no option --" + key + " of pptrack " +
+               cmd.get_name() + "; `pptrack config dump` lists them)";
+      return false;
+    }
+    if (o->get_expected_min() == 0) {  // a flag
+      bool on = false;
+      if (!v.IsScalar() || !YAML::convert<bool>::decode(v, on)) {
+        *error = where + ": '" + key + "' is a flag: true or false";
+        return false;
+      }
+      if (on) tokens->push_back("--" + key);
+      continue;
+    }
+    std::string value;
+    if (v.IsSequence()) {  // lists are comma-separated on the command line
+      for (const auto& item : v) value += (value.empty() ? "" : ",") + item.as<std::string>();
+    } else if (v.IsScalar()) {
+      value = v.as<std::string>();
+    } else {
+      *error = where + ": '" + key + "' has no value";
+      return false;
+    }
+    tokens->push_back("--" + key);
+    tokens->push_back(value);
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ConfigTokens(const std::string& path, const CLI::App& cmd, std::vector<std::string>* tokens,
+                  std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = "cannot open the config file '" + path + "'";
+    return false;
+  }
+  try {
+    const YAML::Node root = YAML::Load(in);
+    if (root.IsNull()) return true;  // an empty file changes nothing
+    if (!root.IsMap()) {
+      *error = path + ": a config file is a map of option: value";
+      return false;
+    }
+    return Flatten(root, path, cmd, tokens, error);
+  } catch (const YAML::Exception& e) {
+    *error = path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg;
+    return false;
+  }
+}
+
+std::string ConfigYaml(const CLI::App& cmd, bool defaults_only) {
+  std::ostringstream out;
+  out << "# pptrack " << cmd.get_name()
+      << ": every option (flags on the command line override this file)\n";
+  for (const CLI::Option* o : cmd.get_options()) {
+    if (Skipped(o)) continue;
+    const std::string& name = o->get_lnames().front();
+    std::string value;
+    if (o->get_expected_min() == 0) {
+      const bool given = !defaults_only && o->count() > 0;
+      value = given ? "true" : "false";
+    } else if (!defaults_only && o->count() > 0) {
+      value = Scalar(o->results().back());  // given twice (file, then flag): the last counts
+    } else if (!o->get_default_str().empty()) {
+      value = Scalar(o->get_default_str());
+    }
+    std::string description = o->get_description();
+    for (char& c : description)
+      if (c == '\n') c = ' ';
+    // No default to show (unset by default): left as a comment, so that the file reads back.
+    out << (value.empty() ? "# " : "") << name << ": " << value << "  # " << description << "\n";
+  }
+  return out.str();
+}
+
+bool ExpandConfig(const CLI::App& app, const std::string& subcommand,
+                  std::vector<std::string>* args, std::string* error) {
+  const std::size_t at = 0;  // the subcommand's name comes first (pptrack has no global options)
+  if (args->empty() || (*args)[at] != subcommand) return true;
+  const CLI::App* cmd = nullptr;
+  for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (c->get_name() == subcommand) cmd = c;
+  if (!cmd) return true;
+  std::string path;
+  for (std::size_t k = at + 1; k < args->size(); ++k) {
+    const std::string& a = (*args)[k];
+    if (a == "--config" && k + 1 < args->size()) path = (*args)[k + 1];
+    if (a.rfind("--config=", 0) == 0) path = a.substr(9);
+  }
+  if (path.empty()) return true;
+  std::vector<std::string> tokens;
+  if (!ConfigTokens(path, *cmd, &tokens, error)) return false;
+  args->insert(args->begin() + std::ptrdiff_t(at) + 1, tokens.begin(), tokens.end());
+  return true;
+}
+
+}  // namespace pptrack::cli
