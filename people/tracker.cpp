@@ -78,17 +78,24 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
   std::vector<std::vector<double>> cost(tracks_.size(),
                                         std::vector<double>(dets.size(), kForbidden));
   std::vector<std::vector<TrackReport>> pair(tracks_.size(), std::vector<TrackReport>(dets.size()));
+  // §6.3 drops the colour term while the target is occluded because what is seen of it then is
+  // partly the occluder. That holds for a detection that is itself partly hidden; a detection in
+  // full view — the person stepping out, or someone else, such as the occluder — has a colour
+  // worth comparing, and ignoring it lets an occluded track take whoever stands in its gate.
+  std::vector<char> det_hidden(dets.size());
+  for (std::size_t j = 0; j < dets.size(); ++j) det_hidden[j] = occluded(dets[j].position);
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Track& tr = *tracks_[i];
-    float g = c.gamma, a = c.alpha, b = c.beta;
     const bool appearance = c.use_appearance;
-    if (!appearance) a = b = 0.0f;
-    if (appearance && tr.state == TrackState::kOccluded) g *= 0.5f, a = 0.0f, b *= 0.5f;  // §6.3
-    if (appearance && tr.state == TrackState::kLost)
-      a += 0.5f * g, b += 0.5f * g, g = 0.0f;  // §6.2
     const Eigen::Vector2f predicted = tr.filter.Mean().head<2>();
     for (std::size_t j = 0; j < dets.size(); ++j) {
       const TrackDetection& d = dets[j];
+      float g = c.gamma, a = c.alpha, b = c.beta;
+      if (!appearance) a = b = 0.0f;
+      if (appearance && tr.state == TrackState::kOccluded && det_hidden[j])
+        g *= 0.5f, a = 0.0f, b *= 0.5f;  // §6.3
+      if (appearance && tr.state == TrackState::kLost)
+        a += 0.5f * g, b += 0.5f * g, g = 0.0f;  // §6.2
       const Eigen::Matrix2f S =
           tr.filter.InnovationCovariance(ObservationNoise(c.voxel_m, d.range_m, c.body_sigma_m));
       const float dm = MahalanobisSquared(d.position, predicted, S);
@@ -102,6 +109,9 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
           continue;
       } else if (dm > c.gate_chi2) {
         continue;
+      } else if (appearance && tr.state == TrackState::kOccluded && !det_hidden[j] && colour &&
+                 dist_c > c.recover_max_color_distance) {
+        continue;  // coming out of occlusion, in full view: only with the track's colour
       }
       TrackReport& r = pair[i][j];
       r.rho_motion = std::clamp(1.0f - dm / c.gate_chi2, 0.0f, 1.0f);  // Eq. (15) on the gate
@@ -168,8 +178,8 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
   // the old one taken back): two live tracks on the same spot with similar colour. The target,
   // else the older track, keeps the person.
   // Likewise a lost target whose return started a new track (the recovery gate was not met on
-  // the first, partial views): a track born after the target was last seen, with its colour, is the target
-  // come back, and the target takes it over (§4.2 ③, colour first; motion is not trusted).
+  // the first, partial views): a track born after the target was last seen, with its colour, is the
+  // target come back, and the target takes it over (§4.2 ③, colour first; motion is not trusted).
   std::vector<char> merged(tracks_.size(), 0);
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& lost = *tracks_[i];

@@ -88,19 +88,63 @@ bool Build(const std::string& name, Scenario* s) {
     s->frames = 360;
     const Track& tt = s->people[0].track;
     const double tc = 6.5;  // the moment of the event [s]
-    const WalkState at_tc = EvaluateTrack(tt, tc), robot_tc = EvaluateTrack(s->robot, tc);
+    const WalkState at_tc = EvaluateTrack(tt, tc);
     if (name == "lighting") {
       Lighting dim{0.45f, {1.0f, 0.85f, 0.65f}}, half{0.8f, {1.0f, 0.95f, 0.9f}};
       s->lighting = {{0.0, Lighting{}}, {4.0, Lighting{}}, {6.0, dim}, {9.0, dim}, {11.0, half}};
     } else if (name == "occlusion") {
-      // Someone crosses between the robot and the target at tc, walking at 1.1 m/s.
+      // A companion joins the target 0.6 m to its left. Someone cuts in between the robot
+      // and the pair and walks ahead of the robot for 2 s; behind them the companion crosses
+      // behind the target to its right side — hidden, so motion alone cannot tell who is who.
+      const double t0 = tc - 1.2, t1 = tc + 0.8;  // the cut-in hides the pair over [t0, t1]
+      ScriptedPerson mate;
+      mate.id = 1;
+      mate.height_m = ex.Uniform(1.60f, 1.85f);
+      mate.look = ex.RandomLook();
+      const double step = 0.25, end = s->frames / 30.0 + 1.0;
+      auto offset = [&](double t) -> Eigen::Vector2f {  // the companion relative to the target
+        const double a = t0 + 0.2, b = t1 - 0.4;        // the swap, inside the hidden time
+        if (t <= a) return {0.0f, 0.6f};
+        if (t >= b) return {0.0f, -0.6f};
+        const float f = float((t - a) / (b - a));
+        return {0.5f * std::sin(float(M_PI) * f), 0.6f * std::cos(float(M_PI) * f)};
+      };
+      const Track tt0 = s->people[0].track;  // a copy: people grows below
+      // The companion waits ahead, beyond the sensor's 5 m, and joins the target as it passes
+      // (so the target is the first person confirmed).
+      const double t_join = tc - 2.5;
+      mate.track.start_s = float(t_join);
+      mate.track.points.push_back({EvaluateTrack(tt0, t_join).position + offset(t_join), 0, 0});
+      for (double t = t_join + step; t < end; t += step) {
+        const Eigen::Vector2f p = EvaluateTrack(tt0, t).position + offset(t);
+        const float len = (p - mate.track.points.back().p).norm();
+        if (len < 1e-3f) {
+          mate.track.points.back().pause_s += float(step);  // standing with the target
+        } else {
+          mate.track.points.push_back({p, len / float(step), 0});
+        }
+      }
+      s->people.push_back(mate);
+      // The one who cuts in: from the right wall to 1.1 m ahead of the robot, on the line to the
+      // pair, along with the robot, and off to the right again.
       ScriptedPerson o;
-      o.id = 1;
+      o.id = 2;
       o.height_m = ex.Uniform(1.65f, 1.85f);
       o.look = ex.RandomLook();
-      const float x = 0.5f * (at_tc.position.x() + robot_tc.position.x());
-      o.track.points = {{{x, -1.45f}, 0, 0}, {{x, 1.45f}, 1.1f, 30.0f}};
-      o.track.start_s = float(tc - 1.45 / 1.1);
+      auto ahead = [&](double t) -> Eigen::Vector2f {
+        const Eigen::Vector2f r = EvaluateTrack(s->robot, t).position;
+        const Eigen::Vector2f pair = EvaluateTrack(tt0, t).position + 0.5f * offset(t);
+        return r + 1.1f * (pair - r).normalized();
+      };
+      const Eigen::Vector2f join = ahead(t0), leave = ahead(t1);
+      const Eigen::Vector2f from(join.x() - 0.6f, -1.45f), to(leave.x() + 0.8f, -1.45f);
+      o.track.points = {{from, 0, 0}, {join, 1.2f, 0}};
+      for (double t = t0 + step; t <= t1 + 1e-6; t += step) {
+        const Eigen::Vector2f p = ahead(t);
+        o.track.points.push_back({p, (p - o.track.points.back().p).norm() / float(step), 0});
+      }
+      o.track.points.push_back({to, 1.2f, 30.0f});
+      o.track.start_s = float(t0 - (join - from).norm() / 1.2f);
       s->people.push_back(o);
     } else if (name == "interference") {
       // A look-alike comes towards the robot and passes close beside the target at tc.

@@ -77,7 +77,7 @@ TEST_F(CliTest, SimulateWritesFramesPosesGroundTruthAndScene) {
   std::ifstream gt(Path("sim/gt.csv"));
   std::stringstream all;
   all << gt.rdbuf();
-  EXPECT_EQ(CountLines(all.str(), ","), 1 + 4 * 2) << "header + 4 frames x 2 people";
+  EXPECT_EQ(CountLines(all.str(), ","), 1 + 4 * 3) << "header + 4 frames x 3 people";
   EXPECT_EQ(all.str().rfind("frame,t,id,x,y,height,visible,u,v,w,h", 0), 0u);
   // The written frames are ordinary PCD files that `detect` reads.
   const RunResult d = Pptrack("detect " + Path("sim") + " --classifier none");

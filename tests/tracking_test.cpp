@@ -384,6 +384,46 @@ TEST(Tracker, ALostTargetTakesOverTheTrackItsReturnStarted) {
   EXPECT_NEAR(f.tracks[0].x[1], 1.5f, 0.1f);
 }
 
+TEST(Tracker, AnOccludedTrackDoesNotTakeSomeoneInFullViewOfAnotherColour) {
+  // The red target is hidden behind something for 1 s; half-way a green person in full view
+  // appears 0.4 m from where the target would be. The occluded track must wait for red.
+  Tracker tracker(TrackerConfig{});
+  int target = -1;
+  for (int k = 0; k < 120; ++k) {
+    const float t = k / 30.0f;
+    const Eigen::Vector2f red(2.0f + 0.5f * t, 0.0f);
+    const bool hidden = k >= 40 && k < 70;
+    std::vector<TrackDetection> d;
+    if (!hidden) {
+      TrackDetection me;
+      me.position = red;
+      me.color = Solid(220, 30, 30);
+      me.rho_hog = 0.7;
+      d.push_back(me);
+    } else if (k >= 55) {  // after half a second of coasting its gate has grown
+      TrackDetection other;
+      other.position = red + Eigen::Vector2f(0.3f, 0.25f);
+      other.color = Solid(30, 200, 30);
+      other.rho_hog = 0.7;
+      d.push_back(other);
+    }
+    // Only the target's spot is hidden (the green person is in full view).
+    const Tracker::Probe behind = [&](const Eigen::Vector2f& p) {
+      return hidden && (p - red).norm() < 0.2f;
+    };
+    const TrackerFrame f = tracker.Update(t, d, behind, kAlways);
+    if (k == 20) target = f.target_id;
+    for (const auto& r : f.tracks)
+      if (r.id == target && hidden) EXPECT_EQ(r.detection, -1) << "frame " << k;
+    if (k > 75) {
+      const auto it = std::find_if(f.tracks.begin(), f.tracks.end(),
+                                   [&](const TrackReport& r) { return r.id == target; });
+      ASSERT_NE(it, f.tracks.end()) << k;
+      EXPECT_LT((it->x.head<2>() - red).norm(), 0.15f) << "frame " << k;
+    }
+  }
+}
+
 TEST(TrackerConfig, Validation) {
   TrackerConfig c;
   std::string error;
