@@ -114,11 +114,12 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
     }
     if (clear) {
       plan_ = Plan{};
+      plan_for_ = DriveMode::kStop;
       out.command = controller_.Follow(t, out.robot, p, target->x.tail<2>());
     } else {
-      if (plan_age_ >= config_.replan_every) {
+      if (Stale(DriveMode::kFollow)) {
         plan_ = PlanBfs(g, out.robot.position, goal);
-        plan_age_ = 0;
+        Planned(DriveMode::kFollow);
       }
       out.command = plan_.reachable
                         ? controller_.Follow(t, out.robot, p, target->x.tail<2>(), &plan_)
@@ -129,18 +130,19 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
     if (search_ != r.tracks.search_points) {
       search_ = r.tracks.search_points;
       search_index_ = 0;
-      plan_age_ = 1 << 20;
+      plan_for_ = DriveMode::kStop;  // a new search: plan afresh
     }
-    if (plan_.reachable && controller_.Reached(out.robot, plan_)) {
+    if (plan_for_ == DriveMode::kSearch && plan_.reachable &&
+        controller_.Reached(out.robot, plan_)) {
       ++search_index_;
-      plan_age_ = 1 << 20;
+      plan_for_ = DriveMode::kStop;  // on to the next point
     }
-    if (plan_age_ >= config_.replan_every && search_index_ < int(search_.size())) {
+    if (Stale(DriveMode::kSearch) && search_index_ < int(search_.size())) {
       int k = -1;
       const std::vector<Eigen::Vector2f> rest(search_.begin() + search_index_, search_.end());
       plan_ = PlanFirstReachable(Traversability(), out.robot.position, rest, &k);
       if (k >= 0) search_index_ += k;
-      plan_age_ = 0;
+      Planned(DriveMode::kSearch);
     }
     out.command = search_index_ >= int(search_.size())
                       ? controller_.Stop(t, "searched every point of the first layer")
@@ -150,15 +152,16 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
                                               " of " + std::to_string(search_.size()))
                       : controller_.Stop(t, "no search point is reachable: " + plan_.reason);
   } else if (goto_) {
-    if (plan_age_ >= config_.replan_every) {
+    if (Stale(DriveMode::kGoto)) {
       plan_ = PlanBfs(Traversability(), out.robot.position, *goto_);
-      plan_age_ = 0;
+      Planned(DriveMode::kGoto);
     }
     out.command =
         controller_.Drive(t, out.robot, plan_, DriveMode::kGoto, "going to the hand-off place");
     if (out.command.mode == DriveMode::kStop) goto_.reset();
   } else {
     plan_ = Plan{};
+    plan_for_ = DriveMode::kStop;
     out.command =
         controller_.Stop(t, r.tracks.alert ? "target lost, first search layer failed: waiting"
                             : target       ? "target not in view"

@@ -65,8 +65,14 @@ class Navigator {
   BoolGrid safe_;  // for the stop check: inflated by the radius, unknown blocked
   bool stale_ = true;
   int frames_ = 0;
+  /// Whether plan_ is for `mode` and young enough to keep driving.
+  bool Stale(DriveMode mode) const {
+    return plan_for_ != mode || plan_age_ >= config_.replan_every;
+  }
+  void Planned(DriveMode mode) { plan_for_ = mode, plan_age_ = 0; }
   Plan plan_;
-  int plan_age_ = 1 << 20;
+  DriveMode plan_for_ = DriveMode::kStop;  // what plan_ leads to (kStop: nothing)
+  int plan_age_ = 0;
   int search_index_ = 0;  // the search point being driven to
   std::vector<Eigen::Vector2f> search_;
   std::optional<Eigen::Vector2f> goto_;
