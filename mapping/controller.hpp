@@ -74,7 +74,6 @@ class Controller {
   void Block(bool forward, bool backward) { block_fwd_ = forward, block_back_ = backward; }
   /// @brief Whether the path's goal is within goal_reached_m.
   bool Reached(const BasePose& robot, const Plan& path) const;
-  const ControlConfig& config() const { return config_; }
 
  private:
   /// The action threshold on one axis: the action follows the judgement after α agreeing frames.

@@ -42,7 +42,6 @@ void OccupancyMap::Insert(const std::vector<Eigen::Vector3f>& points, const Eige
   }
   tree_->insertPointCloud(scan, octomap::point3d(sensor.x(), sensor.y(), sensor.z()),
                           config_.max_range_m, /*lazy_eval=*/false, config_.discretize);
-  ++scans_;
 }
 
 Grid2D OccupancyMap::Project() const {

@@ -56,13 +56,10 @@ class OccupancyMap {
 
   std::size_t MemoryBytes() const;
   std::size_t Leaves() const;
-  std::size_t Scans() const { return scans_; }
-  const OccupancyConfig& config() const { return config_; }
 
  private:
   OccupancyConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
-  std::size_t scans_ = 0;
 };
 
 }  // namespace pptrack

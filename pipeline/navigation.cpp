@@ -33,6 +33,7 @@ std::unique_ptr<Navigator> Navigator::Create(const NavigationConfig& config, std
 
 const Grid2D& Navigator::Floor() {
   if (stale_) {
+    const auto start = std::chrono::steady_clock::now();
     floor_ = map_.Project();
     free_ = Traversable(floor_, config_.traversability);
     TraversabilityConfig body = config_.traversability;
@@ -40,6 +41,8 @@ const Grid2D& Navigator::Floor() {
     body.unknown_traversable = false;
     safe_ = Traversable(floor_, body);
     stale_ = false;
+    grid_ms_ +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   return floor_;
 }
@@ -168,6 +171,8 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
                                            : "no target yet");
   }
   out.plan = plan_;
+  out.grid_ms = grid_ms_;
+  grid_ms_ = 0;
   return out;
 }
 

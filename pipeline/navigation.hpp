@@ -28,6 +28,7 @@ struct NavigationStep {
   Plan plan;                 ///< the path being driven (empty when none)
   bool map_updated = false;  ///< this frame went into the map
   double map_ms = 0;         ///< time spent inserting it
+  double grid_ms = 0;        ///< time spent projecting and inflating the floor grid
 };
 
 /// @brief The robot's map and motion: OctoMap from the filtered clouds (people left out), the
@@ -64,6 +65,7 @@ class Navigator {
   BoolGrid free_;  // for planning: inflated by radius + clearance, unknown as configured
   BoolGrid safe_;  // for the stop check: inflated by the radius, unknown blocked
   bool stale_ = true;
+  double grid_ms_ = 0;
   int frames_ = 0;
   /// Whether plan_ is for `mode` and young enough to keep driving.
   bool Stale(DriveMode mode) const {

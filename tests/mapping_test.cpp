@@ -149,10 +149,6 @@ std::vector<SimBox> Flat() {
   };
 }
 
-struct Survey {
-  std::unique_ptr<OccupancyMap> map;
-};
-
 /// The sensor (1 m high, level) turns on the spot at `spots`, 8 views each, into `map`.
 void Scan(OccupancyMap* map, const SimWorld& world, const std::vector<Eigen::Vector2f>& spots,
           const std::vector<Eigen::Vector2f>& people_to_leave_out) {

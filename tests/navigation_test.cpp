@@ -67,6 +67,26 @@ TEST(Navigator, StopsShortOfAWallBetweenItAndTheTarget) {
   EXPECT_GT(v_max, 0.3f);
 }
 
+TEST(Navigator, GoesToAHandOffPlaceWithoutATarget) {
+  NavigationConfig cfg;
+  cfg.map_every = 1;
+  Navigator nav(cfg);
+  nav.GoTo({2.0f, 0.0f});  // in front, on the floor the rays clear
+  NavigationStep s;
+  float v_max = 0;
+  for (int k = 0; k < 60; ++k) {
+    TrackingResult r = Seen(k / 30.0, 4.0f, 0.0f);
+    r.tracks.tracks.clear();  // nobody in view
+    r.tracks.target_id = -1;
+    s = nav.Step(r);
+    EXPECT_EQ(s.command.mode, DriveMode::kGoto) << k << ": " << s.command.reason;
+    v_max = std::max(v_max, s.command.v);
+  }
+  ASSERT_TRUE(s.plan.reachable) << s.plan.reason;
+  EXPECT_LT((s.plan.points.back() - Eigen::Vector2f(2.0f, 0.0f)).norm(), 0.05f);
+  EXPECT_GT(v_max, 0.3f);
+}
+
 TEST(Navigator, NoTargetMeansStop) {
   Navigator nav(NavigationConfig{});
   TrackingResult r;

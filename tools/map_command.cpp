@@ -187,15 +187,22 @@ int RunMapBench(int repeats) {
         map.Insert(pts, Tc.translation());
         insert_ms += Ms(t0);
       }
+  const auto tp = Clock::now();
   const Grid2D floor = map.Project();
+  const double project_ms = Ms(tp);
+  const auto ti = Clock::now();
+  const BoolGrid free = Traversable(floor, TraversabilityConfig{});
+  const double inflate_ms = Ms(ti);
   int known = 0;
   for (Cell c : floor.cells) known += c != Cell::kUnknown;
   std::printf(
       "20 x 20 m floor at 0.05 m from %d views (voxel 0.06 m): tree %.1f MB (%zu leaves), floor "
-      "grid %d x "
-      "%d with %.0f m^2 known; %.1f ms per view\n",
+      "grid %d x %d with %.0f m^2 known (%.0f m^2 traversable); %.1f ms per view; projection "
+      "%.1f ms, inflation %.1f ms (the navigator does both after each map update)\n",
       views, map.MemoryBytes() / 1048576.0, map.Leaves(), floor.geometry.width,
-      floor.geometry.height, known * 0.0025, insert_ms / views);
+      floor.geometry.height, known * 0.0025,
+      std::count(free.free.begin(), free.free.end(), 1) * 0.0025, insert_ms / views, project_ms,
+      inflate_ms);
   return 0;
 }
 

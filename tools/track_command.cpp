@@ -48,7 +48,8 @@ nlohmann::json CommandJson(const NavigationStep& s) {
           {"robot", {s.robot.position.x(), s.robot.position.y(), s.robot.yaw}},
           {"plan_steps", s.plan.reachable ? s.plan.steps : -1},
           {"map_updated", s.map_updated},
-          {"map_ms", s.map_ms}};
+          {"map_ms", s.map_ms},
+          {"grid_ms", s.grid_ms}};
 }
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
