@@ -60,6 +60,9 @@ bool GroundConfig::IsValid(std::string* error) const {
   if (ransac_iterations < 1) return Violation(error, "ground ransac_iterations >= 1");
   if (min_inliers < 3) return Violation(error, "ground min_inliers >= 3");
   if (!(camera_up.norm() > 0.0f)) return Violation(error, "ground camera_up != 0");
+  if (!(max_refit_deg > 0.0f && max_refit_deg <= 90.0f))
+    return Violation(error, "0 < ground max_refit_deg <= 90");
+  if (!(max_refit_shift_m > 0.0f)) return Violation(error, "ground max_refit_shift_m > 0");
   return true;
 }
 
@@ -132,7 +135,7 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
 }
 
 GroundEstimate RefitGround(const Cloud& cloud, const GroundPlane& previous,
-                           const GroundConfig& config) {
+                           const GroundConfig& config, const GroundPlane* anchor) {
   GroundEstimate out;
   out.plane = previous;
   const auto idx = InlierIndices(cloud, previous, config.inlier_band_m);
@@ -140,6 +143,9 @@ GroundEstimate RefitGround(const Cloud& cloud, const GroundPlane& previous,
   if (int(idx.size()) < config.min_inliers) return out;
   GroundPlane refit;
   if (!FitPlane(cloud, idx, previous, &refit)) return out;
+  if (anchor && (PlaneAngleDeg(refit, *anchor) > config.max_refit_deg ||
+                 std::fabs(refit.coeffs[3] - anchor->coeffs[3]) > config.max_refit_shift_m))
+    return out;
   out.found = true;
   out.plane = refit;
   return out;

@@ -34,6 +34,11 @@ struct GroundConfig {
   int min_inliers = 300;        ///< fewer inliers: no plane / keep the previous; default 300
   std::uint32_t seed = 42;      ///< RANSAC random seed (runs are reproducible)
   Eigen::Vector3f camera_up{0.0f, -1.0f, 0.0f};  ///< "up" in the camera frame (y is down)
+  /// A per-frame refit that leaves the anchor (the first estimate, or the user's plane) by more
+  /// than this is refused and the previous plane kept: a robot's camera is mounted rigidly, and a
+  /// refit on a sliver of floor (a person filling the view) drifts without bound [deg]. 90: off.
+  float max_refit_deg = 5.0f;
+  float max_refit_shift_m = 0.1f;  ///< ... or moves the camera's height by more than this [m]
 
   bool IsValid(std::string* error) const;
 };
@@ -53,9 +58,10 @@ struct GroundEstimate {
 GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& config);
 
 /// @brief Per-frame update (what PCL's people app does): least-squares refit on the points within
-/// the band of `previous`; when fewer than min_inliers, `previous` is kept and found = false.
+/// the band of `previous`; when fewer than min_inliers, or when the refit leaves `anchor` (if
+/// given) by more than max_refit_deg / max_refit_shift_m, `previous` is kept and found = false.
 GroundEstimate RefitGround(const Cloud& cloud, const GroundPlane& previous,
-                           const GroundConfig& config);
+                           const GroundConfig& config, const GroundPlane* anchor = nullptr);
 
 /// @brief Indices of the points whose |height| above `plane` exceeds band_m (the non-ground).
 std::vector<int> AboveGroundIndices(const Cloud& cloud, const GroundPlane& plane, float band_m);

@@ -82,6 +82,32 @@ TEST(Ground, RefitConvergesFromAnOffsetPlaneAndFallsBackWithoutInliers) {
   EXPECT_EQ(kept.plane.coeffs, far.coeffs);
 }
 
+TEST(Ground, ARefitMayNotDriftFromTheAnchor) {
+  // A sliver of floor 1.5–2 m ahead that is 8° steeper than the plane the robot started with (what
+  // a person filling the view leaves, with their feet in it): refit freely, the plane follows it;
+  // anchored to the first plane, the refit is refused and the previous plane kept.
+  Cloud cloud;
+  const float tilt = 8.0f * float(M_PI) / 180.0f;
+  for (float x = -0.5f; x <= 0.5f; x += 0.03f)
+    for (float z = 1.5f; z <= 2.0f; z += 0.03f) {
+      PointT p;
+      p.x = x, p.z = z, p.y = 1.0f + (z - 1.75f) * std::tan(tilt);  // y down: floor 1 m below
+      cloud.push_back(p);
+    }
+  GroundPlane start;  // the camera 1 m above a level floor
+  ASSERT_TRUE(GroundPlane::FromCoefficients({0, -1, 0, 1}, &start));
+  const GroundEstimate free = RefitGround(cloud, start, GroundConfig{});
+  ASSERT_TRUE(free.found);
+  EXPECT_NEAR(PlaneAngleDeg(free.plane, start), 8.0f, 0.5f);
+  const GroundEstimate anchored = RefitGround(cloud, start, GroundConfig{}, &start);
+  EXPECT_FALSE(anchored.found);
+  EXPECT_EQ(anchored.plane.coeffs, start.coeffs);
+  GroundConfig loose;
+  loose.max_refit_deg = 10.0f;
+  loose.max_refit_shift_m = 1.0f;
+  EXPECT_TRUE(RefitGround(cloud, start, loose, &start).found) << "within a looser anchor";
+}
+
 TEST(Ground, AboveGroundDropsTheBand) {
   SyntheticSceneConfig s = DefaultSyntheticScene();
   const Cloud cloud = Voxelized(s);
