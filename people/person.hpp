@@ -23,6 +23,9 @@ struct PersonCandidate {
   ImageBox box;  ///< top..foot, width = height / 2, around center_px [px]
   double confidence = std::numeric_limits<double>::quiet_NaN();  ///< raw HOG+SVM score
   double rho_hog = std::numeric_limits<double>::quiet_NaN();     ///< Eq. (18) similarity in [0,1]
+  /// Cut by the image's top edge: a person too near to be seen whole. HOG cannot confirm such a
+  /// view; it may only update a person already tracked (see PeopleDetector).
+  bool partial = false;
 };
 
 /// @brief Statistics of the points `indices` of `cloud` as a standing person; `box` etc. are filled

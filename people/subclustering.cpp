@@ -136,6 +136,10 @@ bool SubclusterConfig::IsValid(std::string* error) const {
   if (!(bin_size_m > 0.0f)) return Violation(error, "person bin_size_m > 0");
   if (!(head_prominence_m >= 0.0f)) return Violation(error, "person head_prominence_m >= 0");
   if (min_points < 0) return Violation(error, "person min_points >= 0");
+  if (!(partial_min_height_m > 0.0f && partial_min_height_m <= min_height_m))
+    return Violation(error, "0 < person partial_min_height_m <= min_height_m");
+  if (!(partial_max_width_m >= min_width_m))
+    return Violation(error, "person partial_max_width_m >= min_width_m");
   return true;
 }
 
@@ -176,7 +180,13 @@ SubclusterResult SubclusterPeople(const Cloud& cloud, const std::vector<std::vec
 
   // Split clusters that hold several heads.
   for (PersonCandidate& pc : merged) {
-    if (pc.height_m <= cfg.min_height_m || pc.height_m >= cfg.max_height_m) continue;
+    if (pc.height_m <= cfg.min_height_m) {
+      if (pc.height_m >= cfg.partial_min_height_m && pc.width_m >= cfg.min_width_m &&
+          int(pc.indices.size()) > cfg.min_points)
+        result.low.push_back(std::move(pc));
+      continue;
+    }
+    if (pc.height_m >= cfg.max_height_m) continue;
     std::vector<Head> heads;
     if (int(pc.indices.size()) > int(1.5f * cfg.min_points)) {
       heads = FindHeads(cloud, pc.indices, ground, axes, cfg);

@@ -19,6 +19,13 @@ struct SubclusterConfig {
   float bin_size_m = 0.06f;           ///< height-map cell in the ground plane [m]
   float head_prominence_m = 0.12f;    ///< topographic prominence a second head needs [m]
   int min_points = 30;                ///< a sub-cluster needs more points than this
+  /// Report people cut by the image's top edge (too near to be seen whole) as partial views.
+  bool partial_views = true;
+  /// Clusters lower than min_height but at least this high are kept aside (`low`): a person too
+  /// near for the camera to see whole, whose top the image cuts, looks like that [m].
+  float partial_min_height_m = 0.9f;
+  /// A partial view's part above partial_min_height is no wider than this [m] (a wall is).
+  float partial_max_width_m = 0.9f;
 
   bool IsValid(std::string* error) const;
 };
@@ -29,6 +36,9 @@ struct SubclusterResult {
   int clusters_in = 0;                  ///< Euclidean clusters given
   int merged = 0;                       ///< clusters merged into another
   int split = 0;                        ///< clusters split into several people
+  /// Clusters between partial_min_height and min_height, not split: whether one is a person cut
+  /// by the image border is for the caller to say.
+  std::vector<PersonCandidate> low;
 };
 
 /// @brief Clusters → person candidates: drop clusters taller than max_height, merge clusters whose

@@ -103,7 +103,12 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       const float rho_c = colour ? BhattacharyyaCoefficient(tr.model, d.color) : 0.5f;
       const float dist_c = colour ? BhattacharyyaDistance(tr.model, d.color) : 0.5f;
       const float rho_h = std::isnan(d.rho_hog) ? 0.5f : float(d.rho_hog);
-      if (appearance && tr.state == TrackState::kLost) {
+      if (d.partial) {
+        // Only a person already tracked, within the gate, and (with colour) in its colours.
+        if (!Live(tr.state) || dm > c.gate_chi2 ||
+            (appearance && colour && dist_c > c.recover_max_color_distance))
+          continue;
+      } else if (appearance && tr.state == TrackState::kLost) {
         // Recovery: colour first, then HOG (§4.2 ③); motion is not trusted.
         if (!colour || dist_c > c.recover_max_color_distance || rho_h < c.recover_min_rho_hog)
           continue;
@@ -143,7 +148,7 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       } else {
         tr.filter.Update(d.position, R);
       }
-      if (report.rho_color >= c.model_min_rho) tr.model.Blend(d.color, c.model_rate);
+      if (report.rho_color >= c.model_min_rho && !d.partial) tr.model.Blend(d.color, c.model_rate);
       tr.last_seen = t;
       tr.height_m = d.height_m;
       tr.width_m = d.width_m;
@@ -234,7 +239,7 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
 
   // New tentative tracks for the detections nobody took.
   for (std::size_t j = 0; j < dets.size(); ++j) {
-    if (taken[j]) continue;
+    if (taken[j] || dets[j].partial) continue;
     auto tr = std::make_unique<Track>(next_id_++, c);
     tr->filter.Init(dets[j].position, ObservationNoise(c.voxel_m, dets[j].range_m, c.body_sigma_m));
     tr->model = dets[j].color;

@@ -19,6 +19,10 @@ struct TrackDetection {
   float height_m = 1.7f, width_m = 0.5f;
   double rho_hog = std::numeric_limits<double>::quiet_NaN();  ///< Eq. (18); NaN: no HOG
   ColorHistogram color;  ///< empty (mass 0) when the frame has no colour
+  /// A view of part of a person (cut by the image border, unconfirmed by HOG): it may update a
+  /// live track with the track's colour, but never starts, confirms or recovers one, and never
+  /// adapts a colour model.
+  bool partial = false;
 };
 
 /// @brief Settings of the multi-person tracker (robot-person-tracking.txt §3–§5).

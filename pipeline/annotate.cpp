@@ -34,6 +34,7 @@ bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const Dete
   };
   for (const auto& p : r.rejected) draw(p, cv::Scalar(0, 0, 255));
   for (const auto& p : r.people) draw(p, cv::Scalar(0, 220, 0));
+  for (const auto& p : r.partial) draw(p, cv::Scalar(0, 200, 255));
   try {
     if (!cv::imwrite(path, bgr)) {
       *error = path + ": cannot write image";

@@ -47,6 +47,8 @@ std::string DetectionJson(const Frame& frame, const DetectionResult& r) {
   for (const auto& p : r.people) j["people"].push_back(PersonJson(p, r.ground));
   j["rejected"] = nlohmann::json::array();
   for (const auto& p : r.rejected) j["rejected"].push_back(PersonJson(p, r.ground));
+  j["partial"] = nlohmann::json::array();
+  for (const auto& p : r.partial) j["partial"].push_back(PersonJson(p, r.ground));
   j["points"] = {{"in", r.points_in},
                  {"voxel", r.points_filtered},
                  {"above_ground", r.points_above_ground},

@@ -13,6 +13,50 @@ double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+/// True when the image's top edge cuts the candidate: one of its points projects within a voxel's
+/// size (at its depth) of row 0, so what lies above it was outside the view.
+bool CutByTopEdge(const Cloud& cloud, const PersonCandidate& p, const CameraIntrinsics& K,
+                  float leaf_m) {
+  for (int i : p.indices) {
+    const Eigen::Vector3f q = cloud[i].getVector3fMap();
+    if (!(q.z() > 0.1f)) continue;
+    if (K.Project(q).y() <= K.fy * leaf_m / q.z() + 2.0f) return true;
+  }
+  return false;
+}
+
+/// A partial view as a person: the part at least partial_min_height high of the whole cluster
+/// it came from (a person near the robot is often one cluster with the table they pass, which is
+/// lower; a wall cut by the image's top edge splits into head-like strips, but its cluster is
+/// wide) must be person-wide; the candidate is then its points under that part's footprint, grown
+/// by 0.1 m. False when it is not person-sized.
+bool AsPartialPerson(const Cloud& cloud, const GroundPlane& ground, const SubclusterConfig& cfg,
+                     const std::vector<int>& cluster, PersonCandidate* p) {
+  const Eigen::Vector3f n = ground.Normal();
+  const Eigen::Vector3f across = (Eigen::Vector3f::UnitX() - n.x() * n).normalized();
+  const Eigen::Vector3f along = n.cross(across);
+  Eigen::Vector2f lo(1e30f, 1e30f), hi(-1e30f, -1e30f);
+  for (int i : cluster) {
+    const Eigen::Vector3f q = cloud[i].getVector3fMap();
+    if (ground.HeightOf(q) < cfg.partial_min_height_m) continue;
+    const Eigen::Vector2f xy(across.dot(q), along.dot(q));
+    lo = lo.cwiseMin(xy), hi = hi.cwiseMax(xy);
+  }
+  if (!(hi.x() - lo.x() <= cfg.partial_max_width_m)) return false;
+  const float margin = 0.1f;
+  std::vector<int> under;
+  for (int i : p->indices) {
+    const Eigen::Vector3f q = cloud[i].getVector3fMap();
+    const Eigen::Vector2f xy(across.dot(q), along.dot(q));
+    if ((xy.array() >= lo.array() - margin).all() && (xy.array() <= hi.array() + margin).all())
+      under.push_back(i);
+  }
+  if (int(under.size()) <= cfg.min_points) return false;
+  *p = MakeCandidate(cloud, std::move(under), ground);
+  p->partial = true;
+  return true;
+}
+
 }  // namespace
 
 std::unique_ptr<PeopleDetector> PeopleDetector::Create(const PipelineConfig& config,
@@ -34,9 +78,10 @@ std::unique_ptr<PeopleDetector> PeopleDetector::Create(const PipelineConfig& con
 
 void PeopleDetector::ResetGround() {
   ground_.reset();
+  anchor_.reset();
   GroundPlane p;
   if (config_.ground_coeffs && GroundPlane::FromCoefficients(*config_.ground_coeffs, &p))
-    ground_ = p;
+    ground_ = anchor_ = p;
 }
 
 DetectionResult PeopleDetector::Detect(const Frame& frame) {
@@ -68,11 +113,11 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
                 std::to_string(config_.ground.min_inliers) + " inliers; give --ground a,b,c,d)";
       return r;
     }
-    ground_ = est.plane;
+    ground_ = anchor_ = est.plane;
   }
   // Ground removed with the previous plane, then the plane refit on its inliers (PCL's order).
   const std::vector<int> above = AboveGroundIndices(cloud, *ground_, config_.ground.inlier_band_m);
-  const GroundEstimate refit = RefitGround(cloud, *ground_, config_.ground);
+  const GroundEstimate refit = RefitGround(cloud, *ground_, config_.ground, &*anchor_);
   ground_ = refit.plane;
   r.ground = *ground_;
   r.ground_refit = refit.found;
@@ -87,6 +132,25 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
   t = Clock::now();
   SubclusterResult sub = SubclusterPeople(cloud, clusters, *ground_, config_.person);
   for (auto& p : sub.people) ProjectCandidate(frame.intrinsics, &p);
+  // A person nearer than the camera can see whole (at 0.8 m a camera 1 m up sees 0.7–1.3 m of
+  // them): a cluster the top edge cuts. HOG cannot confirm such a view, so it is reported apart,
+  // as partial; the tracker lets it update someone already tracked and never start a track.
+  const float leaf = config_.voxel.leaf_size_m;
+  // The Euclidean cluster each point belongs to, for the partial views' width test.
+  cluster_of_.assign(cloud.size(), -1);
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    for (int i : clusters[c]) cluster_of_[i] = int(c);
+  const auto take_partial = [&](PersonCandidate& p) {
+    if (!config_.person.partial_views || p.indices.empty() || cluster_of_[p.indices[0]] < 0)
+      return false;
+    if (!CutByTopEdge(cloud, p, frame.intrinsics, leaf) ||
+        !AsPartialPerson(cloud, *ground_, config_.person, clusters[cluster_of_[p.indices[0]]], &p))
+      return false;
+    ProjectCandidate(frame.intrinsics, &p);
+    r.partial.push_back(std::move(p));
+    return true;
+  };
+  for (auto& p : sub.low) take_partial(p);
   r.times.subcluster_ms = MsSince(t);
 
   t = Clock::now();
@@ -99,7 +163,8 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
       p.confidence = scores[i];
       p.rho_hog = HogSimilarity(p.confidence, bounds_);  // Eq. (18)
       if (!(p.confidence > min_confidence_)) {
-        r.rejected.push_back(std::move(p));
+        PersonCandidate keep = p;  // as HOG saw it, should it not be a partial view either
+        if (!take_partial(p)) r.rejected.push_back(std::move(keep));
         continue;
       }
     }

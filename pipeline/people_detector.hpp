@@ -23,7 +23,10 @@ struct DetectionResult {
   Cloud::Ptr filtered;                    ///< voxel cloud; candidates' indices point into it
   std::vector<PersonCandidate> people;    ///< confirmed (or all candidates when HOG is off)
   std::vector<PersonCandidate> rejected;  ///< candidates the HOG stage rejected
-  bool hog_applied = false;               ///< false when the frame has no colour or HOG is off
+  /// People cut by the image's top edge (too near to be seen whole): lower than min_height, or
+  /// rejected by HOG, which needs the whole body. Not confirmed; `partial` is set.
+  std::vector<PersonCandidate> partial;
+  bool hog_applied = false;  ///< false when the frame has no colour or HOG is off
   std::size_t points_in = 0, points_filtered = 0, points_above_ground = 0;
   int clusters = 0;
   StageTimes times;
@@ -50,6 +53,8 @@ class PeopleDetector {
   HogBounds bounds_{};
   double min_confidence_ = 0;
   std::optional<GroundPlane> ground_;  // carried from frame to frame
+  std::optional<GroundPlane> anchor_;  // the first estimate or the user's plane: refits stay near
+  std::vector<int> cluster_of_;        // per filtered point: its Euclidean cluster, −1 none
 };
 
 }  // namespace pptrack

@@ -10,6 +10,8 @@ namespace pptrack {
 bool TrackingConfig::IsValid(std::string* error) const {
   if (!detection.IsValid(error) || !tracker.IsValid(error)) return false;
   if (!(occlusion_margin_m > 0)) return Violation(error, "occlusion_margin_m > 0");
+  if (!(body_offset_m >= 0 && body_offset_m < 0.5f))
+    return Violation(error, "0 <= body_offset_m < 0.5");
   return true;
 }
 
@@ -59,10 +61,17 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
     for (std::size_t i = 0; i < cloud->size(); ++i) depth_[i] = (*cloud)[i].z;
   }
   if (out.detection.ok) {
-    for (const PersonCandidate& p : out.detection.people) {
+    std::vector<const PersonCandidate*> seen;
+    for (const PersonCandidate& p : out.detection.people) seen.push_back(&p);
+    for (const PersonCandidate& p : out.detection.partial) seen.push_back(&p);
+    for (const PersonCandidate* c : seen) {
+      const PersonCandidate& p = *c;
       TrackDetection d;
+      d.partial = p.partial;
       const Eigen::Vector3f w = out.T_world_camera * p.foot;
+      const Eigen::Vector2f ray = w.head<2>() - out.T_world_camera.translation().head<2>();
       d.position = w.head<2>();
+      if (ray.norm() > 1e-3f) d.position += ray.normalized() * config_.body_offset_m;
       d.range_m = p.foot.norm();
       d.height_m = p.height_m;
       d.width_m = p.width_m;

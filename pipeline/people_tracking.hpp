@@ -14,13 +14,18 @@ struct TrackingConfig {
   PipelineConfig detection;
   TrackerConfig tracker;
   float occlusion_margin_m = 0.4f;  ///< something this much nearer than a track hides it [m]
+  /// A detection's points are the near side of a body: its centre is about 0.1 m further along
+  /// the camera's ray. Moving detections by this much brings `normal`'s MOTP from 0.064 to 0.041 m
+  /// but costs `crowd` 0.006–0.037 MOTA (seeds 1–4), so the default leaves them [m].
+  float body_offset_m = 0.0f;
   bool IsValid(std::string* error) const;
 };
 
 /// @brief One frame through detection and tracking.
 struct TrackingResult {
   DetectionResult detection;
-  std::vector<TrackDetection> inputs;  ///< the detections in the world frame, as tracked
+  /// The detections in the world frame, as tracked: detection.people, then detection.partial.
+  std::vector<TrackDetection> inputs;
   TrackerFrame tracks;
   std::vector<TrackerFrame> also;  ///< the extra trackers' results, same detections and probes
   Eigen::Isometry3f T_world_camera = Eigen::Isometry3f::Identity();

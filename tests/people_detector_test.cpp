@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "pipeline/pcd_source.hpp"
+#include "pipeline/sim_render.hpp"
 #include "test_util.hpp"
 #include "tools/pcl_reference.hpp"
 
@@ -145,6 +146,62 @@ TEST(PeopleDetector, EmptyOrNaNFramesAreErrors) {
   const DetectionResult r = d->Detect(f);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("no ground plane"), std::string::npos);
+}
+
+// One rendered frame of a person `distance` ahead of a camera 1 m up, with a table beside them.
+Frame PersonAhead(float distance, bool wall_instead = false) {
+  SimWorld world;
+  if (wall_instead) {
+    world.boxes.push_back(
+        {{distance, -3.0f, 0.0f}, {distance + 0.1f, 3.0f, 2.5f}, {205, 195, 175}});
+  } else {
+    SimPerson p;
+    p.position = {distance, 0.0f};
+    p.yaw = float(M_PI);  // facing the camera
+    p.height_m = 1.75f;
+    world.people.push_back(p);
+    world.boxes.push_back({{distance - 0.4f, 0.35f, 0.0f},
+                           {distance + 0.4f, 1.2f, 0.75f},
+                           {130, 95, 60}});  // table, touching the person's cluster
+  }
+  const Eigen::Isometry3f T = CameraOnBase(Eigen::Isometry3f::Identity(), 1.0f, 0.0f);
+  SimRender r = RenderWorld(world, SensorModel{}, T, 7);
+  Frame f;
+  f.cloud = pcl::make_shared<Cloud>(std::move(r.cloud));
+  f.has_color = true;
+  f.image = ImageFromCloud(*f.cloud, f.intrinsics);
+  return f;
+}
+
+TEST(PeopleDetector, APersonTooNearToBeSeenWholeIsAPartialView) {
+  PipelineConfig cfg;
+  cfg.ground_coeffs = Eigen::Vector4f(0, -1, 0, 1);  // floor 1 m below the camera (y down)
+  auto far = Make(cfg)->Detect(PersonAhead(3.0f));
+  ASSERT_TRUE(far.ok) << far.error;
+  ASSERT_EQ(far.people.size(), 1u) << "seen whole at 3 m and confirmed by HOG";
+  EXPECT_TRUE(far.partial.empty());
+  EXPECT_FALSE(far.people[0].partial);
+
+  // At 0.8 m the camera sees 0.7–1.3 m of them: too low or HOG-rejected, but cut by the image's
+  // top edge, so a partial view — cut free of the table it touches.
+  for (float d : {0.8f, 1.2f}) {
+    auto near = Make(cfg)->Detect(PersonAhead(d));
+    ASSERT_TRUE(near.ok) << near.error;
+    EXPECT_TRUE(near.people.empty()) << d << " m: HOG cannot confirm a torso";
+    ASSERT_EQ(near.partial.size(), 1u) << d << " m";
+    const PersonCandidate& p = near.partial[0];
+    EXPECT_TRUE(p.partial);
+    EXPECT_LT(p.width_m, 0.7f) << d << " m: the table is not part of them";
+    // Camera frame: x right, z ahead; the person's front is ~0.15 m before their centre.
+    EXPECT_NEAR(p.foot.z(), d - 0.12f, 0.12f) << d << " m";
+    EXPECT_NEAR(p.foot.x(), 0.0f, 0.1f) << d << " m";
+  }
+
+  // A wall 1 m ahead is cut by the top edge too, but no person is that wide.
+  auto wall = Make(cfg)->Detect(PersonAhead(1.0f, true));
+  ASSERT_TRUE(wall.ok) << wall.error;
+  EXPECT_TRUE(wall.people.empty());
+  EXPECT_TRUE(wall.partial.empty());
 }
 
 TEST(PipelineConfig, DerivesFromVoxelAndValidates) {

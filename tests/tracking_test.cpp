@@ -424,6 +424,44 @@ TEST(Tracker, AnOccludedTrackDoesNotTakeSomeoneInFullViewOfAnotherColour) {
   }
 }
 
+TEST(Tracker, PartialViewsKeepATrackButNeverStartOrRecoverOne) {
+  // The target walks towards the robot's camera until only its torso is seen (partial views),
+  // then leaves for 2 s and comes back partial; a stranger seen only partially stays untracked.
+  Tracker tracker(TrackerConfig{});
+  auto det = [](Eigen::Vector2f at, ColorHistogram c, bool partial) {
+    TrackDetection d;
+    d.position = at;
+    d.color = c;
+    d.rho_hog = partial ? std::numeric_limits<double>::quiet_NaN() : 0.7;
+    d.partial = partial;
+    return d;
+  };
+  int target = -1;
+  for (int k = 0; k < 240; ++k) {
+    const float t = k / 30.0f;
+    std::vector<TrackDetection> d;
+    const Eigen::Vector2f me(2.5f + 0.3f * std::min(t, 3.0f), 0.0f);
+    if (t < 5.0f || t > 7.0f) d.push_back(det(me, Solid(220, 30, 30), t >= 1.0f));
+    d.push_back(det({2.0f, 1.5f}, Solid(30, 30, 220), true));  // a stranger, partial only
+    // Someone in green, partially seen, where the target is: not the target's colour.
+    if (t > 3.5f && t < 4.0f)
+      d.push_back(det(me + Eigen::Vector2f(0.1f, 0), Solid(30, 200, 30), true));
+    const TrackerFrame f = tracker.Update(t, d, kNever, kAlways);
+    if (target < 0) target = f.target_id;
+    for (const auto& r : f.tracks) {
+      EXPECT_EQ(r.id, 1) << "frame " << k << ": partial views started a track";
+      if (r.detection >= 0) EXPECT_NE(d[r.detection].color.bins, Solid(30, 200, 30).bins) << k;
+    }
+    if (t > 1.0f && t < 5.0f) {
+      ASSERT_EQ(f.tracks.size(), 1u) << k;
+      EXPECT_EQ(f.tracks[0].state, TrackState::kConfirmed) << "frame " << k;
+      EXPECT_LT((f.tracks[0].x.head<2>() - me).norm(), 0.1f) << "frame " << k;
+    }
+    if (t > 6.0f) EXPECT_TRUE(f.target_lost) << "frame " << k << ": only a full view recovers";
+  }
+  EXPECT_EQ(target, 1);
+}
+
 TEST(TrackerConfig, Validation) {
   TrackerConfig c;
   std::string error;

@@ -44,6 +44,14 @@ void DetectorOptions::AddTo(CLI::App* app) {
   app->add_option("--max-height", max_height, "person height limit [m]")->capture_default_str();
   app->add_option("--min-width", min_width, "person width limit [m]")->capture_default_str();
   app->add_option("--max-width", max_width, "person width limit [m]")->capture_default_str();
+  app->add_flag("!--no-partial-views", partial_views,
+                "do not report people cut by the image's top edge (too near to be seen whole)");
+  app->add_option("--max-refit-deg", max_refit_deg,
+                  "a per-frame ground refit may leave the first plane by this much [deg]")
+      ->capture_default_str();
+  app->add_option("--max-refit-shift", max_refit_shift,
+                  "... and change the camera's height by this much [m]")
+      ->capture_default_str();
   app->add_option("--min-confidence", min_confidence,
                   "HOG score a person must exceed (default: the classifier's Eq. 18 minimum, "
                   "-1.5 PCL, -0.5 OpenCV)");
@@ -55,6 +63,9 @@ bool DetectorOptions::ToConfig(PipelineConfig* config, std::string* error) const
   c.person.max_height_m = max_height;
   c.person.min_width_m = min_width;
   c.person.max_width_m = max_width;
+  c.person.partial_views = partial_views;
+  c.ground.max_refit_deg = max_refit_deg;
+  c.ground.max_refit_shift_m = max_refit_shift;
   if (!(voxel > 0.0f) || !std::isfinite(voxel)) {
     *error = "--voxel: must be a number > 0";
     return false;

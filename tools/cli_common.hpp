@@ -25,6 +25,9 @@ struct DetectorOptions {
   float min_depth = 0.0f, max_depth = 5.0f;
   float min_height = 1.3f, max_height = 2.3f, min_width = 0.1f, max_width = 8.0f;
   double min_confidence = std::numeric_limits<double>::quiet_NaN();
+  bool partial_views = true;
+  float max_refit_deg = GroundConfig{}.max_refit_deg;
+  float max_refit_shift = GroundConfig{}.max_refit_shift_m;
 
   void AddTo(CLI::App* app);
   /// @brief The config these options describe; false + *error for bad values.

@@ -31,6 +31,7 @@ struct TrackArgs {
   int particles = 100;
   double fps = 30.0;
   TrackerConfig tracker;  // thresholds; target, seed and particles come from the fields above
+  float body_offset_m = TrackingConfig{}.body_offset_m;
   DetectorOptions detector;
   std::string config_path;  // read before parsing (ExpandConfig); declared for --help
   std::string config_yaml;  // every option's value in use, written to the results
@@ -91,6 +92,7 @@ int RunTrack(const TrackArgs& a) {
     return 2;
   }
   cfg.tracker = a.tracker;
+  cfg.body_offset_m = a.body_offset_m;
   cfg.tracker.target_id = a.target;
   cfg.tracker.seed = a.seed;
   cfg.tracker.filter.particles = a.particles;
@@ -346,6 +348,9 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--beta", t.beta, "Eq. 20 weight of HOG")->capture_default_str();
   cmd->add_option("--gate", t.gate_chi2, "Mahalanobis gate (chi2, 2 dof)")->capture_default_str();
   cmd->add_option("--body-sigma", t.body_sigma_m, "sigma_b added to Eq. 7 [m]")
+      ->capture_default_str();
+  cmd->add_option("--body-offset", args->body_offset_m,
+                  "a body's centre lies this far beyond its visible side, along the ray [m]")
       ->capture_default_str();
   cmd->add_option("--confirm-hits", t.confirm_hits, "tentative -> confirmed after this many hits")
       ->capture_default_str();
