@@ -71,7 +71,11 @@ Command Controller::Shape(double t, float v_set, float w_set, int move_judgement
   if (block_fwd_) v_lo = std::min(v_lo, 0.0f), v_hi = 0.0f, v_ = std::min(v_, 0.0f);
   if (block_back_) v_lo = 0.0f, v_ = std::max(v_, 0.0f);
   block_fwd_ = block_back_ = false;
-  v_ = StepTowards(v_, std::clamp(v_want, v_lo, v_hi), config_.a_max * dt);
+  // Slowing down may use twice the acceleration limit (a robot brakes harder than it speeds up):
+  // a target that stops or turns in front of the robot must not be run into.
+  const float v_goal = std::clamp(v_want, v_lo, v_hi);
+  const bool braking = std::abs(v_goal) < std::abs(v_) && v_goal * v_ >= 0;
+  v_ = StepTowards(v_, v_goal, (braking ? 2 : 1) * config_.a_max * dt);
   w_ = StepTowards(w_, std::clamp(w_want, -config_.w_max, config_.w_max), config_.dw_max * dt);
   Command c;
   c.t = t;
@@ -91,11 +95,17 @@ Command Controller::Follow(double t, const BasePose& robot, const Eigen::Vector2
   // Distance along the heading: backing off only makes sense for a target in front.
   const float error = d.norm() * std::cos(bearing) - config_.follow_distance_m;
   const Eigen::Vector2f heading(std::cos(robot.yaw), std::sin(robot.yaw));
-  const float v = config_.k_v * error + target_velocity.dot(heading);
+  // Forward only as far as the target is ahead: a target walking across the view is turned to
+  // before it is driven at.
+  float v = config_.k_v * error + target_velocity.dot(heading);
+  if (v > 0) v *= std::max(0.0f, std::cos(bearing));
   const float w = config_.k_w * bearing;
+  // The move judged is the set-point's direction, feed-forward included: a target walking at the
+  // robot is backed away from before it comes within the follow distance.
   return Shape(t, std::abs(bearing) > config_.turn_in_place_rad ? 0.0f : v, w,
-               Sign(error, config_.move_deadband_m), Sign(bearing, config_.turn_deadband_rad),
-               DriveMode::kFollow, "keeping the target centred and at the follow distance");
+               Sign(v, config_.k_v * config_.move_deadband_m),
+               Sign(bearing, config_.turn_deadband_rad), DriveMode::kFollow,
+               "keeping the target centred and at the follow distance");
 }
 
 bool Controller::Reached(const BasePose& robot, const Plan& path) const {
@@ -126,6 +136,15 @@ Command Controller::Drive(double t, const BasePose& robot, const Plan& path, Dri
                       : config_.k_v * to_goal * std::max(0.0f, std::cos(bearing));
   return Shape(t, v, config_.k_w * bearing, v > 0 ? 1 : 0, Sign(bearing, config_.turn_deadband_rad),
                mode, reason);
+}
+
+Command Controller::Face(double t, const BasePose& robot, const Eigen::Vector2f& point,
+                         DriveMode mode, const std::string& reason, bool* facing) {
+  const Eigen::Vector2f d = point - robot.position;
+  const float bearing = WrapAngle(std::atan2(d.y(), d.x()) - robot.yaw);
+  *facing = std::abs(bearing) <= 2 * config_.turn_deadband_rad;
+  return Shape(t, 0.0f, *facing ? 0.0f : config_.k_w * bearing, 0,
+               *facing ? 0 : Sign(bearing, config_.turn_deadband_rad), mode, reason);
 }
 
 Command Controller::Stop(double t, const std::string& reason) {

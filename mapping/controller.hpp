@@ -18,15 +18,14 @@ struct BasePose {
 
 /// @brief Settings of the velocity controller.
 struct ControlConfig {
-  /// Kept from the target. robot-person-tracking.txt §6.1 keeps 0.8 m, but a Kinect-class camera
-  /// (49° vertical field of view) sees a whole 1.8 m person only from about 2 m on — at 1 m
-  /// height its feet leave the image below 2.2 m and the detector's HOG confirmation fails — so
-  /// the default keeps 3 m (2.5 m came within 2.2 m when the target turned: `bench follow`). [m]
-  float follow_distance_m = 3.0f;
+  /// Kept from the target, as robot-person-tracking.txt §6.1 keeps it. From 0.8 m a camera 1 m up
+  /// sees only 0.7–1.3 m of a person: the detector reports such views as partial (cut by the
+  /// image's top edge) and they keep the track (`bench follow`) [m].
+  float follow_distance_m = 0.8f;
   /// Action threshold α (cooperative-surveillance.txt §3.3): a turn or a move changes only after
   /// this many consecutive frames judge the same.
   int action_frames = 3;
-  float v_max = 0.7f;               ///< [m/s]
+  float v_max = 1.0f;               ///< [m/s]
   float w_max = 1.2f;               ///< [rad/s]
   float a_max = 0.8f;               ///< linear acceleration limit [m/s²]
   float dw_max = 3.0f;              ///< angular acceleration limit [rad/s²]
@@ -66,6 +65,10 @@ class Controller {
   /// @brief Drive along a planned path (search, go-to); stops at its end.
   Command Drive(double t, const BasePose& robot, const Plan& path, DriveMode mode,
                 const std::string& reason);
+  /// @brief Turn in place towards `point`; *facing is set when the bearing is within
+  /// 2 × turn_deadband (then the turn stops).
+  Command Face(double t, const BasePose& robot, const Eigen::Vector2f& point, DriveMode mode,
+               const std::string& reason, bool* facing);
   /// @brief Decelerate to a stop (within the acceleration limits).
   Command Stop(double t, const std::string& reason);
   /// @brief For the next command only: no motion forward / backward (an obstacle or unknown

@@ -12,6 +12,8 @@ bool NavigationConfig::IsValid(std::string* error) const {
     return false;
   if (map_every < 1 || replan_every < 1)
     return Violation(error, "navigation map_every, replan_every >= 1");
+  if (!(search_view_distance_m >= 0))
+    return Violation(error, "navigation search_view_distance_m >= 0");
   return true;
 }
 
@@ -135,25 +137,56 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
       search_index_ = 0;
       plan_for_ = DriveMode::kStop;  // a new search: plan afresh
     }
+    // A point within the view distance is looked at; one further away is driven towards until
+    // it is that near (the path's end may lie up to goal_reached_m further).
+    const float view = config_.search_view_distance_m;
+    const float near = view + config_.control.goal_reached_m + 0.05f;
     if (plan_for_ == DriveMode::kSearch && plan_.reachable &&
         controller_.Reached(out.robot, plan_)) {
-      ++search_index_;
-      plan_for_ = DriveMode::kStop;  // on to the next point
+      if (search_index_ < int(search_.size()) &&
+          (search_[search_index_] - out.robot.position).norm() > near)
+        ++search_index_;             // the path ended short of it: on to the next point
+      plan_for_ = DriveMode::kStop;  // plan afresh
     }
-    if (Stale(DriveMode::kSearch) && search_index_ < int(search_.size())) {
+    const auto label = [&] {
+      return "searching: point " + std::to_string(search_index_ + 1) + " of " +
+             std::to_string(search_.size());
+    };
+    bool looking = false;
+    while (search_index_ < int(search_.size()) &&
+           (search_[search_index_] - out.robot.position).norm() <= near) {
+      bool facing = false;
+      out.command = controller_.Face(t, out.robot, search_[search_index_], DriveMode::kSearch,
+                                     label() + ", looking at it", &facing);
+      if (!facing) {
+        looking = true;
+        break;
+      }
+      ++search_index_;
+      plan_for_ = DriveMode::kStop;
+    }
+    if (!looking && Stale(DriveMode::kSearch) && search_index_ < int(search_.size())) {
       int k = -1;
       const std::vector<Eigen::Vector2f> rest(search_.begin() + search_index_, search_.end());
       plan_ = PlanFirstReachable(Traversability(), out.robot.position, rest, &k);
       if (k >= 0) search_index_ += k;
+      // Driven only until the point is within the view distance.
+      if (plan_.reachable && k >= 0) {
+        const Eigen::Vector2f goal = search_[search_index_];
+        while (plan_.points.size() > 1 && (plan_.points.back() - goal).norm() < view) {
+          plan_.points.pop_back();
+          plan_.cells.pop_back();
+        }
+        plan_.steps = int(plan_.cells.size()) - 1;
+      }
       Planned(DriveMode::kSearch);
     }
-    out.command = search_index_ >= int(search_.size())
-                      ? controller_.Stop(t, "searched every point of the first layer")
-                  : plan_.reachable
-                      ? controller_.Drive(t, out.robot, plan_, DriveMode::kSearch,
-                                          "searching: point " + std::to_string(search_index_ + 1) +
-                                              " of " + std::to_string(search_.size()))
-                      : controller_.Stop(t, "no search point is reachable: " + plan_.reason);
+    if (!looking)  // else out.command turns towards the point
+      out.command = search_index_ >= int(search_.size())
+                        ? controller_.Stop(t, "searched every point of the first layer")
+                    : plan_.reachable
+                        ? controller_.Drive(t, out.robot, plan_, DriveMode::kSearch, label())
+                        : controller_.Stop(t, "no search point is reachable: " + plan_.reason);
   } else if (goto_) {
     if (Stale(DriveMode::kGoto)) {
       plan_ = PlanBfs(Traversability(), out.robot.position, *goto_);

@@ -18,6 +18,10 @@ struct NavigationConfig {
   /// people in it (../shared/ANCHORS.md), and the room changes slower than the people.
   int map_every = 5;
   int replan_every = 10;  ///< search / go-to paths are planned again this often [frames]
+  /// A search point is looked at from this far, not driven to: a camera 1 m up with a 49°
+  /// vertical field of view sees a whole person (what a lost target's recovery needs: §4.2 ③,
+  /// colour and HOG) only from about 2.2 m on [m].
+  float search_view_distance_m = 2.5f;
   bool IsValid(std::string* error) const;
 };
 

@@ -296,7 +296,9 @@ TEST(Controller, FollowsAStandingTargetToTheFollowDistanceWithinTheLimits) {
     const Command c = ctl.Follow(k * dt, robot, target);
     EXPECT_LE(std::abs(c.v), cfg.v_max + 1e-6f);
     EXPECT_LE(std::abs(c.w), cfg.w_max + 1e-6f);
-    EXPECT_LE(std::abs(c.v - prev.v), cfg.a_max * dt + 1e-5f) << k;
+    // Speeding up within a_max, slowing down within 2 a_max.
+    const float a = std::abs(c.v) < std::abs(prev.v) ? 2 * cfg.a_max : cfg.a_max;
+    EXPECT_LE(std::abs(c.v - prev.v), a * dt + 1e-5f) << k;
     EXPECT_LE(std::abs(c.w - prev.w), cfg.dw_max * dt + 1e-5f) << k;
     EXPECT_EQ(c.mode, DriveMode::kFollow);
     Move(&robot, c, dt);

@@ -37,6 +37,7 @@ TrackingResult Seen(double t, float wall_ahead_m, float target_x) {
 TEST(Navigator, DoesNotBackIntoUnknownSpace) {
   NavigationConfig cfg;
   cfg.map_every = 1;
+  cfg.control.follow_distance_m = 3.0f;
   Navigator nav(cfg);
   // The target 1.5 m ahead, closer than the 3 m follow distance: the controller wants to back
   // off, but nothing behind the robot has been seen.
@@ -85,6 +86,41 @@ TEST(Navigator, GoesToAHandOffPlaceWithoutATarget) {
   ASSERT_TRUE(s.plan.reachable) << s.plan.reason;
   EXPECT_LT((s.plan.points.back() - Eigen::Vector2f(2.0f, 0.0f)).norm(), 0.05f);
   EXPECT_GT(v_max, 0.3f);
+}
+
+TEST(Navigator, SearchPointsAreLookedAtFromWhereAPersonThereIsSeenWhole) {
+  NavigationConfig cfg;
+  cfg.map_every = 1;
+  auto lost = [](double t, std::vector<Eigen::Vector2f> points) {
+    TrackingResult r = Seen(t, 6.0f, 0.0f);
+    r.tracks.tracks[0].state = TrackState::kLost;
+    r.tracks.target_lost = true;
+    r.tracks.search_points = std::move(points);
+    return r;
+  };
+  // A point 1.6 m to the left is within the view distance: turned to, not driven to.
+  Navigator near(cfg);
+  NavigationStep s;
+  float w_max = 0;
+  for (int k = 0; k < 30; ++k) {
+    s = near.Step(lost(k / 30.0, {{0.5f, 1.5f}}));
+    EXPECT_EQ(s.command.mode, DriveMode::kSearch) << k;
+    EXPECT_EQ(s.command.v, 0.0f) << k;
+    w_max = std::max(w_max, s.command.w);
+  }
+  EXPECT_GT(w_max, 0.3f) << "turns left towards it";
+  EXPECT_NE(s.command.reason.find("looking at it"), std::string::npos) << s.command.reason;
+  // A point 4.5 m ahead is driven towards, until it is 2.5 m away.
+  Navigator far(cfg);
+  float v_max = 0;
+  for (int k = 0; k < 30; ++k) {
+    s = far.Step(lost(k / 30.0, {{4.5f, 0.0f}}));
+    v_max = std::max(v_max, s.command.v);
+  }
+  ASSERT_TRUE(s.plan.reachable) << s.plan.reason;
+  const float left = (s.plan.points.back() - Eigen::Vector2f(4.5f, 0.0f)).norm();
+  EXPECT_NEAR(left, cfg.search_view_distance_m, 0.1f);
+  EXPECT_GT(v_max, 0.2f);
 }
 
 TEST(Navigator, NoTargetMeansStop) {

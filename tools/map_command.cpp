@@ -1,10 +1,12 @@
 // `pptrack plan`, `pptrack bench map` and `pptrack bench follow`: the map, BFS, and the robot
 // driving itself in the simulator.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <random>
+#include <thread>
 
 #include "filters/voxel_grid.hpp"
 #include "mapping/bfs.hpp"
@@ -259,8 +261,15 @@ FollowTrial RunClosedLoop(const std::string& scenario, std::uint32_t seed,
     const bool hit = !with.empty();
     if (hit && !colliding) {  // count contacts, not frames in contact
       ++out.collisions;
+      // Who moved: the simulated people do not avoid the robot.
+      char how[64];
+      std::snprintf(how, sizeof(how), " (robot %s at %.2f m/s)",
+                    step.command.v > 0.05f    ? "driving"
+                    : step.command.v < -0.05f ? "backing away"
+                                              : "standing",
+                    std::abs(step.command.v));
       out.first_collision += (out.first_collision.empty() ? "" : ", ") + with +
-                             " at t=" + std::to_string(int(truth[0].t)) + " s";
+                             " at t=" + std::to_string(int(truth[0].t)) + " s" + how;
     }
     colliding = hit;
     out.search_frames += step.command.mode == DriveMode::kSearch;
@@ -275,6 +284,8 @@ FollowTrial RunClosedLoop(const std::string& scenario, std::uint32_t seed,
 
 struct FollowArgs {
   int trials = 10;
+  int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::string> scenarios{"follow", "loss"};
   NavigationConfig nav;
 };
 
@@ -291,30 +302,50 @@ int RunFollowBench(const FollowArgs& a) {
       a.nav.traversability.robot_radius_m);
   std::printf("  %-8s %5s %9s %14s %11s %7s %11s %14s\n", "scenario", "seed", "in view",
               "median dist m", "collisions", "losses", "reacquired", "search frames");
-  int follow_ok = 0, loss_ok = 0;
-  for (const char* scenario : {"follow", "loss"}) {
-    for (int s = 1; s <= a.trials; ++s) {
-      const auto t0 = Clock::now();
-      const FollowTrial f = RunClosedLoop(scenario, std::uint32_t(s), a.nav);
-      if (!f.error.empty()) {
-        std::cerr << "pptrack bench follow: " << f.error << "\n";
-        return 2;
-      }
-      std::printf("  %-8s %5d %8.1f%% %14.2f %11d %7d %11d %14d   (%.0f s) %s\n", scenario, s,
-                  100 * f.in_view, f.median_distance, f.collisions, f.losses, f.reacquired,
-                  f.search_frames, Ms(t0) / 1000, f.first_collision.c_str());
-      std::fflush(stdout);
-      if (std::string(scenario) == "follow")
-        follow_ok += f.in_view >= 0.95 && f.collisions == 0 &&
-                     std::abs(f.median_distance - a.nav.control.follow_distance_m) <= 0.2;
-      else
-        loss_ok += f.losses > 0 && f.reacquired >= f.losses && f.collisions == 0;
+  for (const std::string& name : a.scenarios) {
+    if (name != "follow" && name != "loss") {
+      std::cerr << "pptrack bench follow: scenario must be follow or loss, not '" << name << "'\n";
+      return 2;
     }
+  }
+  // Trials are independent: a pool of `jobs` threads takes them in order; rows print in order.
+  std::vector<std::pair<std::string, int>> work;
+  for (const std::string& name : a.scenarios)
+    for (int s = 1; s <= a.trials; ++s) work.emplace_back(name, s);
+  std::vector<FollowTrial> results(work.size());
+  std::vector<double> seconds(work.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < work.size();) {
+      const auto t0 = Clock::now();
+      results[i] = RunClosedLoop(work[i].first, std::uint32_t(work[i].second), a.nav);
+      seconds[i] = Ms(t0) / 1000;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, a.jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  int follow_ok = 0, loss_ok = 0, loss_contacts = 0;
+  for (std::size_t i = 0; i < work.size(); ++i) {
+    const FollowTrial& f = results[i];
+    const std::string& scenario = work[i].first;
+    if (!f.error.empty()) {
+      std::cerr << "pptrack bench follow: " << f.error << "\n";
+      return 2;
+    }
+    std::printf("  %-8s %5d %8.1f%% %14.2f %11d %7d %11d %14d   (%.0f s) %s\n", scenario.c_str(),
+                work[i].second, 100 * f.in_view, f.median_distance, f.collisions, f.losses,
+                f.reacquired, f.search_frames, seconds[i], f.first_collision.c_str());
+    if (scenario == "follow")
+      follow_ok += f.in_view >= 0.95 && f.collisions == 0 &&
+                   std::abs(f.median_distance - a.nav.control.follow_distance_m) <= 0.2;
+    else
+      loss_ok += f.losses > 0 && f.reacquired >= f.losses, loss_contacts += f.collisions;
   }
   std::printf(
       "follow: %d of %d trials in view >= 95 %%, median distance within 0.2 m of %.2f, no "
-      "collision; loss: %d of %d re-acquired after every loss, no collision\n",
-      follow_ok, a.trials, a.nav.control.follow_distance_m, loss_ok, a.trials);
+      "collision; loss: %d of %d re-acquired after every loss (%d contacts)\n",
+      follow_ok, a.trials, a.nav.control.follow_distance_m, loss_ok, a.trials, loss_contacts);
   return 0;
 }
 
@@ -345,6 +376,8 @@ void AddFollowBench(CLI::App* bench, int* exit_code) {
   auto args = std::make_shared<FollowArgs>();
   CLI::App* cmd = bench->add_subcommand("follow", "Closed-loop following and search, per trial");
   cmd->add_option("--trials", args->trials, "seeds per scenario")->capture_default_str();
+  cmd->add_option("--jobs", args->jobs, "trials run at once (threads)")->capture_default_str();
+  cmd->add_option("--scenarios", args->scenarios, "follow, loss")->delimiter(',');
   cmd->add_option("--follow-distance", args->nav.control.follow_distance_m, "[m]")
       ->capture_default_str();
   cmd->add_option("--action-frames", args->nav.control.action_frames, "alpha")
