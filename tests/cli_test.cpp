@@ -1,12 +1,18 @@
 // The pptrack command line on good and bad input: exit codes, messages, nothing lost.
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "test_util.hpp"
 
@@ -182,6 +188,86 @@ TEST_F(CliTest, TrackWritesItsOutputsAndEvalScoresThem) {
   ASSERT_EQ(e.code, 0) << e.out;
   EXPECT_NE(e.out.find("MOTA"), std::string::npos);
   EXPECT_NE(e.out.find("IDSW 0"), std::string::npos) << e.out;
+}
+
+/// Starts `pptrack args` with its output in `log`; the child's pid.
+pid_t SpawnPptrack(const std::string& args, const std::string& log) {
+  const std::string cmd = "exec " + std::string(PPTRACK_BIN) + " " + args + " > " + log + " 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  return pid;
+}
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// Waits until `path` has at least n lines (a minute at most).
+void WaitForLines(const std::string& path, std::size_t n) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (Lines(path).size() < n && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_GE(Lines(path).size(), n) << path;
+}
+
+TEST_F(CliTest, ARunKilledMidwayKeepsEveryCompletedFrame) {
+  const std::string out = Path("k");
+  const pid_t pid = SpawnPptrack("track sim:follow --map --out " + out, Path("k.log"));
+  WaitForLines(out + "/commands.jsonl", 40);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  // Every line written is a whole frame; the frames and commands agree up to where it stopped.
+  const auto frames = Lines(out + "/tracks.jsonl"), commands = Lines(out + "/commands.jsonl");
+  ASSERT_GE(frames.size(), 40u);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto j = nlohmann::json::parse(frames[i], nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << "line " << i + 1 << ": " << frames[i];
+    EXPECT_EQ(j["frame"], int(i));
+  }
+  for (const auto& c : commands)
+    EXPECT_FALSE(nlohmann::json::parse(c, nullptr, false).is_discarded());
+  EXPECT_GE(commands.size() + 1, frames.size());
+  EXPECT_LE(commands.size(), frames.size());
+  EXPECT_TRUE(fs::exists(out + "/config.yaml"));
+  EXPECT_FALSE(fs::exists(out + "/map.bt")) << "written only at the end";
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+}
+
+TEST_F(CliTest, SigintAndSigtermEndARunWithItsSummaryWritten) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    const std::string out = Path("s" + std::to_string(sig));
+    const pid_t pid = SpawnPptrack("track sim:follow --map --out " + out, out + ".log");
+    WaitForLines(out + "/tracks.jsonl", 30);
+    ASSERT_EQ(kill(pid, sig), 0);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << "ended by itself, not by the signal";
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    std::ifstream log(out + ".log");
+    std::stringstream text;
+    text << log.rdbuf();
+    EXPECT_NE(text.str().find(sig == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM"),
+              std::string::npos)
+        << text.str();
+    const auto frames = Lines(out + "/tracks.jsonl");
+    EXPECT_NE(text.str().find(std::to_string(frames.size()) + " frames"), std::string::npos)
+        << "the summary counts the frames written: " << text.str();
+    EXPECT_EQ(Lines(out + "/commands.jsonl").size(), frames.size());
+    for (const char* f : {"similarity.png", "map.png", "map.bt", "config.yaml"}) {
+      ASSERT_TRUE(fs::exists(out + "/" + f)) << f;
+      EXPECT_GT(fs::file_size(out + "/" + f), 100u) << f;
+    }
+    const RunResult plan = Pptrack("plan --map " + out + "/map.bt --from 0.5,0 --to 1.5,0");
+    EXPECT_NE(plan.code, 2) << "the map reads back: " << plan.out;
+    EXPECT_EQ(plan.out.find("not an OctoMap"), std::string::npos) << plan.out;
+  }
 }
 
 TEST_F(CliTest, TrackAndEvalRejectBadInput) {

@@ -1,9 +1,11 @@
 // `pptrack track` and `pptrack eval`.
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -84,7 +86,51 @@ nlohmann::json FrameJson(int index, const TrackingResult& r) {
   return j;
 }
 
+// SIGINT / SIGTERM end a run after the frame in hand; its summary files are still written.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void OnStopSignal(int sig) { g_stop_signal = sig; }
+
+/// Installs the stop handlers for the lifetime of a run and restores the previous ones after.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    int_ = std::signal(SIGINT, OnStopSignal);
+    term_ = std::signal(SIGTERM, OnStopSignal);
+  }
+  ~StopSignals() {
+    std::signal(SIGINT, int_);
+    std::signal(SIGTERM, term_);
+  }
+
+ private:
+  void (*int_)(int) = SIG_DFL;
+  void (*term_)(int) = SIG_DFL;
+};
+
+/// A summary file is written to a temporary name beside it and renamed, so a run killed while
+/// writing it leaves the previous file or none, never a truncated one.
+bool WriteAtomically(const fs::path& path,
+                     const std::function<bool(const std::string& tmp, std::string* error)>& write,
+                     std::string* error) {
+  const fs::path tmp =
+      path.parent_path() / (path.stem().string() + ".partial" + path.extension().string());
+  if (!write(tmp.string(), error)) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    return false;
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    *error = path.string() + ": cannot rename from " + tmp.string() + " (" + ec.message() + ")";
+    return false;
+  }
+  return true;
+}
+
 int RunTrack(const TrackArgs& a) {
+  const StopSignals stop_signals;
   TrackingConfig cfg;
   std::string error;
   if (!a.detector.ToConfig(&cfg.detection, &error)) {
@@ -132,7 +178,18 @@ int RunTrack(const TrackArgs& a) {
     std::cerr << "pptrack track: " << a.out << ": cannot write there\n";
     return 2;
   }
-  std::ofstream(fs::path(a.out) / "config.yaml") << a.config_yaml;  // the run can be repeated
+  if (!WriteAtomically(  // the run can be repeated
+          fs::path(a.out) / "config.yaml",
+          [&](const std::string& tmp, std::string* e) {
+            std::ofstream out(tmp);
+            if (out << a.config_yaml && out.flush()) return true;
+            *e = tmp + ": cannot write";
+            return false;
+          },
+          &error)) {
+    std::cerr << "pptrack track: " << error << "\n";
+    return 2;
+  }
   std::ofstream gt, commands;
   std::unique_ptr<Navigator> navigator;
   if (a.map) {
@@ -152,6 +209,7 @@ int RunTrack(const TrackArgs& a) {
   std::vector<SimilaritySample> similarity;
   int frames = 0, failed = 0, target_frames = 0;
   for (int i = 0;; ++i) {
+    if (g_stop_signal) break;
     Frame frame;
     const auto status = source->Next(&frame, &error);
     if (status == FrameSource::Status::kEnd) break;
@@ -182,6 +240,7 @@ int RunTrack(const TrackArgs& a) {
         ++target_frames;
       }
     }
+    mot.flush();  // a frame at a time: a killed run keeps every completed frame
     SimilaritySample s;
     s.t = frame.stamp_s;
     for (const auto& t : r.tracks.tracks)
@@ -194,19 +253,33 @@ int RunTrack(const TrackArgs& a) {
         gt << GroundTruthCsvHeader() << "\n";
       }
       for (const auto& g : *truth) gt << GroundTruthCsvRow(g) << "\n";
+      gt.flush();
     }
   }
   mot.flush();
-  if (!WriteSimilarityPlot((fs::path(a.out) / "similarity.png").string(), similarity, &error)) {
+  if (!WriteAtomically(
+          fs::path(a.out) / "similarity.png",
+          [&](const std::string& tmp, std::string* e) {
+            return WriteSimilarityPlot(tmp, similarity, e);
+          },
+          &error)) {
     std::cerr << "pptrack track: " << error << "\n";
     ++failed;
   }
   std::string outputs = "config.yaml, tracks.jsonl, tracks_mot.csv, similarity.png";
   if (navigator) {
     const fs::path bt = fs::path(a.out) / "map.bt", png = fs::path(a.out) / "map.png";
-    if (!navigator->map().Save(bt.string(), &error) ||
-        !WriteMapImage(png.string(), navigator->Floor(), navigator->robot_path(),
-                       navigator->target_path(), navigator->plan(), last_search, 3, &error)) {
+    if (!WriteAtomically(
+            bt,
+            [&](const std::string& tmp, std::string* e) { return navigator->map().Save(tmp, e); },
+            &error) ||
+        !WriteAtomically(
+            png,
+            [&](const std::string& tmp, std::string* e) {
+              return WriteMapImage(tmp, navigator->Floor(), navigator->robot_path(),
+                                   navigator->target_path(), navigator->plan(), last_search, 3, e);
+            },
+            &error)) {
       std::cerr << "pptrack track: " << error << "\n";
       ++failed;
     }
@@ -220,6 +293,11 @@ int RunTrack(const TrackArgs& a) {
   std::cerr << "pptrack track: " << frames << " frames, " << failed << " failed, target tracked in "
             << target_frames << "; results in " << a.out << ": " << outputs
             << (gt.is_open() ? ", gt.csv" : "") << "\n";
+  if (g_stop_signal) {
+    std::cerr << "pptrack track: stopped by " << (g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM")
+              << " after " << frames << " frames; the results above are complete up to there\n";
+    return 128 + g_stop_signal;
+  }
   return failed ? 1 : 0;
 }
 
