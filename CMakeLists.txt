@@ -11,6 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PPTRACK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PPTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -28,6 +29,15 @@ find_package(octomap 1.9 REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
+if(PPTRACK_SANITIZE)
+  # Any finding fails the run: UBSan does not recover, ASan aborts by default.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting glibc's malloc alignment under ASan and frees with its own scheme, which
+  # breaks on clouds that the (uninstrumented) PCL libraries allocated: keep PCL's ABI.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 add_subdirectory(filters)
 add_subdirectory(people)

@@ -79,7 +79,10 @@ class HeightMap {
     float height = -1e30f;
     Eigen::Vector2f xy{0, 0};
   };
-  static std::int64_t Key(std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffff); }
+  // Shifted as unsigned: a left shift of a negative cell index is undefined (UBSan found it).
+  static std::int64_t Key(std::int64_t i, std::int64_t j) {
+    return std::int64_t((std::uint64_t(i) << 32) ^ (std::uint64_t(j) & 0xffffffffu));
+  }
   std::int64_t Cell(float v) const { return std::int64_t(std::floor(v * inv_)); }
   float HeightAt(std::int64_t i, std::int64_t j) const {
     const auto it = bins_.find(Key(i, j));
