@@ -137,9 +137,12 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
   // as partial; the tracker lets it update someone already tracked and never start a track.
   const float leaf = config_.voxel.leaf_size_m;
   // The Euclidean cluster each point belongs to, for the partial views' width test.
-  cluster_of_.assign(cloud.size(), -1);
-  for (std::size_t c = 0; c < clusters.size(); ++c)
-    for (int i : clusters[c]) cluster_of_[i] = int(c);
+  if (config_.person.partial_views) {
+    cluster_of_.assign(cloud.size(), -1);
+    for (std::size_t c = 0; c < clusters.size(); ++c)
+      for (int i : clusters[c]) cluster_of_[i] = int(c);
+  }
+  // Leaves `p` as it was unless it is taken (moved into r.partial).
   const auto take_partial = [&](PersonCandidate& p) {
     if (!config_.person.partial_views || p.indices.empty() || cluster_of_[p.indices[0]] < 0)
       return false;
@@ -163,8 +166,7 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
       p.confidence = scores[i];
       p.rho_hog = HogSimilarity(p.confidence, bounds_);  // Eq. (18)
       if (!(p.confidence > min_confidence_)) {
-        PersonCandidate keep = p;  // as HOG saw it, should it not be a partial view either
-        if (!take_partial(p)) r.rejected.push_back(std::move(keep));
+        if (!take_partial(p)) r.rejected.push_back(std::move(p));
         continue;
       }
     }
