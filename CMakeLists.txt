@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PPTRACK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PPTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PPTRACK_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz) instead of the tests" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -27,6 +28,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(octomap 1.9 REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)
+find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
 if(PPTRACK_SANITIZE)
@@ -37,6 +39,17 @@ if(PPTRACK_SANITIZE)
   # Eigen stops trusting glibc's malloc alignment under ASan and frees with its own scheme, which
   # breaks on clouds that the (uninstrumented) PCL libraries allocated: keep PCL's ABI.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+if(PPTRACK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PPTRACK_FUZZ needs clang (libFuzzer): CXX=clang++ CC=clang")
+  endif()
+  # Coverage for libFuzzer in pptrack's own code; ASan + UBSan turn silent faults into findings.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  set(PPTRACK_BUILD_TESTS OFF)
 endif()
 
 add_subdirectory(filters)
@@ -49,4 +62,7 @@ if(PPTRACK_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(PPTRACK_BUILD_TESTS OR PPTRACK_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

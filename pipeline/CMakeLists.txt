@@ -3,6 +3,7 @@ add_library(pptrack_pipeline STATIC
   synthetic_scene.cpp sim_render.cpp scenario.cpp simulator.cpp real_people.cpp source.cpp
   people_tracking.cpp mot_eval.cpp mot_io.cpp navigation.cpp)
 target_link_libraries(pptrack_pipeline PUBLIC pptrack_mapping pptrack_people pptrack_filters
+  Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs
           ${PCL_IO_LIBRARIES})
 target_include_directories(pptrack_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -16,11 +16,15 @@ std::vector<std::string> Split(const std::string& line) {
   return f;
 }
 
+/// A whole field as a number that fits the float and int types it is stored in (a field with a
+/// NUL byte or a value like 9e99 is malformed, not silently cut or overflowed: found by fuzzing).
 bool Number(const std::string& s, double* v) {
   char* end = nullptr;
   *v = std::strtod(s.c_str(), &end);
-  return !s.empty() && end && *end == '\0' && std::isfinite(*v);
+  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(*v) && std::fabs(*v) < 1e9;
 }
+
+bool Integer(double v) { return v == std::floor(v); }
 
 /// Reads rows whose header starts with `header`; `row` turns the fields of one line into objects.
 template <typename Row>
@@ -58,7 +62,7 @@ bool ReadGroundTruthCsv(const std::string& path, float min_visible, std::vector<
   return ReadCsv(
       path, "frame,t,id,x,y,height,visible", 7,
       [&](const std::vector<std::string>&, const std::vector<double>& v) {
-        if (v[0] < 0 || v[6] < 0 || v[6] > 1) return false;
+        if (v[0] < 0 || !Integer(v[0]) || !Integer(v[2]) || v[6] < 0 || v[6] > 1) return false;
         if (v[6] > 0 && v[6] >= min_visible)
           out->push_back({int(v[0]), int(v[2]), Eigen::Vector2f(float(v[3]), float(v[4]))});
         return true;
@@ -71,7 +75,7 @@ bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::st
   return ReadCsv(
       path, "frame,id,x,y", 4,
       [&](const std::vector<std::string>&, const std::vector<double>& v) {
-        if (v[0] < 0) return false;
+        if (v[0] < 0 || !Integer(v[0]) || !Integer(v[1])) return false;
         out->push_back({int(v[0]), int(v[1]), Eigen::Vector2f(float(v[2]), float(v[3]))});
         return true;
       },

@@ -29,6 +29,26 @@ std::string FieldNames(const pcl::PCLPointCloud2& c) {
   return s.empty() ? "none" : s;
 }
 
+/// Every field must lie inside a point (PCL's header parser accepts SIZE / TYPE / COUNT lines
+/// that disagree, and its conversion then reads past the point: found by fuzzing).
+bool CheckFieldLayout(const std::string& path, const pcl::PCLPointCloud2& c, std::string* error) {
+  if (c.point_step == 0) {
+    *error = path + ": corrupt PCD header (points of 0 bytes)";
+    return false;
+  }
+  for (const auto& f : c.fields) {
+    const int size = pcl::getFieldSize(f.datatype);
+    if (size == 0 || f.count == 0 ||
+        std::uint64_t(f.offset) + std::uint64_t(size) * f.count > c.point_step) {
+      *error = path + ": corrupt PCD header (field '" + f.name +
+               "': its SIZE, TYPE and COUNT do not fit a point of " + std::to_string(c.point_step) +
+               " bytes)";
+      return false;
+    }
+  }
+  return true;
+}
+
 /// Binary bodies must hold every point; a compressed body must hold its whole block.
 bool CheckBodyComplete(const std::string& path, const pcl::PCLPointCloud2& header, int data_type,
                        unsigned data_idx, std::string* error) {
@@ -63,6 +83,9 @@ bool CheckBodyComplete(const std::string& path, const pcl::PCLPointCloud2& heade
   return true;
 }
 
+bool LoadCheckedPcd(const std::string& path, const CameraIntrinsics& intrinsics, Frame* frame,
+                    std::string* error);
+
 }  // namespace
 
 bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, Frame* frame,
@@ -76,6 +99,19 @@ bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, F
     *error = path + ": not a regular file";
     return false;
   }
+  // PCL's header parser throws (std::out_of_range) on some malformed headers: found by fuzzing.
+  try {
+    return LoadCheckedPcd(path, intrinsics, frame, error);
+  } catch (const std::exception& e) {
+    *error = path + ": not a PCD file or corrupt PCD header (" + e.what() + ")";
+    return false;
+  }
+}
+
+namespace {
+
+bool LoadCheckedPcd(const std::string& path, const CameraIntrinsics& intrinsics, Frame* frame,
+                    std::string* error) {
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin;
@@ -99,9 +135,16 @@ bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, F
     *error = path + ": empty cloud (0 points)";
     return false;
   }
-  if (!CheckBodyComplete(path, blob, data_type, data_idx, error)) return false;
+  if (!CheckFieldLayout(path, blob, error) ||
+      !CheckBodyComplete(path, blob, data_type, data_idx, error))
+    return false;
   if (reader.read(path, blob) != 0) {
     *error = path + ": corrupt PCD data (PCL could not read the body)";
+    return false;
+  }
+  if (!CheckFieldLayout(path, blob, error)) return false;  // the body's reader re-parses the header
+  if (blob.data.size() < std::uint64_t(blob.width) * blob.height * blob.point_step) {
+    *error = path + ": corrupt PCD data (fewer bytes than the header's points need)";
     return false;
   }
   auto cloud = pcl::make_shared<Cloud>();
@@ -125,6 +168,8 @@ bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, F
   frame->name = path;
   return true;
 }
+
+}  // namespace
 
 std::optional<double> StampFromGrabberName(const std::string& filename) {
   static const std::regex kStamp(R"((\d{4})(\d{2})(\d{2})T(\d{2})(\d{2})(\d{2})(\.\d+)?)");

@@ -1,6 +1,7 @@
 #include "pipeline/people_detector.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include "people/euclidean_clustering.hpp"
@@ -102,6 +103,13 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
   }
   r.filtered = pcl::make_shared<Cloud>(std::move(voxel.cloud));
   r.points_filtered = r.filtered->size();
+  if (r.filtered->empty() &&
+      std::none_of(frame.cloud->begin(), frame.cloud->end(), [](const PointT& p) {
+        return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+      })) {  // a blinded sensor is a failed frame; points only out of range are an empty view
+    r.error = "no finite point (all " + std::to_string(frame.cloud->size()) + " points are NaN)";
+    return r;
+  }
   const Cloud& cloud = *r.filtered;
 
   t = Clock::now();

@@ -1,5 +1,6 @@
 #include "pipeline/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -129,13 +130,16 @@ bool ParseSimSpec(const std::string& spec, std::string* name, SimOptions* option
         if (used != value.size() || options->frames < 1) throw std::invalid_argument(value);
       } else if (key == "real") {
         options->real_people = value;
+      } else if (key == "stall") {
+        options->stall_at = std::stoi(value, &used);
+        if (used != value.size() || options->stall_at < 0) throw std::invalid_argument(value);
       } else {
-        *error = spec + ": unknown parameter '" + key + "' (valid: seed, frames, real)";
+        *error = spec + ": unknown parameter '" + key + "' (valid: seed, frames, real, stall)";
         return false;
       }
     } catch (const std::exception&) {
-      *error =
-          spec + ": bad value '" + value + "' for " + key + " (seed: 0..4294967295, frames: >= 1)";
+      *error = spec + ": bad value '" + value + "' for " + key +
+               " (seed: 0..4294967295, frames: >= 1, stall: >= 0)";
       return false;
     }
   }
@@ -180,8 +184,11 @@ bool ReadTumPoses(const std::string& path, std::vector<std::pair<double, Eigen::
     double v[8];
     for (double& x : v) ss >> x;
     std::string rest;
-    if (ss.fail() || (ss >> rest)) {
-      *error = path + ":" + std::to_string(line_no) + ": expected 't tx ty tz qx qy qz qw'";
+    // Finite, and within float range once stored (found by fuzzing: 1e50 became inf).
+    const bool in_range = std::all_of(v, v + 8, [](double x) { return std::fabs(x) < 1e30; });
+    if (ss.fail() || (ss >> rest) || !in_range) {
+      *error = path + ":" + std::to_string(line_no) +
+               ": expected 't tx ty tz qx qy qz qw' (finite numbers)";
       return false;
     }
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);

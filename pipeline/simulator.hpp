@@ -27,6 +27,9 @@ struct SimOptions {
   std::uint32_t seed = 1;
   int frames = 0;           ///< 0 = the scenario's own length
   std::string real_people;  ///< five_people.pcd: draw its people instead of procedural ones
+  /// Fault injection: the source stops delivering at this frame (for 60 s), like a sensor whose
+  /// driver hung — to try `track --stall-timeout`. −1: never.
+  int stall_at = -1;
 };
 
 /// @brief Renders a scenario frame by frame, from the robot's scripted path or, once
@@ -61,7 +64,8 @@ class Simulator {
   SimRenderer renderer_;
 };
 
-/// @brief "sim:NAME?seed=N&frames=M&real=PATH" → name and options; false + *error otherwise.
+/// @brief "sim:NAME?seed=N&frames=M&real=PATH&stall=K" → name and options; false + *error
+/// otherwise.
 bool ParseSimSpec(const std::string& spec, std::string* name, SimOptions* options,
                   std::string* error);
 

@@ -1,5 +1,11 @@
 #include "pipeline/source.hpp"
 
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
 #include "pipeline/pcd_source.hpp"
 #include "pipeline/simulator.hpp"
 
@@ -25,8 +31,10 @@ class PcdFrameSource final : public FrameSource {
 
 class SimFrameSource final : public FrameSource {
  public:
-  explicit SimFrameSource(std::unique_ptr<Simulator> sim) : sim_(std::move(sim)) {}
+  SimFrameSource(std::unique_ptr<Simulator> sim, int stall_at)
+      : sim_(std::move(sim)), stall_at_(stall_at) {}
   Status Next(Frame* frame, std::string*) override {
+    if (next_++ == stall_at_) std::this_thread::sleep_for(std::chrono::seconds(60));
     return sim_->Next(frame, &truth_) ? Status::kFrame : Status::kEnd;
   }
   const std::vector<GroundTruth>* truth() const override { return &truth_; }
@@ -40,9 +48,96 @@ class SimFrameSource final : public FrameSource {
  private:
   std::unique_ptr<Simulator> sim_;
   std::vector<GroundTruth> truth_;
+  int stall_at_ = -1, next_ = 0;
+};
+
+class StallGuardSource final : public FrameSource {
+ public:
+  StallGuardSource(std::unique_ptr<FrameSource> source, double timeout_s)
+      : shared_(std::make_shared<Shared>()), timeout_s_(timeout_s) {
+    shared_->source = std::move(source);
+    name_ = shared_->source->NextName();
+    size_ = shared_->source->size();
+    std::thread([s = shared_] { Work(*s); }).detach();  // holds the source while it reads
+  }
+  ~StallGuardSource() override {
+    std::lock_guard<std::mutex> lock(shared_->m);
+    shared_->quit = true;  // the worker ends after the read in hand (if any)
+    shared_->cv.notify_all();
+  }
+
+  Status Next(Frame* frame, std::string* error) override {
+    std::unique_lock<std::mutex> lock(shared_->m);
+    if (!waiting_) {
+      name_ = shared_->source->NextName();
+      shared_->requested = true;
+      shared_->cv.notify_all();
+    }
+    const auto timeout = std::chrono::duration<double>(timeout_s_);
+    if (!shared_->cv.wait_for(lock, timeout, [&] { return shared_->done; })) {
+      waiting_ = true;  // the read goes on; the next call waits for it again
+      char s[32];
+      std::snprintf(s, sizeof(s), "%g", timeout_s_);
+      *error = "no frame from " + name_ + " for " + s + " s (the stream stalled)";
+      return Status::kStalled;
+    }
+    waiting_ = false;
+    shared_->done = false;
+    *frame = std::move(shared_->frame);
+    shared_->frame = Frame{};
+    if (shared_->status == Status::kError) *error = shared_->error;
+    return shared_->status;
+  }
+  std::optional<std::size_t> size() const override { return size_; }
+  std::string NextName() const override { return name_; }
+  // Between reads the worker is idle, so the source may be asked directly.
+  const std::vector<GroundTruth>* truth() const override {
+    return waiting_ ? nullptr : shared_->source->truth();
+  }
+  bool Drive(double v, double w) override { return !waiting_ && shared_->source->Drive(v, w); }
+
+ private:
+  struct Shared {
+    std::mutex m;
+    std::condition_variable cv;
+    bool requested = false, done = false, quit = false;
+    std::unique_ptr<FrameSource> source;
+    Status status = Status::kEnd;
+    Frame frame;
+    std::string error;
+  };
+  static void Work(Shared& s) {
+    std::unique_lock<std::mutex> lock(s.m);
+    for (;;) {
+      s.cv.wait(lock, [&] { return s.requested || s.quit; });
+      if (s.quit) return;
+      s.requested = false;
+      Frame frame;
+      std::string error;
+      lock.unlock();
+      const Status status = s.source->Next(&frame, &error);
+      lock.lock();
+      s.frame = std::move(frame);
+      s.error = std::move(error);
+      s.status = status;
+      s.done = true;
+      s.cv.notify_all();
+    }
+  }
+
+  std::shared_ptr<Shared> shared_;
+  double timeout_s_;
+  bool waiting_ = false;  // a read timed out and is still going on
+  std::string name_;
+  std::optional<std::size_t> size_;
 };
 
 }  // namespace
+
+std::unique_ptr<FrameSource> WithStallTimeout(std::unique_ptr<FrameSource> source,
+                                              double timeout_s) {
+  return std::make_unique<StallGuardSource>(std::move(source), timeout_s);
+}
 
 std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraIntrinsics& intrinsics,
                                         double fps, std::string* error) {
@@ -55,7 +150,7 @@ std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraInt
       *error = spec + ": " + *error;
       return nullptr;
     }
-    return std::make_unique<SimFrameSource>(std::move(sim));
+    return std::make_unique<SimFrameSource>(std::move(sim), options.stall_at);
   }
   auto pcd = PcdSource::Open(spec, intrinsics, fps, error);
   if (!pcd) return nullptr;

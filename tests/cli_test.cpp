@@ -100,7 +100,8 @@ TEST_F(CliTest, SimulateRejectsBadScenariosAndParameters) {
   EXPECT_NE(Pptrack("simulate crowd --frames -3 --out " + Path("x")).code, 0);
   const RunResult spec = Pptrack("detect 'sim:crowd?sed=1'");
   EXPECT_EQ(spec.code, 1);
-  EXPECT_NE(spec.out.find("unknown parameter 'sed' (valid: seed, frames, real)"), std::string::npos)
+  EXPECT_NE(spec.out.find("unknown parameter 'sed' (valid: seed, frames, real, stall)"),
+            std::string::npos)
       << spec.out;
 }
 
@@ -268,6 +269,31 @@ TEST_F(CliTest, SigintAndSigtermEndARunWithItsSummaryWritten) {
     EXPECT_NE(plan.code, 2) << "the map reads back: " << plan.out;
     EXPECT_EQ(plan.out.find("not an OctoMap"), std::string::npos) << plan.out;
   }
+}
+
+// A live input that stops delivering (fault injection: the simulator hangs at frame 12) ends
+// the run after --stall-timeout with everything up to there written, instead of waiting.
+TEST_F(CliTest, AStalledInputEndsTheRunWithItsResultsWritten) {
+  const std::string out = Path("stall");
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunResult r = Pptrack(
+      "track 'sim:normal?frames=30&stall=12' --classifier none "
+      "--stall-timeout 0.5 --map --out " +
+      out);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_LT(s, 30.0) << "the run waited for the stalled input";
+  EXPECT_NE(r.out.find("no frame from sim:normal for 0.5 s (the stream stalled)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("the input stalled after 12 frames"), std::string::npos) << r.out;
+  const auto lines = Lines(out + "/tracks.jsonl");
+  ASSERT_EQ(lines.size(), 13u);  // 12 frames and the error record
+  EXPECT_NE(lines.back().find("stalled"), std::string::npos) << lines.back();
+  EXPECT_EQ(Lines(out + "/commands.jsonl").size(), 12u);
+  for (const char* f : {"similarity.png", "map.png", "map.bt", "config.yaml"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  EXPECT_EQ(Pptrack("track 'sim:normal?frames=3' --stall-timeout -1 --out " + out).code, 2);
 }
 
 TEST_F(CliTest, TrackAndEvalRejectBadInput) {

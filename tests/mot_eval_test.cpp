@@ -110,5 +110,30 @@ TEST(MotIo, ReadsTheFilesAndNamesMalformedLines) {
   EXPECT_FALSE(ReadTracksCsv(dir + "missing.csv", &hyp, &error));
 }
 
+// Found by fuzzing (tests/fuzz/corpus/{ground_truth,tracks}/finding-*): an id beyond int overflowed
+// when stored, a field holding a NUL byte was read as 0, 9e99 became an infinite position.
+TEST(MotIo, NumbersThatDoNotFitTheirTypeAreMalformed) {
+  const std::string dir = ::testing::TempDir();
+  std::vector<MotObject> out;
+  std::string error;
+  std::ofstream(dir + "big_id.csv")
+      << "frame,t,id,x,y,height,visible\n0,0,88888888888888,1,2,1.7,1\n";
+  EXPECT_FALSE(ReadGroundTruthCsv(dir + "big_id.csv", 0.0f, &out, &error));
+  EXPECT_NE(error.find("big_id.csv:2: malformed row"), std::string::npos) << error;
+  std::ofstream(dir + "half.csv") << "frame,t,id,x,y,height,visible\n0.5,0,1,1,2,1.7,1\n";
+  EXPECT_FALSE(ReadGroundTruthCsv(dir + "half.csv", 0.0f, &out, &error));
+  std::ofstream(dir + "nul.csv", std::ios::binary)
+      << "frame,id,x,y\n0," << std::string(1, '\0') << "7,1,2\n";
+  EXPECT_FALSE(ReadTracksCsv(dir + "nul.csv", &out, &error));
+  EXPECT_NE(error.find("nul.csv:2: malformed row"), std::string::npos) << error;
+  std::ofstream(dir + "far.csv") << "frame,id,x,y\n0,1,9e99,2\n";
+  EXPECT_FALSE(ReadTracksCsv(dir + "far.csv", &out, &error));
+  std::ofstream(dir + "ok.csv") << "frame,id,x,y\n3,1,-12.5,2e2\n";
+  ASSERT_TRUE(ReadTracksCsv(dir + "ok.csv", &out, &error)) << error;
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].frame, 3);
+  EXPECT_FLOAT_EQ(out[0].position.y(), 200.0f);
+}
+
 }  // namespace
 }  // namespace pptrack

@@ -97,6 +97,26 @@ TEST_F(PcdSourceTest, CorruptHeaderAndGarbage) {
   EXPECT_NE(e.find("c.pcd"), std::string::npos) << e;
 }
 
+// Found by fuzzing (tests/fuzz/corpus/pcd/finding-c65f18a14a23): a SIZE of 0 gave a field
+// of no type that PCL's conversion then read past the end of the point.
+TEST_F(PcdSourceTest, FieldsThatDoNotFitAPointAreACorruptHeader) {
+  std::ofstream(Path("sizes.pcd"), std::ios::binary)
+      << "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 0\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 1\n"
+         "HEIGHT 1\nPOINTS 1\nDATA binary\n"
+      << std::string(16, '\x01');
+  const std::string e = Load(Path("sizes.pcd"));
+  EXPECT_NE(e.find("sizes.pcd: "), std::string::npos) << e;
+  EXPECT_NE(e.find("corrupt PCD header (field 'rgb'"), std::string::npos) << e;
+}
+
+// Found by fuzzing (tests/fuzz/corpus/pcd/finding-e8cb0b85d4f6): a DATA line without its type made
+// PCL's header parser throw std::out_of_range, which ended the whole run.
+TEST_F(PcdSourceTest, AHeaderThatMakesPclThrowIsACorruptHeader) {
+  std::ofstream(Path("data.pcd")) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nDATA\n";
+  const std::string e = Load(Path("data.pcd"));
+  EXPECT_NE(e.find("data.pcd: not a PCD file or corrupt PCD header"), std::string::npos) << e;
+}
+
 TEST_F(PcdSourceTest, MissingXyzFieldsAreNamed) {
   pcl::PointCloud<pcl::PointXY> xy;
   xy.push_back({1.0f, 2.0f});

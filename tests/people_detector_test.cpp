@@ -145,7 +145,7 @@ TEST(PeopleDetector, EmptyOrNaNFramesAreErrors) {
   for (auto& p : *f.cloud) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
   const DetectionResult r = d->Detect(f);
   EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("no ground plane"), std::string::npos);
+  EXPECT_NE(r.error.find("no finite point (all 16 points are NaN)"), std::string::npos) << r.error;
 }
 
 // One rendered frame of a person `distance` ahead of a camera 1 m up, with a table beside them.

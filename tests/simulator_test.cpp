@@ -295,6 +295,17 @@ TEST(TumPoses, RoundTrip) {
   EXPECT_NE(error.find(":7:"), std::string::npos) << error;
 }
 
+// Found by fuzzing (tests/fuzz/corpus/poses/finding-48844351e873): a translation of 1e50 was read
+// as a double and became an infinite float pose.
+TEST(TumPoses, ValuesBeyondFloatRangeAreAnError) {
+  const std::string path = ::testing::TempDir() + "far_poses.txt";
+  std::ofstream(path) << "0 0 0 1 0 0 0 1\n0.03 0 1e50 1 0 0 0 1\n";
+  std::vector<std::pair<double, Eigen::Isometry3f>> read;
+  std::string error;
+  EXPECT_FALSE(ReadTumPoses(path, &read, &error));
+  EXPECT_NE(error.find("far_poses.txt:2: "), std::string::npos) << error;
+}
+
 // The detector, run on the simulator, puts the target where the ground truth says it is.
 TEST(Simulator, DetectionsLandOnTheGroundTruthInTheWorldFrame) {
   std::string error;

@@ -2,10 +2,15 @@ add_library(pptrack_pcl_reference STATIC pcl_reference.cpp)
 target_link_libraries(pptrack_pcl_reference PUBLIC pptrack_filters pptrack_people
   PRIVATE ${PCL_LIBRARIES})
 
-add_executable(pptrack pptrack.cpp cli_common.cpp detect_command.cpp bench_command.cpp
+# The subcommands, as a library: the `pptrack` executable and the config fuzz target share them.
+add_library(pptrack_commands STATIC cli_common.cpp detect_command.cpp bench_command.cpp
   simulate_command.cpp track_command.cpp scenarios_bench.cpp map_command.cpp config_file.cpp)
-target_link_libraries(pptrack PRIVATE pptrack_pipeline pptrack_pcl_reference CLI11::CLI11 yaml-cpp
-  nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_video
+target_link_libraries(pptrack_commands PUBLIC pptrack_pipeline pptrack_pcl_reference CLI11::CLI11
+  yaml-cpp PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_video
   ${PCL_IO_LIBRARIES})
-target_compile_definitions(pptrack PRIVATE
+target_include_directories(pptrack_commands PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(pptrack_commands PRIVATE
   PPTRACK_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+add_executable(pptrack pptrack.cpp)
+target_link_libraries(pptrack PRIVATE pptrack_commands ${PCL_IO_LIBRARIES})

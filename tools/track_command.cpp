@@ -32,6 +32,7 @@ struct TrackArgs {
   std::uint32_t seed = 1;
   int particles = 100;
   double fps = 30.0;
+  double stall_timeout_s = 10.0;  // 0: wait for ever
   TrackerConfig tracker;  // thresholds; target, seed and particles come from the fields above
   float body_offset_m = TrackingConfig{}.body_offset_m;
   DetectorOptions detector;
@@ -147,11 +148,16 @@ int RunTrack(const TrackArgs& a) {
     std::cerr << "pptrack track: " << error << "\n";
     return 2;
   }
+  if (!(a.stall_timeout_s >= 0)) {
+    std::cerr << "pptrack track: --stall-timeout must be >= 0 s (0: no timeout)\n";
+    return 2;
+  }
   auto source = OpenSource(a.input, cfg.detection.intrinsics, a.fps, &error);
   if (!source) {
     std::cerr << "pptrack track: " << error << "\n";
     return 1;
   }
+  if (a.stall_timeout_s > 0) source = WithStallTimeout(std::move(source), a.stall_timeout_s);
   std::vector<std::pair<double, Eigen::Isometry3f>> poses;
   if (!a.poses.empty()) {
     if (!ReadTumPoses(a.poses, &poses, &error)) {
@@ -208,11 +214,18 @@ int RunTrack(const TrackArgs& a) {
   mot << "frame,id,x,y,is_target\n";
   std::vector<SimilaritySample> similarity;
   int frames = 0, failed = 0, target_frames = 0;
+  std::string stalled;
   for (int i = 0;; ++i) {
     if (g_stop_signal) break;
     Frame frame;
     const auto status = source->Next(&frame, &error);
     if (status == FrameSource::Status::kEnd) break;
+    if (status == FrameSource::Status::kStalled) {  // the run ends; what it has is written
+      stalled = error;
+      std::cerr << "pptrack track: error: " << error << "\n";
+      jsonl << nlohmann::json{{"frame", i}, {"error", error}}.dump() << std::endl;
+      break;
+    }
     ++frames;
     if (status == FrameSource::Status::kError) {
       std::cerr << "pptrack track: error: " << error << "\n";
@@ -293,6 +306,11 @@ int RunTrack(const TrackArgs& a) {
   std::cerr << "pptrack track: " << frames << " frames, " << failed << " failed, target tracked in "
             << target_frames << "; results in " << a.out << ": " << outputs
             << (gt.is_open() ? ", gt.csv" : "") << "\n";
+  if (!stalled.empty()) {
+    std::cerr << "pptrack track: the input stalled after " << frames
+              << " frames; the results above are complete up to there\n";
+    return 1;
+  }
   if (g_stop_signal) {
     std::cerr << "pptrack track: stopped by " << (g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM")
               << " after " << frames << " frames; the results above are complete up to there\n";
@@ -419,6 +437,9 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--seed", args->seed, "particle filter seed")->capture_default_str();
   cmd->add_option("--particles", args->particles, "particles per person")->capture_default_str();
   cmd->add_option("--fps", args->fps, "stamps = index / fps for files without a grabber time")
+      ->capture_default_str();
+  cmd->add_option("--stall-timeout", args->stall_timeout_s,
+                  "end the run when the input delivers no frame for this long [s]; 0: wait")
       ->capture_default_str();
   TrackerConfig& t = args->tracker;
   cmd->add_option("--gamma", t.gamma, "Eq. 20 weight of motion")->capture_default_str();

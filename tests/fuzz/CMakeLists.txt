@@ -1,0 +1,27 @@
+# Fuzz targets of every parser of outside data (issue 10). One source per target, built two ways:
+# - normal build: linked with replay_main.cpp and run by CTest over the target's seed corpus and
+#   the inputs of past findings (corpus/TARGET/), so every finding stays a regression test;
+# - PPTRACK_FUZZ=ON (clang, scripts/fuzz): linked with libFuzzer.
+set(PPTRACK_FUZZ_TARGETS pcd config poses ground_truth tracks octomap spec)
+set(fuzz_libs_pcd pptrack_pipeline ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES})
+set(fuzz_libs_config pptrack_commands)
+set(fuzz_libs_poses pptrack_pipeline)
+set(fuzz_libs_ground_truth pptrack_pipeline)
+set(fuzz_libs_tracks pptrack_pipeline)
+set(fuzz_libs_octomap pptrack_mapping)
+set(fuzz_libs_spec pptrack_commands)
+
+foreach(target IN LISTS PPTRACK_FUZZ_TARGETS)
+  set(exe fuzz_${target})
+  if(PPTRACK_FUZZ)
+    add_executable(${exe} ${target}_fuzz.cpp)
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${exe} ${target}_fuzz.cpp replay_main.cpp)
+    add_test(NAME FuzzCorpus.${target}
+             COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
+    set_tests_properties(FuzzCorpus.${target} PROPERTIES TIMEOUT 120)
+  endif()
+  target_link_libraries(${exe} PRIVATE ${fuzz_libs_${target}})
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR})
+endforeach()
