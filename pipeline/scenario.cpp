@@ -215,7 +215,7 @@ bool Build(const std::string& name, Scenario* s) {
     s->robot.points = {{{0.5f, 0.0f}, 0, 0}};  // waits for its first command
     return true;
   }
-  if (name == "crowd") {
+  if (name == "crowd" || name == "soak") {
     // Six people walking independently 2.4–5.4 m in front of the robot in an 8 × 6 m room; they
     // stop, turn, and pass behind each other and the furniture. The robot creeps forward.
     s->frames = 300;
@@ -239,6 +239,17 @@ bool Build(const std::string& name, Scenario* s) {
       s->people.push_back(p);
     }
     s->robot.points = {{{0.6f, 0.0f}, 0, 0}, {{1.2f, 0.0f}, 0.1f, 0}};
+    if (name == "soak") {
+      // `crowd` walking on for an hour (`pptrack bench soak`): its first 300 frames are crowd's.
+      s->frames = 10000;
+      for (ScriptedPerson& p : s->people)
+        while (ArrivalTime(p.track, p.track.points.size() - 1) < 3600.0) {
+          const Eigen::Vector2f at(ex.Uniform(3.0f, 6.2f), ex.Uniform(-2.3f, 2.3f));
+          const bool stop = ex.Uniform(0.0f, 1.0f) < 0.3f;
+          p.track.points.push_back(
+              {at, ex.Uniform(0.3f, 1.5f), stop ? ex.Uniform(0.5f, 2.0f) : 0.0f});
+        }
+    }
     return true;
   }
   return false;
@@ -321,7 +332,7 @@ SimWorld Scenario::WorldAt(double t) const {
 
 const std::vector<std::string>& ScenarioNames() {
   static const std::vector<std::string> names = {"normal", "lighting", "occlusion", "interference",
-                                                 "loss",   "crowd",    "follow"};
+                                                 "loss",   "crowd",    "follow",    "soak"};
   return names;
 }
 

@@ -296,6 +296,36 @@ TEST_F(CliTest, AStalledInputEndsTheRunWithItsResultsWritten) {
   EXPECT_EQ(Pptrack("track 'sim:normal?frames=3' --stall-timeout -1 --out " + out).code, 2);
 }
 
+// A short soak (the README's figures come from `bench soak` at 10 000 frames): the number of live
+// tracks stays bounded by the people present, and memory does not grow once the run is going.
+TEST_F(CliTest, ASoakRunKeepsTracksAndMemoryBounded) {
+  const std::string out = Path("soak");
+  const RunResult r = Pptrack("bench soak --frames 300 --every 50 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = Lines(out + "/soak.csv");
+  ASSERT_EQ(rows.size(), 7u);  // the header and a sample every 50 frames
+  double rss_first = 0, rss_last = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    int frame = 0, live = 0, confirmed = 0, present = 0, in_view = 0;
+    double t = 0, rss = 0, ms = 0;
+    ASSERT_EQ(std::sscanf(rows[i].c_str(), "%d,%lf,%lf,%d,%d,%d,%d,%lf", &frame, &t, &rss, &live,
+                          &confirmed, &present, &in_view, &ms),
+              8)
+        << rows[i];
+    EXPECT_EQ(frame, int(50 * i));
+    EXPECT_EQ(present, 6);
+    EXPECT_LE(live, present + 4) << "frame " << frame;
+    EXPECT_LE(confirmed, present) << "frame " << frame;
+    if (i == 2) rss_first = rss;
+    rss_last = rss;
+  }
+#if !defined(__SANITIZE_ADDRESS__)  // ASan's quarantine holds freed memory on purpose
+  EXPECT_LT(rss_last - rss_first, 10.0) << "resident memory grew from frame 100 to 300";
+#endif
+  EXPECT_EQ(Lines(out + "/tracks.jsonl").size(), 300u);
+  EXPECT_NE(r.out.find("live tracks at most"), std::string::npos) << r.out;
+}
+
 TEST_F(CliTest, TrackAndEvalRejectBadInput) {
   const std::string scene = Scene();
   fs::create_directories(dir_ / "seq");

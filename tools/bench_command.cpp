@@ -208,6 +208,7 @@ void AddBenchCommand(CLI::App* app, int* exit_code) {
   AddScenariosBench(bench, exit_code);
   AddMapBench(bench, exit_code);
   AddFollowBench(bench, exit_code);
+  AddSoakBench(bench, exit_code);
 }
 
 }  // namespace pptrack::cli

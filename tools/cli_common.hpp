@@ -48,5 +48,6 @@ void AddPlanCommand(CLI::App* app, int* exit_code);
 void AddConfigCommand(CLI::App* app, int* exit_code);
 void AddMapBench(CLI::App* bench, int* exit_code);
 void AddFollowBench(CLI::App* bench, int* exit_code);
+void AddSoakBench(CLI::App* bench, int* exit_code);
 
 }  // namespace pptrack::cli

@@ -130,7 +130,10 @@ bool WriteAtomically(const fs::path& path,
   return true;
 }
 
-int RunTrack(const TrackArgs& a) {
+/// Called after each frame of a run, with its result (`bench soak` samples memory from it).
+using FrameHook = std::function<void(const Frame&, const TrackingResult&, const FrameSource&)>;
+
+int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   const StopSignals stop_signals;
   TrackingConfig cfg;
   std::string error;
@@ -268,6 +271,7 @@ int RunTrack(const TrackArgs& a) {
       for (const auto& g : *truth) gt << GroundTruthCsvRow(g) << "\n";
       gt.flush();
     }
+    if (hook) hook(frame, r, *source);
   }
   mot.flush();
   if (!WriteAtomically(
@@ -405,7 +409,101 @@ int RunTrackerBench(const TrackerBenchArgs& a) {
   return 0;
 }
 
+struct SoakArgs {
+  int frames = 10000;
+  int every = 500;
+  std::uint32_t seed = 1;
+  std::string out = "out/soak";
+  bool map = true;
+};
+
+// `pptrack bench soak`: the whole `track` run (detection, tracking, map, every output file) on
+// the simulator's `soak` scenario — six people walking in a room for as long as asked — with
+// the process's resident memory and the live tracks sampled as it goes (issue 10).
+int RunSoak(const SoakArgs& a) {
+  if (a.frames < 100 || a.every < 1) {
+    std::cerr << "pptrack bench soak: need --frames >= 100 and --every >= 1\n";
+    return 2;
+  }
+  TrackArgs t;
+  t.input = "sim:soak?frames=" + std::to_string(a.frames) + "&seed=" + std::to_string(a.seed);
+  t.out = a.out;
+  t.map = a.map;
+  t.drive = false;  // the scenario's robot creeps forward by itself
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  std::ofstream csv(fs::path(a.out) / "soak.csv");
+  if (ec || !csv) {
+    std::cerr << "pptrack bench soak: " << a.out << ": cannot write there\n";
+    return 2;
+  }
+  csv << "frame,t,rss_mb,live_tracks,confirmed_tracks,people_present,people_in_view,ms_per_frame\n";
+  std::printf("soak: %d frames of sim:soak (seed %u), detection + tracking%s, one core\n", a.frames,
+              a.seed, a.map ? " + map" : "");
+  std::printf("%8s %8s %8s %6s %10s %8s %8s %9s\n", "frame", "t [s]", "RSS [MB]", "live",
+              "confirmed", "present", "in view", "ms/frame");
+  const int minute = 30 * 60;  // frames in the first minute at 30 fps
+  double peak = 0, at_minute = 0, last_rss = 0, window_ms = 0, total_ms = 0;
+  int max_live = 0, max_excess = -1000, window = 0, frames = 0, present_max = 0;
+  auto last = std::chrono::steady_clock::now();
+  const int code = RunTrack(t, [&](const Frame& f, const TrackingResult& r, const FrameSource& s) {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last).count();
+    last = now;
+    window_ms += ms;
+    total_ms += ms;
+    ++window;
+    ++frames;
+    int confirmed = 0, in_view = 0, present = 0;
+    for (const TrackReport& tr : r.tracks.tracks)
+      confirmed += tr.state == TrackState::kConfirmed || tr.state == TrackState::kOccluded;
+    if (const auto* truth = s.truth()) {
+      present = int(truth->size());
+      for (const GroundTruth& g : *truth) in_view += g.visible_fraction >= 0.25f;
+    }
+    const int live = int(r.tracks.tracks.size());
+    max_live = std::max(max_live, live);
+    max_excess = std::max(max_excess, live - present);
+    present_max = std::max(present_max, present);
+    const double rss = RssMb();
+    peak = std::max(peak, rss);
+    if (f.index + 1 == std::min(minute, a.frames)) at_minute = rss;
+    last_rss = rss;
+    if ((f.index + 1) % a.every == 0 || f.index + 1 == a.frames) {
+      std::printf("%8d %8.1f %8.1f %6d %10d %8d %8d %9.1f\n", f.index + 1, f.stamp_s, rss, live,
+                  confirmed, present, in_view, window_ms / window);
+      std::fflush(stdout);
+      char row[160];
+      std::snprintf(row, sizeof(row), "%d,%.3f,%.1f,%d,%d,%d,%d,%.2f\n", f.index + 1, f.stamp_s,
+                    rss, live, confirmed, present, in_view, window_ms / window);
+      csv << row << std::flush;
+      window = 0;
+      window_ms = 0;
+    }
+  });
+  std::printf(
+      "soak: %d frames, %.1f ms per frame; RSS peak %.1f MB, %.1f MB after the first "
+      "minute, %.1f MB at the end (%+.1f MB since the first minute); live tracks at most "
+      "%d with %d people present (at most %+d beyond them); samples in %s/soak.csv\n",
+      frames, frames ? total_ms / frames : 0.0, peak, at_minute, last_rss, last_rss - at_minute,
+      max_live, present_max, max_excess, a.out.c_str());
+  return code;
+}
+
 }  // namespace
+
+void AddSoakBench(CLI::App* bench, int* exit_code) {
+  auto args = std::make_shared<SoakArgs>();
+  CLI::App* cmd = bench->add_subcommand(
+      "soak", "A long track run on the simulator: resident memory and live tracks over time");
+  cmd->add_option("--frames", args->frames, "frames (30 per second)")->capture_default_str();
+  cmd->add_option("--every", args->every, "print a sample every K frames")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "scenario seed")->capture_default_str();
+  cmd->add_option("--out", args->out, "the run's output directory (soak.csv too)")
+      ->capture_default_str();
+  cmd->add_flag("!--no-map", args->map, "without the OctoMap / navigation stage");
+  cmd->callback([args, exit_code] { *exit_code = RunSoak(*args); });
+}
 
 void AddTrackerBench(CLI::App* bench, int* exit_code) {
   auto args = std::make_shared<TrackerBenchArgs>();
