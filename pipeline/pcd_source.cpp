@@ -10,7 +10,10 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <regex>
+#include <sstream>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -86,6 +89,78 @@ bool CheckBodyComplete(const std::string& path, const pcl::PCLPointCloud2& heade
 bool LoadCheckedPcd(const std::string& path, const CameraIntrinsics& intrinsics, Frame* frame,
                     std::string* error);
 
+/// The header's claims against the file's size, before PCL sees them: PCL's header parser
+/// allocates the whole body the header claims (a 300-byte file with COUNT 10^50 took 1.9 GB and
+/// 10 s: found by fuzzing). A binary body holds every byte of every point; a compressed one at
+/// most ~100 × its size (LZF's best ratio is below that); an ASCII one at least 2 bytes a value.
+bool CheckHeaderClaims(const std::string& path, std::string* error) {
+  std::error_code ec;
+  const std::uint64_t file_size = fs::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t width = 1, height = 1, points = 0, step = 0, values = 0;
+  std::vector<std::uint64_t> sizes, counts;
+  std::string data;
+  const auto bad = [&](const std::string& what) {
+    *error = path + ": corrupt PCD header (" + what + ")";
+    return false;
+  };
+  const auto number = [](const std::string& t, std::uint64_t* v) {
+    if (t.empty() || t.size() > 12 || t.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    *v = std::stoull(t);
+    return true;
+  };
+  std::string line;
+  for (int n = 0; n < 64 && data.empty() && std::getline(in, line); ++n) {
+    std::istringstream ss(line);
+    std::string key, t;
+    ss >> key;
+    std::vector<std::string> tokens;
+    while (ss >> t) tokens.push_back(t);
+    std::uint64_t v = 0;
+    if (key == "SIZE" || key == "COUNT") {
+      auto& out = key == "SIZE" ? sizes : counts;
+      for (const std::string& x : tokens) {
+        if (!number(x, &v) || v == 0 || v > (key == "SIZE" ? 8u : 1u << 20))
+          return bad(key + " '" + x + "'");
+        out.push_back(v);
+      }
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      if (tokens.size() != 1 || !number(tokens[0], &v) || v > 0xffffffffull)
+        return bad(key + " '" + (tokens.empty() ? "" : tokens[0]) + "'");
+      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v;
+    } else if (key == "DATA") {
+      data = tokens.empty() ? "?" : tokens[0];
+    }
+  }
+  if (data.empty()) return true;  // PCL's parser names what is missing
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    const std::uint64_t c = i < counts.size() ? counts[i] : 1;
+    step += sizes[i] * c;
+    values += c;
+  }
+  const long double n = std::max<long double>(points, (long double)width * height);
+  const long double body = n * step, size = file_size;  // no overflow of 64-bit products
+  const bool fits = data == "binary"              ? body <= size
+                    : data == "binary_compressed" ? body <= 100 * size + (1u << 20)
+                                                  : n * values * 2 <= size;
+  std::ostringstream count;
+  count << std::fixed << std::setprecision(0) << n;
+  if (!fits && data == "binary") {  // the message CheckBodyComplete gives
+    const std::uint64_t body_start = std::uint64_t(std::max<std::streamoff>(0, in.tellg()));
+    std::ostringstream expected;
+    expected << std::fixed << std::setprecision(0) << body;
+    *error = path + ": truncated PCD (binary data has " +
+             std::to_string(file_size - std::min(file_size, body_start)) + " bytes, " +
+             expected.str() + " expected)";
+    return false;
+  }
+  if (!fits)
+    return bad(count.str() + " points of " + std::to_string(step) +
+               " bytes cannot be in a file of " + std::to_string(file_size) + " bytes");
+  return true;
+}
+
 }  // namespace
 
 bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, Frame* frame,
@@ -101,7 +176,7 @@ bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, F
   }
   // PCL's header parser throws (std::out_of_range) on some malformed headers: found by fuzzing.
   try {
-    return LoadCheckedPcd(path, intrinsics, frame, error);
+    return CheckHeaderClaims(path, error) && LoadCheckedPcd(path, intrinsics, frame, error);
   } catch (const std::exception& e) {
     *error = path + ": not a PCD file or corrupt PCD header (" + e.what() + ")";
     return false;

@@ -106,7 +106,7 @@ TEST_F(PcdSourceTest, FieldsThatDoNotFitAPointAreACorruptHeader) {
       << std::string(16, '\x01');
   const std::string e = Load(Path("sizes.pcd"));
   EXPECT_NE(e.find("sizes.pcd: "), std::string::npos) << e;
-  EXPECT_NE(e.find("corrupt PCD header (field 'rgb'"), std::string::npos) << e;
+  EXPECT_NE(e.find("sizes.pcd: corrupt PCD header (SIZE '0')"), std::string::npos) << e;
 }
 
 // Found by fuzzing (tests/fuzz/corpus/pcd/finding-e8cb0b85d4f6): a DATA line without its type made
@@ -115,6 +115,31 @@ TEST_F(PcdSourceTest, AHeaderThatMakesPclThrowIsACorruptHeader) {
   std::ofstream(Path("data.pcd")) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nDATA\n";
   const std::string e = Load(Path("data.pcd"));
   EXPECT_NE(e.find("data.pcd: not a PCD file or corrupt PCD header"), std::string::npos) << e;
+}
+
+// Found by fuzzing (tests/fuzz/corpus/pcd/finding-e01f035d8f8e): PCL's header parser allocates the
+// body the header claims, so a 300-byte file claiming huge points took gigabytes and seconds.
+TEST_F(PcdSourceTest, AHeaderClaimingMoreThanTheFileHoldsIsRejectedBeforeReading) {
+  const std::string head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+  std::ofstream(Path("count.pcd"))
+      << head << "COUNT 1 99999999999999999 1\nWIDTH 4\nHEIGHT 1\nPOINTS 4\nDATA binary\n";
+  std::string e = Load(Path("count.pcd"));
+  EXPECT_NE(e.find("count.pcd: corrupt PCD header (COUNT '99999999999999999')"), std::string::npos)
+      << e;
+  std::ofstream(Path("wide.pcd")) << head
+                                  << "COUNT 1 1 1\nWIDTH 4000000000\nHEIGHT 4000000000\nPOINTS 16\n"
+                                  << "DATA binary_compressed\n"
+                                  << std::string(64, '\0');
+  e = Load(Path("wide.pcd"));
+  EXPECT_NE(e.find("wide.pcd: corrupt PCD header (16000000000000000000 points of 12 bytes cannot "
+                   "be in a file of"),
+            std::string::npos)
+      << e;
+  std::ofstream(Path("many.pcd"))
+      << head << "COUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA ascii\n1 2 3\n";
+  e = Load(Path("many.pcd"));
+  EXPECT_NE(e.find("many.pcd: corrupt PCD header (1000 points of 12 bytes"), std::string::npos)
+      << e;
 }
 
 TEST_F(PcdSourceTest, MissingXyzFieldsAreNamed) {
