@@ -319,9 +319,12 @@ TEST_F(CliTest, ASoakRunKeepsTracksAndMemoryBounded) {
     if (i == 2) rss_first = rss;
     rss_last = rss;
   }
-#if !defined(__SANITIZE_ADDRESS__)  // ASan's quarantine holds freed memory on purpose
-  EXPECT_LT(rss_last - rss_first, 10.0) << "resident memory grew from frame 100 to 300";
+#if defined(__SANITIZE_ADDRESS__)
+  const double max_growth_mb = 200.0;  // ASan's quarantine holds up to 256 MB of freed memory
+#else
+  const double max_growth_mb = 10.0;
 #endif
+  EXPECT_LT(rss_last - rss_first, max_growth_mb) << "resident memory grew from frame 100 to 300";
   EXPECT_EQ(Lines(out + "/tracks.jsonl").size(), 300u);
   EXPECT_NE(r.out.find("live tracks at most"), std::string::npos) << r.out;
 }
