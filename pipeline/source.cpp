@@ -8,6 +8,7 @@
 
 #include "pipeline/pcd_source.hpp"
 #include "pipeline/simulator.hpp"
+#include "pipeline/tum_source.hpp"
 
 namespace pptrack {
 namespace {
@@ -26,6 +27,23 @@ class PcdFrameSource final : public FrameSource {
 
  private:
   std::unique_ptr<PcdSource> pcd_;
+  std::size_t next_ = 0;
+};
+
+class TumFrameSource final : public FrameSource {
+ public:
+  explicit TumFrameSource(std::unique_ptr<TumSource> tum) : tum_(std::move(tum)) {}
+  Status Next(Frame* frame, std::string* error) override {
+    if (next_ >= tum_->size()) return Status::kEnd;
+    return tum_->Read(next_++, frame, error) ? Status::kFrame : Status::kError;
+  }
+  std::optional<std::size_t> size() const override { return tum_->size(); }
+  std::string NextName() const override {
+    return next_ < tum_->size() ? tum_->Name(next_) : std::string();
+  }
+
+ private:
+  std::unique_ptr<TumSource> tum_;
   std::size_t next_ = 0;
 };
 
@@ -151,6 +169,11 @@ std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraInt
       return nullptr;
     }
     return std::make_unique<SimFrameSource>(std::move(sim), options.stall_at);
+  }
+  if (IsTumSequence(spec)) {
+    auto tum = TumSource::Open(spec, intrinsics, error);
+    if (!tum) return nullptr;
+    return std::make_unique<TumFrameSource>(std::move(tum));
   }
   auto pcd = PcdSource::Open(spec, intrinsics, fps, error);
   if (!pcd) return nullptr;

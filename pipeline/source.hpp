@@ -8,7 +8,8 @@
 
 namespace pptrack {
 
-/// @brief A stream of frames: PCD files, a directory of them, or the simulator.
+/// @brief A stream of frames: PCD files, a directory of them, a TUM RGB-D sequence, or the
+/// simulator.
 class FrameSource {
  public:
   enum class Status {
@@ -38,7 +39,8 @@ class FrameSource {
 std::unique_ptr<FrameSource> WithStallTimeout(std::unique_ptr<FrameSource> source,
                                               double timeout_s);
 
-/// @brief `sim:SCENARIO?seed=N&frames=M&real=PATH`, a PCD file, or a directory of PCD files.
+/// @brief `sim:SCENARIO?seed=N&frames=M&real=PATH`, a TUM RGB-D sequence (a directory with
+/// rgb.txt and depth.txt), a PCD file, or a directory of PCD files.
 /// nullptr + *error when the spec names nothing usable.
 std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraIntrinsics& intrinsics,
                                         double fps, std::string* error);

@@ -139,9 +139,9 @@ void AddDetectCommand(CLI::App* app, int* exit_code) {
   auto args = std::make_shared<DetectArgs>();
   CLI::App* cmd = app->add_subcommand(
       "detect", "Detect people in a PCD file, a directory of PCD files, or the built-in scene");
-  cmd->add_option(
-      "input", args->input,
-      "PCD file or directory of PCD files (name order); none: built-in synthetic scene");
+  cmd->add_option("input", args->input,
+                  "PCD file, directory of PCD files (name order), TUM RGB-D sequence directory, or "
+                  "sim:SCENARIO; none: built-in synthetic scene");
   cmd->add_option("--json", args->json_path, "also write the JSON lines to this file");
   cmd->add_option("--image", args->image_path,
                   "write the RGB frame with boxes and confidences (OUT_NNNNNN.png per frame for "

@@ -523,7 +523,9 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--config", args->config_path,
                   "YAML file of these options (option: value, names as the flags without --, "
                   "optionally in sections); flags override it; `pptrack config dump` prints one");
-  cmd->add_option("input", args->input, "PCD file, directory, or sim:SCENARIO?seed=N")
+  cmd->add_option(
+         "input", args->input,
+         "PCD file, directory of PCD files, TUM RGB-D sequence directory, or sim:SCENARIO?seed=N")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();
   cmd->add_option(

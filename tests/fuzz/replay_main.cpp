@@ -2,6 +2,7 @@
 // findings) without libFuzzer: the corpus becomes a regression test of the normal build.
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -31,7 +32,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "replay: no inputs given\n");
     return 2;
   }
+  const bool verbose = std::getenv("PPTRACK_REPLAY_VERBOSE") != nullptr;  // which input failed
   for (const auto& f : files) {
+    if (verbose) std::fprintf(stderr, "replay: %s\n", f.c_str());
     std::ifstream in(f, std::ios::binary);
     const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
                                   std::istreambuf_iterator<char>());
