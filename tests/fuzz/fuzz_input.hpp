@@ -22,6 +22,17 @@ inline std::string WriteInput(const std::uint8_t* data, std::size_t size, const 
   return path;
 }
 
+/// @brief With PPTRACK_FUZZ_KEEP=DIR, the last 4096 inputs are kept in DIR (input-NNNN, a ring):
+/// a fault that shows only later (heap metadata corrupted by uninstrumented library code, seen by
+/// ASan at a later free) can then be looked for in them with valgrind.
+inline void KeepInput(const std::uint8_t* data, std::size_t size) {
+  static const char* dir = std::getenv("PPTRACK_FUZZ_KEEP");
+  static unsigned n = 0;
+  if (!dir) return;
+  std::ofstream out(std::string(dir) + "/input-" + std::to_string(n++ % 4096), std::ios::binary);
+  out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+}
+
 /// @brief A broken promise of a parser (not a crash): reported and turned into one, so that the
 /// fuzzer keeps the input.
 [[noreturn]] inline void Broken(const char* what) {

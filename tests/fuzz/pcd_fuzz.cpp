@@ -14,6 +14,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = pptrack::fuzz::WriteInput(data, size, ".pcd");
+  pptrack::fuzz::KeepInput(data, size);
   pptrack::Frame frame;
   std::string error;
   if (!pptrack::LoadPcdFrame(path, pptrack::CameraIntrinsics{}, &frame, &error)) {
