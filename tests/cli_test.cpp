@@ -329,6 +329,42 @@ TEST_F(CliTest, ASoakRunKeepsTracksAndMemoryBounded) {
   EXPECT_NE(r.out.find("live tracks at most"), std::string::npos) << r.out;
 }
 
+// --realtime plays a recording back at its stamps' pace; without it, as fast as it can.
+TEST_F(CliTest, RealtimePlaysARecordingAtItsRecordedSpeed) {
+  const std::string scene = Scene();
+  fs::create_directories(dir_ / "rt");
+  for (const char* n : {"a.pcd", "b.pcd", "c.pcd"}) fs::copy_file(scene, dir_ / "rt" / n);
+  const auto timed = [&](const std::string& flags) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const RunResult r = Pptrack("track " + Path("rt") + " --classifier none --fps 0.5 " + flags +
+                                " --out " + Path("rt_out"));
+    EXPECT_EQ(r.code, 0) << r.out;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  EXPECT_GE(timed("--realtime"), 4.0);  // stamps 0, 2, 4 s
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_LT(timed(""), 4.0);
+#endif
+}
+
+// A progress line (rate, ETA) on a terminal; none in a log.
+TEST_F(CliTest, ProgressIsShownOnATerminalOnly) {
+  const std::string run = std::string(PPTRACK_BIN) +
+                          " track 'sim:normal?frames=90' --classifier none --out " + Path("pr");
+  const RunResult logged = Pptrack(run.substr(std::string(PPTRACK_BIN).size() + 1));
+  EXPECT_EQ(logged.code, 0) << logged.out;
+  EXPECT_EQ(logged.out.find('\r'), std::string::npos) << "a progress line in a log";
+  if (std::system("command -v script > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "util-linux `script` (a pseudo-terminal) is not installed";
+  FILE* pipe = popen(("script -qec \"" + run + "\" /dev/null 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
+  EXPECT_EQ(pclose(pipe), 0) << out;
+  EXPECT_NE(out.find("of 90, "), std::string::npos) << out;
+  EXPECT_NE(out.find(" frames/s, ETA "), std::string::npos) << out;
+}
+
 TEST_F(CliTest, TrackAndEvalRejectBadInput) {
   const std::string scene = Scene();
   fs::create_directories(dir_ / "seq");

@@ -1,4 +1,6 @@
 // `pptrack track` and `pptrack eval`.
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -8,7 +10,9 @@
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
+#include <thread>
 
 #include "pipeline/mot_io.hpp"
 #include "pipeline/navigation.hpp"
@@ -40,6 +44,8 @@ struct TrackArgs {
   std::string config_yaml;  // every option's value in use, written to the results
   bool map = false;         // map.bt, map.png, commands.jsonl
   bool drive = true;        // the simulator executes the commands
+  bool realtime = false;    // play back at the recorded speed
+  bool progress = true;     // a progress line on a terminal
   NavigationConfig navigation;
 };
 
@@ -218,10 +224,38 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   std::vector<SimilaritySample> similarity;
   int frames = 0, failed = 0, target_frames = 0;
   std::string stalled;
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto last_progress = wall_start;
+  std::optional<double> first_stamp;
+  const bool show_progress = a.progress && isatty(fileno(stderr));  // quiet in logs
   for (int i = 0;; ++i) {
     if (g_stop_signal) break;
     Frame frame;
     const auto status = source->Next(&frame, &error);
+    if (status == FrameSource::Status::kFrame && a.realtime) {
+      // At the recorded speed: frame k waits until its stamp's offset from the first has passed
+      // (a slower pipeline just runs behind; recordings drop nothing).
+      if (!first_stamp) first_stamp = frame.stamp_s;
+      const double due = frame.stamp_s - *first_stamp;
+      std::this_thread::sleep_until(
+          wall_start +
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(due)));
+    }
+    if (show_progress) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_progress > std::chrono::milliseconds(500)) {
+        last_progress = now;
+        const double s = std::chrono::duration<double>(now - wall_start).count();
+        const double rate = s > 0 ? frames / s : 0;
+        std::fprintf(stderr, "\rpptrack track: frame %d", frames);
+        if (const auto n = source->size(); n && rate > 0)
+          std::fprintf(stderr, " of %zu, %.1f frames/s, ETA %.0f s   ", *n, rate,
+                       (double(*n) - frames) / rate);
+        else
+          std::fprintf(stderr, ", %.1f frames/s   ", rate);
+        std::fflush(stderr);
+      }
+    }
     if (status == FrameSource::Status::kEnd) break;
     if (status == FrameSource::Status::kStalled) {  // the run ends; what it has is written
       stalled = error;
@@ -274,6 +308,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     if (hook) hook(frame, r, *source);
   }
   mot.flush();
+  if (show_progress) std::fprintf(stderr, "\n");
   if (!WriteAtomically(
           fs::path(a.out) / "similarity.png",
           [&](const std::string& tmp, std::string* e) {
@@ -571,6 +606,10 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   NavigationConfig& n = args->navigation;
   cmd->add_flag("--map", args->map,
                 "build the OctoMap and drive: also writes map.bt, map.png, commands.jsonl");
+  cmd->add_flag("--realtime", args->realtime,
+                "play the input back at its recorded speed (stamps), not as fast as possible");
+  cmd->add_flag("!--no-progress", args->progress,
+                "no progress line (shown only when stderr is a terminal)");
   cmd->add_flag("!--no-drive", args->drive,
                 "with --map on sim: write the commands but keep the scripted robot path");
   cmd->add_option("--follow-distance", n.control.follow_distance_m, "kept from the target [m]")
