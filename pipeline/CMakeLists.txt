@@ -4,6 +4,6 @@ add_library(pptrack_pipeline STATIC
   people_tracking.cpp mot_eval.cpp mot_io.cpp navigation.cpp tum_source.cpp)
 target_link_libraries(pptrack_pipeline PUBLIC pptrack_mapping pptrack_people pptrack_filters
   Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
           ${PCL_IO_LIBRARIES})
 target_include_directories(pptrack_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,10 +1,12 @@
-// The one translation unit of pipeline/ that includes OpenCV (drawing and image writing).
+// The one translation unit of pipeline/ that includes OpenCV (drawing, image and video writing).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "pipeline/output.hpp"
 
@@ -42,6 +44,112 @@ bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const Dete
     }
   } catch (const cv::Exception& e) {
     *error = path + ": cannot write image (" + e.msg + ")";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+cv::Mat FrameBgr(const Frame& frame) {
+  cv::Mat bgr;
+  if (frame.image.empty()) {
+    bgr = cv::Mat(frame.intrinsics.height, frame.intrinsics.width, CV_8UC3, cv::Scalar::all(0));
+  } else {
+    const cv::Mat rgb(frame.image.height, frame.image.width, CV_8UC3,
+                      const_cast<std::uint8_t*>(frame.image.rgb.data()));
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  }
+  return bgr;
+}
+
+}  // namespace
+
+struct TrackVideo::Impl {
+  cv::VideoWriter writer;
+  cv::Size size;
+};
+
+TrackVideo::TrackVideo() : impl_(std::make_unique<Impl>()) {}
+
+TrackVideo::~TrackVideo() {
+  if (impl_->writer.isOpened()) impl_->writer.release();  // left under its temporary name
+}
+
+std::unique_ptr<TrackVideo> TrackVideo::Create(const std::string& path, double fps,
+                                               std::string* error) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".mp4" && ext != ".avi") {
+    *error = path + ": a video is written as .mp4 or .avi";
+    return nullptr;
+  }
+  if (!(fps > 0)) {
+    *error = path + ": the video needs a frame rate > 0";
+    return nullptr;
+  }
+  auto v = std::unique_ptr<TrackVideo>(new TrackVideo);
+  v->path_ = path;
+  v->tmp_ = (std::filesystem::path(path).parent_path() /
+             (std::filesystem::path(path).stem().string() + ".partial" + ext))
+                .string();
+  v->fps_ = fps;
+  return v;
+}
+
+bool TrackVideo::Add(const Frame& frame, const TrackingResult& r, std::string* error) {
+  cv::Mat bgr = FrameBgr(frame);
+  if (bgr.empty()) return true;
+  if (!impl_->writer.isOpened()) {
+    const bool mp4 = std::filesystem::path(path_).extension() == ".mp4";
+    const int fourcc = mp4 ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                           : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+    impl_->size = bgr.size();
+    if (!impl_->writer.open(tmp_, cv::CAP_FFMPEG, fourcc, fps_, impl_->size)) {
+      *error = path_ + ": cannot write the video (OpenCV's FFmpeg writer did not open)";
+      return false;
+    }
+  }
+  const std::size_t people = r.detection.people.size();
+  for (const TrackReport& t : r.tracks.tracks) {
+    if (t.detection < 0) continue;  // only what is seen this frame has a box
+    const std::size_t d = std::size_t(t.detection);
+    const PersonCandidate* p = d < people ? &r.detection.people[d]
+                               : d - people < r.detection.partial.size()
+                                   ? &r.detection.partial[d - people]
+                                   : nullptr;
+    if (!p) continue;
+    const cv::Scalar color = t.is_target                         ? cv::Scalar(255, 0, 255)
+                             : t.state == TrackState::kConfirmed ? cv::Scalar(0, 220, 0)
+                                                                 : cv::Scalar(160, 160, 160);
+    const cv::Rect box(int(std::lround(p->box.x)), int(std::lround(p->box.y)),
+                       int(std::lround(p->box.width)), int(std::lround(p->box.height)));
+    cv::rectangle(bgr, box, color, t.is_target ? 3 : 2);
+    char label[64];
+    if (t.is_target && std::isfinite(t.joint))
+      std::snprintf(label, sizeof(label), "target %d  %.2f", t.id, t.joint);
+    else
+      std::snprintf(label, sizeof(label), "%s%d", t.is_target ? "target " : "", t.id);
+    cv::putText(bgr, label, cv::Point(box.x, std::max(14, box.y - 5)), cv::FONT_HERSHEY_SIMPLEX,
+                0.55, color, 2, cv::LINE_AA);
+  }
+  cv::putText(bgr, cv::format("frame %d  t %.2f s", frame.index, frame.stamp_s), {8, 20},
+              cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  if (bgr.size() != impl_->size) cv::resize(bgr, bgr, impl_->size);
+  impl_->writer.write(bgr);
+  ++frames_;
+  return true;
+}
+
+bool TrackVideo::Close(std::string* error) {
+  if (!impl_->writer.isOpened()) {
+    *error = path_ + ": no frame to write";
+    return false;
+  }
+  impl_->writer.release();
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) {
+    *error = path_ + ": cannot rename the video (" + ec.message() + ")";
     return false;
   }
   return true;

@@ -1,10 +1,12 @@
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "mapping/bfs.hpp"
 #include "pipeline/frame.hpp"
 #include "pipeline/people_detector.hpp"
+#include "pipeline/people_tracking.hpp"
 
 namespace pptrack {
 
@@ -31,6 +33,32 @@ bool WriteSimilarityPlot(const std::string& path, const std::vector<SimilaritySa
 /// confirmed, red: rejected) to `path` (format from its extension). False + *error on failure.
 bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const DetectionResult& result,
                          std::string* error);
+
+/// @brief `track --video FILE`: the RGB stream with each tracked person's box and id, the target's
+/// box in magenta with its joint similarity (Eq. 19), confirmed tracks green, tentative grey.
+/// OpenCV's VideoWriter (FFmpeg): `.mp4` is written as MPEG-4 part 2, `.avi` as MJPEG. The file is
+/// written under a temporary name and renamed by Close, so a killed run leaves no broken video
+/// under the final name. Frames of another size than the first are scaled to it.
+class TrackVideo {
+ public:
+  /// @brief nullptr + *error for an extension other than .mp4 / .avi.
+  static std::unique_ptr<TrackVideo> Create(const std::string& path, double fps,
+                                            std::string* error);
+  ~TrackVideo();
+  /// @brief Appends a frame (opens the writer at the first); false + *error when it cannot.
+  bool Add(const Frame& frame, const TrackingResult& result, std::string* error);
+  /// @brief Finishes the file and gives it its name; false + *error when it cannot.
+  bool Close(std::string* error);
+  int frames() const { return frames_; }
+
+ private:
+  struct Impl;
+  TrackVideo();
+  std::unique_ptr<Impl> impl_;
+  std::string path_, tmp_;
+  double fps_ = 30;
+  int frames_ = 0;
+};
 
 /// @brief map.png: the floor grid (free white, occupied black, unknown grey) with the robot's
 /// (blue) and the target's (red) trajectories, the current plan (green) and the search points

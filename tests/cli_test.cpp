@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 #include <thread>
 
@@ -363,6 +364,34 @@ TEST_F(CliTest, ProgressIsShownOnATerminalOnly) {
   EXPECT_EQ(pclose(pipe), 0) << out;
   EXPECT_NE(out.find("of 90, "), std::string::npos) << out;
   EXPECT_NE(out.find(" frames/s, ETA "), std::string::npos) << out;
+}
+
+// --video: every frame, at the input's size, the target's box drawn in magenta.
+TEST_F(CliTest, TrackWritesAnAnnotatedVideo) {
+  const std::string video = Path("run.mp4");
+  const RunResult r =
+      Pptrack("track 'sim:normal?frames=45' --video " + video + " --out " + Path("v"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("run.mp4 (45 frames)"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(Path("run.partial.mp4")));
+  cv::VideoCapture in(video);
+  ASSERT_TRUE(in.isOpened());
+  int frames = 0, magenta_last = 0;
+  for (cv::Mat f; in.read(f); ++frames) {
+    ASSERT_EQ(f.cols, 640);
+    ASSERT_EQ(f.rows, 480);
+    magenta_last = 0;
+    for (int v = 0; v < f.rows; ++v)
+      for (int u = 0; u < f.cols; ++u) {
+        const cv::Vec3b& p = f.at<cv::Vec3b>(v, u);  // B, G, R
+        magenta_last += p[0] > 180 && p[2] > 180 && p[1] < 90;
+      }
+  }
+  EXPECT_EQ(frames, 45);
+  EXPECT_GT(magenta_last, 300) << "the target's box in the last frame";
+  EXPECT_EQ(
+      Pptrack("track 'sim:normal?frames=2' --video " + Path("v.gif") + " --out " + Path("v")).code,
+      2);
 }
 
 TEST_F(CliTest, TrackAndEvalRejectBadInput) {

@@ -46,6 +46,7 @@ struct TrackArgs {
   bool drive = true;        // the simulator executes the commands
   bool realtime = false;    // play back at the recorded speed
   bool progress = true;     // a progress line on a terminal
+  std::string video;        // --video FILE
   NavigationConfig navigation;
 };
 
@@ -219,6 +220,14 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
       return 2;
     }
   }
+  std::unique_ptr<TrackVideo> video;
+  if (!a.video.empty()) {
+    video = TrackVideo::Create(a.video, a.fps, &error);
+    if (!video) {
+      std::cerr << "pptrack track: " << error << "\n";
+      return 2;
+    }
+  }
   std::vector<Eigen::Vector2f> last_search;
   mot << "frame,id,x,y,is_target\n";
   std::vector<SimilaritySample> similarity;
@@ -274,6 +283,11 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     const TrackingResult r = tracking->Process(frame);
     if (!r.detection.ok) ++failed;
     jsonl << FrameJson(frame.index, r).dump() << std::endl;  // a line at a time, flushed
+    if (video && !video->Add(frame, r, &error)) {
+      std::cerr << "pptrack track: " << error << "\n";
+      video.reset();  // the run goes on without it
+      ++failed;
+    }
     if (navigator) {
       const NavigationStep step = navigator->Step(r);
       commands << CommandJson(step).dump() << std::endl;
@@ -319,6 +333,15 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     ++failed;
   }
   std::string outputs = "config.yaml, tracks.jsonl, tracks_mot.csv, similarity.png";
+  if (video) {
+    if (video->Close(&error)) {
+      outputs += ", " + fs::path(a.video).filename().string() + " (" +
+                 std::to_string(video->frames()) + " frames)";
+    } else {
+      std::cerr << "pptrack track: " << error << "\n";
+      ++failed;
+    }
+  }
   if (navigator) {
     const fs::path bt = fs::path(a.out) / "map.bt", png = fs::path(a.out) / "map.png";
     if (!WriteAtomically(
@@ -606,6 +629,9 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   NavigationConfig& n = args->navigation;
   cmd->add_flag("--map", args->map,
                 "build the OctoMap and drive: also writes map.bt, map.png, commands.jsonl");
+  cmd->add_option("--video", args->video,
+                  "also write the RGB stream with boxes, ids, the target and its similarity "
+                  "(.mp4 or .avi; frame rate --fps)");
   cmd->add_flag("--realtime", args->realtime,
                 "play the input back at its recorded speed (stamps), not as fast as possible");
   cmd->add_flag("!--no-progress", args->progress,
