@@ -12,8 +12,9 @@
 
 namespace pptrack {
 
-bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const DetectionResult& r,
-                         std::string* error) {
+namespace {
+
+cv::Mat FrameBgr(const Frame& frame) {
   cv::Mat bgr;
   if (frame.image.empty()) {
     bgr = cv::Mat(frame.intrinsics.height, frame.intrinsics.width, CV_8UC3, cv::Scalar::all(0));
@@ -22,6 +23,14 @@ bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const Dete
                       const_cast<std::uint8_t*>(frame.image.rgb.data()));
     cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   }
+  return bgr;
+}
+
+}  // namespace
+
+bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const DetectionResult& r,
+                         std::string* error) {
+  cv::Mat bgr = FrameBgr(frame);
   auto draw = [&](const PersonCandidate& p, const cv::Scalar& color) {
     const cv::Rect box(int(std::lround(p.box.x)), int(std::lround(p.box.y)),
                        int(std::lround(p.box.width)), int(std::lround(p.box.height)));
@@ -48,22 +57,6 @@ bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const Dete
   }
   return true;
 }
-
-namespace {
-
-cv::Mat FrameBgr(const Frame& frame) {
-  cv::Mat bgr;
-  if (frame.image.empty()) {
-    bgr = cv::Mat(frame.intrinsics.height, frame.intrinsics.width, CV_8UC3, cv::Scalar::all(0));
-  } else {
-    const cv::Mat rgb(frame.image.height, frame.image.width, CV_8UC3,
-                      const_cast<std::uint8_t*>(frame.image.rgb.data()));
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  }
-  return bgr;
-}
-
-}  // namespace
 
 struct TrackVideo::Impl {
   cv::VideoWriter writer;
