@@ -1,5 +1,10 @@
 include(GoogleTest)
 
+# Scratch files of the tests live in the build tree, so that two checkouts (or a build and its
+# sanitized twin) testing at once do not share directories.
+set(PPTRACK_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test-tmp/)
+file(MAKE_DIRECTORY ${PPTRACK_TEST_TMPDIR})
+
 # One executable per module; real data found through $PPTRACK_DATA or ../shared/data.
 function(pptrack_test name)
   add_executable(${name} ${name}.cpp)
@@ -8,7 +13,8 @@ function(pptrack_test name)
   target_compile_definitions(${name} PRIVATE
     PPTRACK_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     PPTRACK_BIN="$<TARGET_FILE:pptrack>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 300 ENVIRONMENT "TEST_TMPDIR=${PPTRACK_TEST_TMPDIR}")
 endfunction()
 
 pptrack_test(voxel_grid_test pptrack_pipeline ${PCL_FILTERS_LIBRARIES})

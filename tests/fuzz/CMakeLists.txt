@@ -20,7 +20,8 @@ foreach(target IN LISTS PPTRACK_FUZZ_TARGETS)
     add_executable(${exe} ${target}_fuzz.cpp replay_main.cpp)
     add_test(NAME FuzzCorpus.${target}
              COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
-    set_tests_properties(FuzzCorpus.${target} PROPERTIES TIMEOUT 120)
+    set_tests_properties(FuzzCorpus.${target} PROPERTIES TIMEOUT 120
+                         ENVIRONMENT "TMPDIR=${CMAKE_BINARY_DIR}")
   endif()
   target_link_libraries(${exe} PRIVATE ${fuzz_libs_${target}})
   target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR})
