@@ -210,14 +210,12 @@ bool LoadCheckedPcd(const std::string& path, const CameraIntrinsics& intrinsics,
     *error = path + ": empty cloud (0 points)";
     return false;
   }
-  if (!CheckFieldLayout(path, blob, error) ||
-      !CheckBodyComplete(path, blob, data_type, data_idx, error))
-    return false;
+  if (!CheckBodyComplete(path, blob, data_type, data_idx, error)) return false;
   if (reader.read(path, blob) != 0) {
     *error = path + ": corrupt PCD data (PCL could not read the body)";
     return false;
   }
-  if (!CheckFieldLayout(path, blob, error)) return false;  // the body's reader re-parses the header
+  if (!CheckFieldLayout(path, blob, error)) return false;  // of the header the body was read by
   if (blob.data.size() < std::uint64_t(blob.width) * blob.height * blob.point_step) {
     *error = path + ": corrupt PCD data (fewer bytes than the header's points need)";
     return false;

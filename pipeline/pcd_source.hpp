@@ -29,6 +29,7 @@ class PcdSource {
 
   std::size_t size() const { return files_.size(); }
   const std::vector<std::string>& files() const { return files_; }
+  std::string Name(std::size_t i) const { return files_[i]; }
   /// @brief Loads frame i; false with *error when that file cannot be used.
   bool Read(std::size_t i, Frame* frame, std::string* error) const;
 

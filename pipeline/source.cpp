@@ -13,37 +13,22 @@
 namespace pptrack {
 namespace {
 
-class PcdFrameSource final : public FrameSource {
+/// Frames of a sequence read by index (PcdSource, TumSource: size, Read(i), Name(i)), in order.
+template <typename Sequence>
+class SequenceFrameSource final : public FrameSource {
  public:
-  explicit PcdFrameSource(std::unique_ptr<PcdSource> pcd) : pcd_(std::move(pcd)) {}
+  explicit SequenceFrameSource(std::unique_ptr<Sequence> seq) : seq_(std::move(seq)) {}
   Status Next(Frame* frame, std::string* error) override {
-    if (next_ >= pcd_->size()) return Status::kEnd;
-    return pcd_->Read(next_++, frame, error) ? Status::kFrame : Status::kError;
+    if (next_ >= seq_->size()) return Status::kEnd;
+    return seq_->Read(next_++, frame, error) ? Status::kFrame : Status::kError;
   }
-  std::optional<std::size_t> size() const override { return pcd_->size(); }
+  std::optional<std::size_t> size() const override { return seq_->size(); }
   std::string NextName() const override {
-    return next_ < pcd_->size() ? pcd_->files()[next_] : std::string();
+    return next_ < seq_->size() ? seq_->Name(next_) : std::string();
   }
 
  private:
-  std::unique_ptr<PcdSource> pcd_;
-  std::size_t next_ = 0;
-};
-
-class TumFrameSource final : public FrameSource {
- public:
-  explicit TumFrameSource(std::unique_ptr<TumSource> tum) : tum_(std::move(tum)) {}
-  Status Next(Frame* frame, std::string* error) override {
-    if (next_ >= tum_->size()) return Status::kEnd;
-    return tum_->Read(next_++, frame, error) ? Status::kFrame : Status::kError;
-  }
-  std::optional<std::size_t> size() const override { return tum_->size(); }
-  std::string NextName() const override {
-    return next_ < tum_->size() ? tum_->Name(next_) : std::string();
-  }
-
- private:
-  std::unique_ptr<TumSource> tum_;
+  std::unique_ptr<Sequence> seq_;
   std::size_t next_ = 0;
 };
 
@@ -173,11 +158,11 @@ std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraInt
   if (IsTumSequence(spec)) {
     auto tum = TumSource::Open(spec, intrinsics, error);
     if (!tum) return nullptr;
-    return std::make_unique<TumFrameSource>(std::move(tum));
+    return std::make_unique<SequenceFrameSource<TumSource>>(std::move(tum));
   }
   auto pcd = PcdSource::Open(spec, intrinsics, fps, error);
   if (!pcd) return nullptr;
-  return std::make_unique<PcdFrameSource>(std::move(pcd));
+  return std::make_unique<SequenceFrameSource<PcdSource>>(std::move(pcd));
 }
 
 }  // namespace pptrack

@@ -500,7 +500,9 @@ int RunSoak(const SoakArgs& a) {
               a.seed, a.map ? " + map" : "");
   std::printf("%8s %8s %8s %6s %10s %8s %8s %9s\n", "frame", "t [s]", "RSS [MB]", "live",
               "confirmed", "present", "in view", "ms/frame");
-  const int minute = 30 * 60;  // frames in the first minute at 30 fps
+  // Growth is judged from the end of the first minute (30 fps), or of the first third of a
+  // shorter run, when start-up allocations are over.
+  const int reference = std::min(30 * 60, a.frames / 3);
   double peak = 0, at_minute = 0, last_rss = 0, window_ms = 0, total_ms = 0;
   int max_live = 0, max_excess = -1000, window = 0, frames = 0, present_max = 0;
   auto last = std::chrono::steady_clock::now();
@@ -525,7 +527,7 @@ int RunSoak(const SoakArgs& a) {
     present_max = std::max(present_max, present);
     const double rss = RssMb();
     peak = std::max(peak, rss);
-    if (f.index + 1 == std::min(minute, a.frames)) at_minute = rss;
+    if (f.index + 1 == reference) at_minute = rss;
     last_rss = rss;
     if ((f.index + 1) % a.every == 0 || f.index + 1 == a.frames) {
       std::printf("%8d %8.1f %8.1f %6d %10d %8d %8d %9.1f\n", f.index + 1, f.stamp_s, rss, live,
@@ -540,11 +542,11 @@ int RunSoak(const SoakArgs& a) {
     }
   });
   std::printf(
-      "soak: %d frames, %.1f ms per frame; RSS peak %.1f MB, %.1f MB after the first "
-      "minute, %.1f MB at the end (%+.1f MB since the first minute); live tracks at most "
+      "soak: %d frames, %.1f ms per frame; RSS peak %.1f MB, %.1f MB at frame %d, %.1f MB at "
+      "the end (%+.1f MB since frame %d); live tracks at most "
       "%d with %d people present (at most %+d beyond them); samples in %s/soak.csv\n",
-      frames, frames ? total_ms / frames : 0.0, peak, at_minute, last_rss, last_rss - at_minute,
-      max_live, present_max, max_excess, a.out.c_str());
+      frames, frames ? total_ms / frames : 0.0, peak, at_minute, reference, last_rss,
+      last_rss - at_minute, reference, max_live, present_max, max_excess, a.out.c_str());
   return code;
 }
 
