@@ -26,6 +26,52 @@ cv::Mat FrameBgr(const Frame& frame) {
   return bgr;
 }
 
+// The frame with each tracked person's box and id (the target magenta with its joint similarity,
+// confirmed green, tentative grey) and the frame's index and stamp.
+cv::Mat TrackingBgr(const Frame& frame, const TrackingResult& r) {
+  cv::Mat bgr = FrameBgr(frame);
+  if (bgr.empty()) return bgr;
+  const std::size_t people = r.detection.people.size();
+  for (const TrackReport& t : r.tracks.tracks) {
+    if (t.detection < 0) continue;  // only what is seen this frame has a box
+    const std::size_t d = std::size_t(t.detection);
+    const PersonCandidate* p = d < people ? &r.detection.people[d]
+                               : d - people < r.detection.partial.size()
+                                   ? &r.detection.partial[d - people]
+                                   : nullptr;
+    if (!p) continue;
+    const cv::Scalar color = t.is_target                         ? cv::Scalar(255, 0, 255)
+                             : t.state == TrackState::kConfirmed ? cv::Scalar(0, 220, 0)
+                                                                 : cv::Scalar(160, 160, 160);
+    const cv::Rect box(int(std::lround(p->box.x)), int(std::lround(p->box.y)),
+                       int(std::lround(p->box.width)), int(std::lround(p->box.height)));
+    cv::rectangle(bgr, box, color, t.is_target ? 3 : 2);
+    char label[64];
+    if (t.is_target && std::isfinite(t.joint))
+      std::snprintf(label, sizeof(label), "target %d  %.2f", t.id, t.joint);
+    else
+      std::snprintf(label, sizeof(label), "%s%d", t.is_target ? "target " : "", t.id);
+    cv::putText(bgr, label, cv::Point(box.x, std::max(14, box.y - 5)), cv::FONT_HERSHEY_SIMPLEX,
+                0.55, color, 2, cv::LINE_AA);
+  }
+  cv::putText(bgr, cv::format("frame %d  t %.2f s", frame.index, frame.stamp_s), {8, 20},
+              cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  return bgr;
+}
+
+bool WriteImage(const std::string& path, const cv::Mat& bgr, std::string* error) {
+  try {
+    if (!cv::imwrite(path, bgr)) {
+      *error = path + ": cannot write image";
+      return false;
+    }
+  } catch (const cv::Exception& e) {
+    *error = path + ": cannot write image (" + e.msg + ")";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const DetectionResult& r,
@@ -46,16 +92,12 @@ bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const Dete
   for (const auto& p : r.rejected) draw(p, cv::Scalar(0, 0, 255));
   for (const auto& p : r.people) draw(p, cv::Scalar(0, 220, 0));
   for (const auto& p : r.partial) draw(p, cv::Scalar(0, 200, 255));
-  try {
-    if (!cv::imwrite(path, bgr)) {
-      *error = path + ": cannot write image";
-      return false;
-    }
-  } catch (const cv::Exception& e) {
-    *error = path + ": cannot write image (" + e.msg + ")";
-    return false;
-  }
-  return true;
+  return WriteImage(path, bgr, error);
+}
+
+bool WriteTrackingImage(const std::string& path, const Frame& frame, const TrackingResult& r,
+                        std::string* error) {
+  return WriteImage(path, TrackingBgr(frame, r), error);
 }
 
 struct TrackVideo::Impl {
@@ -90,7 +132,7 @@ std::unique_ptr<TrackVideo> TrackVideo::Create(const std::string& path, double f
 }
 
 bool TrackVideo::Add(const Frame& frame, const TrackingResult& r, std::string* error) {
-  cv::Mat bgr = FrameBgr(frame);
+  cv::Mat bgr = TrackingBgr(frame, r);
   if (bgr.empty()) return true;
   if (!impl_->writer.isOpened()) {
     const bool mp4 = std::filesystem::path(path_).extension() == ".mp4";
@@ -102,31 +144,6 @@ bool TrackVideo::Add(const Frame& frame, const TrackingResult& r, std::string* e
       return false;
     }
   }
-  const std::size_t people = r.detection.people.size();
-  for (const TrackReport& t : r.tracks.tracks) {
-    if (t.detection < 0) continue;  // only what is seen this frame has a box
-    const std::size_t d = std::size_t(t.detection);
-    const PersonCandidate* p = d < people ? &r.detection.people[d]
-                               : d - people < r.detection.partial.size()
-                                   ? &r.detection.partial[d - people]
-                                   : nullptr;
-    if (!p) continue;
-    const cv::Scalar color = t.is_target                         ? cv::Scalar(255, 0, 255)
-                             : t.state == TrackState::kConfirmed ? cv::Scalar(0, 220, 0)
-                                                                 : cv::Scalar(160, 160, 160);
-    const cv::Rect box(int(std::lround(p->box.x)), int(std::lround(p->box.y)),
-                       int(std::lround(p->box.width)), int(std::lround(p->box.height)));
-    cv::rectangle(bgr, box, color, t.is_target ? 3 : 2);
-    char label[64];
-    if (t.is_target && std::isfinite(t.joint))
-      std::snprintf(label, sizeof(label), "target %d  %.2f", t.id, t.joint);
-    else
-      std::snprintf(label, sizeof(label), "%s%d", t.is_target ? "target " : "", t.id);
-    cv::putText(bgr, label, cv::Point(box.x, std::max(14, box.y - 5)), cv::FONT_HERSHEY_SIMPLEX,
-                0.55, color, 2, cv::LINE_AA);
-  }
-  cv::putText(bgr, cv::format("frame %d  t %.2f s", frame.index, frame.stamp_s), {8, 20},
-              cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   if (bgr.size() != impl_->size) cv::resize(bgr, bgr, impl_->size);
   impl_->writer.write(bgr);
   ++frames_;

@@ -34,6 +34,12 @@ bool WriteSimilarityPlot(const std::string& path, const std::vector<SimilaritySa
 bool WriteAnnotatedImage(const std::string& path, const Frame& frame, const DetectionResult& result,
                          std::string* error);
 
+/// @brief One frame of a tracking run drawn as `track --video` draws it (boxes, ids, the target
+/// and its joint similarity), written to `path` (format from its extension: the run's snapshots
+/// for `pptrack report` are JPEG). False + *error on failure.
+bool WriteTrackingImage(const std::string& path, const Frame& frame, const TrackingResult& r,
+                        std::string* error);
+
 /// @brief `track --video FILE`: the RGB stream with each tracked person's box and id, the target's
 /// box in magenta with its joint similarity (Eq. 19), confirmed tracks green, tentative grey.
 /// OpenCV's VideoWriter (FFmpeg): `.mp4` is written as MPEG-4 part 2, `.avi` as MJPEG. The file is

@@ -6,11 +6,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <sstream>
 #include <thread>
@@ -56,7 +58,9 @@ class CliTest : public ::testing::Test {
   /// The built-in scene as a PCD file, written once by `pptrack sample`.
   std::string Scene() {
     const std::string p = Path("scene.pcd");
-    if (!fs::exists(p)) EXPECT_EQ(Pptrack("sample " + p).code, 0);
+    if (!fs::exists(p)) {
+      EXPECT_EQ(Pptrack("sample " + p).code, 0);
+    }
     return p;
   }
   fs::path dir_;
@@ -392,6 +396,124 @@ TEST_F(CliTest, TrackWritesAnAnnotatedVideo) {
   EXPECT_EQ(
       Pptrack("track 'sim:normal?frames=2' --video " + Path("v.gif") + " --out " + Path("v")).code,
       2);
+}
+
+// Debian's chromium, or empty when it is not installed (scripts/test installs it).
+std::string Chromium() {
+  for (const char* c : {"/usr/bin/chromium", "/usr/bin/chromium-browser"})
+    if (fs::exists(c)) return c;
+  return {};
+}
+
+TEST_F(CliTest, TrackKeepsAFewAnnotatedFramesSpreadOverTheRun) {
+  const RunResult r =
+      Pptrack("track 'sim:normal?frames=90' --snapshots 3 --no-progress --out " + Path("s"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(Path("s/frames")))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  // Every 15th frame, thinned to every 30th when a fourth one came.
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"frame_000000.jpg", "frame_000030.jpg", "frame_000060.jpg"}));
+  const cv::Mat f = cv::imread(Path("s/frames/frame_000060.jpg"));
+  ASSERT_EQ(f.cols, 640);
+  // A second run into the same directory leaves none of the first run's frames.
+  ASSERT_EQ(Pptrack("track 'sim:normal?frames=20' --no-progress --out " + Path("s")).code, 0);
+  int left = 0;
+  for (const auto& e : fs::directory_iterator(Path("s/frames")))
+    left += e.path().filename() == "frame_000030.jpg" || e.path().filename() == "frame_000060.jpg";
+  EXPECT_EQ(left, 0);
+}
+
+TEST_F(CliTest, ReportIsOneSelfContainedPageThatRendersInChromium) {
+  const std::string run = Path("run");
+  RunResult r = Pptrack("track 'sim:normal?frames=90' --map --no-progress --out " + run);
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = Pptrack("report " + run);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("90 frames (0 failed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("MOTA"), std::string::npos) << r.out;
+  const std::string html = Path("run/report.html");
+  std::ifstream in(html);
+  const std::string page((std::istreambuf_iterator<char>(in)), {});
+  // Similarity plot, map and six frames, every one embedded; nothing fetched from elsewhere.
+  int embedded = 0;
+  for (std::size_t k = 0; (k = page.find("src=\"data:image/", k)) != std::string::npos; ++k)
+    ++embedded;
+  EXPECT_EQ(embedded, 8);
+  EXPECT_EQ(page.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(page.find("href=\"http"), std::string::npos);
+  for (const char* section : {"id=\"summary\"", "id=\"evaluation\"", "id=\"timings\"",
+                              "id=\"plots\"", "id=\"frames\"", "<svg", "sim:normal?frames=90"})
+    EXPECT_NE(page.find(section), std::string::npos) << section;
+
+  const std::string chromium = Chromium();
+  if (chromium.empty())
+    GTEST_SKIP() << "Debian chromium is not installed (scripts/test installs it)";
+  const std::string flags =
+      " --headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking "
+      "--user-data-dir=" +
+      Path("chromium-profile") + " ";
+  const std::string url = "file://" + fs::absolute(html).string();
+  // The page's own script counts the images the browser decoded after loading.
+  std::string dom;
+  {
+    const std::string cmd =
+        "timeout 120 " + chromium + flags + "--dump-dom " + url + " 2>/dev/null";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    char buf[4096];
+    while (std::size_t n = fread(buf, 1, sizeof(buf), pipe)) dom.append(buf, n);
+    ASSERT_EQ(pclose(pipe), 0);
+  }
+  EXPECT_NE(dom.find("data-images=\"8\" data-images-loaded=\"8\""), std::string::npos)
+      << dom.substr(0, 400);
+  const std::string shot = Path("report.png");
+  ASSERT_EQ(
+      std::system(("timeout 120 " + chromium + flags +
+                   "--window-size=1400,1800 --screenshot=" + shot + " " + url + " >/dev/null 2>&1")
+                      .c_str()),
+      0);
+  const cv::Mat img = cv::imread(shot);
+  ASSERT_EQ(img.cols, 1400);
+  ASSERT_EQ(img.rows, 1800);
+  // Rendered, with its images: the trajectory and the frames' target boxes are magenta, the map's
+  // unknown cells grey (170).
+  int magenta = 0, grey = 0;
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const cv::Vec3b& p = img.at<cv::Vec3b>(v, u);
+      magenta += p[0] > 170 && p[2] > 170 && p[1] < 90;
+      grey += std::abs(p[0] - 170) < 6 && std::abs(p[1] - 170) < 6 && std::abs(p[2] - 170) < 6;
+    }
+  EXPECT_GT(magenta, 1500);
+  EXPECT_GT(grey, 5000);
+}
+
+TEST_F(CliTest, ReportNamesWhatIsMissingAndSkipsAnUnfinishedLine) {
+  RunResult r = Pptrack("report " + Path("nothing-here"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("nothing-here: no such directory"), std::string::npos) << r.out;
+  fs::create_directories(Path("empty"));
+  r = Pptrack("report " + Path("empty"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("tracks.jsonl: cannot be read"), std::string::npos) << r.out;
+  { std::ofstream(Path("empty/tracks.jsonl")) << "\n"; }
+  r = Pptrack("report " + Path("empty"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("no frame in it"), std::string::npos) << r.out;
+  // A run stopped mid-line, without its summary files: the page is made of what is there.
+  ASSERT_EQ(
+      Pptrack("track 'sim:normal?frames=20' --snapshots 0 --no-progress --out " + Path("cut")).code,
+      0);
+  fs::remove(Path("cut/similarity.png"));
+  { std::ofstream(Path("cut/tracks.jsonl"), std::ios::app) << "{\"frame\":20,\"t\":0.6"; }
+  r = Pptrack("report " + Path("cut") + " --out " + Path("cut.html"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("20 frames (0 failed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("without similarity.png"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 line(s) of tracks.jsonl are not a frame"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(Path("cut.html")));
 }
 
 TEST_F(CliTest, TrackAndEvalRejectBadInput) {

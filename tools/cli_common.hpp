@@ -46,6 +46,7 @@ void AddScenariosBench(CLI::App* bench, int* exit_code);
 void AddEvalCommand(CLI::App* app, int* exit_code);
 void AddPlanCommand(CLI::App* app, int* exit_code);
 void AddConfigCommand(CLI::App* app, int* exit_code);
+void AddReportCommand(CLI::App* app, int* exit_code);
 void AddMapBench(CLI::App* bench, int* exit_code);
 void AddFollowBench(CLI::App* bench, int* exit_code);
 void AddSoakBench(CLI::App* bench, int* exit_code);

@@ -47,6 +47,7 @@ struct TrackArgs {
   bool realtime = false;    // play back at the recorded speed
   bool progress = true;     // a progress line on a terminal
   std::string video;        // --video FILE
+  int snapshots = 12;       // annotated frames kept in frames/ for `pptrack report`
   NavigationConfig navigation;
 };
 
@@ -64,6 +65,20 @@ nlohmann::json CommandJson(const NavigationStep& s) {
 }
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+/// Wall time of one frame's stages [ms]: detection's own (StageTimes), the tracker's (what
+/// PeopleTracking::Process spent beyond detection) and the map's (insertion + floor grid).
+nlohmann::json TimesJson(const StageTimes& d, double process_ms, double map_ms) {
+  return {{"voxel", d.voxel_ms},
+          {"ground", d.ground_ms},
+          {"cluster", d.cluster_ms},
+          {"subcluster", d.subcluster_ms},
+          {"hog", d.hog_ms},
+          {"detection", d.total_ms},
+          {"tracking", std::max(0.0, process_ms - d.total_ms)},
+          {"map", map_ms},
+          {"total", process_ms + map_ms}};
+}
 
 nlohmann::json FrameJson(int index, const TrackingResult& r) {
   const TrackerFrame& f = r.tracks;
@@ -136,6 +151,45 @@ bool WriteAtomically(const fs::path& path,
   }
   return true;
 }
+
+/// A handful of annotated frames spread evenly over a run of any length, for `pptrack report`:
+/// every `every_`-th frame is kept in DIR/frames/; when more than `max` are kept, every second
+/// one is deleted and the spacing doubles.
+class Snapshots {
+ public:
+  Snapshots(const fs::path& dir, int max) : dir_(dir / "frames"), max_(max) {
+    std::error_code ec;
+    if (fs::is_directory(dir_, ec))  // a previous run's frames would mix with this run's
+      for (const auto& e : fs::directory_iterator(dir_, ec))
+        if (e.path().filename().string().rfind("frame_", 0) == 0) fs::remove(e.path(), ec);
+    if (max_ > 0) fs::create_directories(dir_, ec);
+  }
+  bool Add(const Frame& frame, const TrackingResult& r, std::string* error) {
+    if (max_ <= 0 || frame.index % every_ != 0) return true;
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06d.jpg", frame.index);
+    if (!WriteTrackingImage((dir_ / name).string(), frame, r, error)) return false;
+    kept_.push_back({frame.index, dir_ / name});
+    if (int(kept_.size()) > max_) {
+      every_ *= 2;
+      std::vector<std::pair<int, fs::path>> left;
+      std::error_code ec;
+      for (auto& k : kept_)
+        if (k.first % every_ == 0)
+          left.push_back(k);
+        else
+          fs::remove(k.second, ec);
+      kept_ = std::move(left);
+    }
+    return true;
+  }
+
+ private:
+  fs::path dir_;
+  int max_;
+  int every_ = 15;
+  std::vector<std::pair<int, fs::path>> kept_;
+};
 
 /// Called after each frame of a run, with its result (`bench soak` samples memory from it).
 using FrameHook = std::function<void(const Frame&, const TrackingResult&, const FrameSource&)>;
@@ -228,6 +282,11 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
       return 2;
     }
   }
+  if (a.snapshots < 0) {
+    std::cerr << "pptrack track: --snapshots must be >= 0\n";
+    return 2;
+  }
+  Snapshots snapshots(a.out, a.snapshots);
   std::vector<Eigen::Vector2f> last_search;
   mot << "frame,id,x,y,is_target\n";
   std::vector<SimilaritySample> similarity;
@@ -280,19 +339,30 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
       continue;
     }
     if (!poses.empty()) frame.T_world_camera = poses[std::size_t(frame.index)].second;
+    const auto t0 = std::chrono::steady_clock::now();
     const TrackingResult r = tracking->Process(frame);
+    const double process_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!r.detection.ok) ++failed;
-    jsonl << FrameJson(frame.index, r).dump() << std::endl;  // a line at a time, flushed
+    double map_ms = 0;
+    if (navigator) {
+      const NavigationStep step = navigator->Step(r);
+      map_ms = step.map_ms + step.grid_ms;
+      commands << CommandJson(step).dump() << std::endl;
+      if (a.drive) source->Drive(step.command.v, step.command.w);
+      if (!r.tracks.search_points.empty()) last_search = r.tracks.search_points;
+    }
+    nlohmann::json line = FrameJson(frame.index, r);
+    line["ms"] = TimesJson(r.detection.times, process_ms, map_ms);
+    jsonl << line.dump() << std::endl;  // a line at a time, flushed
     if (video && !video->Add(frame, r, &error)) {
       std::cerr << "pptrack track: " << error << "\n";
       video.reset();  // the run goes on without it
       ++failed;
     }
-    if (navigator) {
-      const NavigationStep step = navigator->Step(r);
-      commands << CommandJson(step).dump() << std::endl;
-      if (a.drive) source->Drive(step.command.v, step.command.w);
-      if (!r.tracks.search_points.empty()) last_search = r.tracks.search_points;
+    if (!snapshots.Add(frame, r, &error)) {
+      std::cerr << "pptrack track: " << error << "\n";
+      ++failed;
     }
     for (const auto& t : r.tracks.tracks) {
       if (t.state != TrackState::kConfirmed && t.state != TrackState::kOccluded) continue;
@@ -333,6 +403,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     ++failed;
   }
   std::string outputs = "config.yaml, tracks.jsonl, tracks_mot.csv, similarity.png";
+  if (a.snapshots > 0) outputs += ", frames/";
   if (video) {
     if (video->Close(&error)) {
       outputs += ", " + fs::path(a.video).filename().string() + " (" +
@@ -634,6 +705,10 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--video", args->video,
                   "also write the RGB stream with boxes, ids, the target and its similarity "
                   "(.mp4 or .avi; frame rate --fps)");
+  cmd->add_option("--snapshots", args->snapshots,
+                  "annotated frames kept in OUT/frames/, spread over the run (pptrack report "
+                  "shows them); 0: none")
+      ->capture_default_str();
   cmd->add_flag("--realtime", args->realtime,
                 "play the input back at its recorded speed (stamps), not as fast as possible");
   cmd->add_flag("!--no-progress", args->progress,
@@ -658,7 +733,9 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
                 "unknown cells are traversable");
   args->detector.AddTo(cmd);
   cmd->callback([args, exit_code, cmd] {
-    args->config_yaml = ConfigYaml(*cmd, false);
+    args->config_yaml = "# input: " + args->input +
+                        "  (repeat the run: pptrack track INPUT --config config.yaml)\n" +
+                        ConfigYaml(*cmd, false);
     *exit_code = RunTrack(*args);
   });
 }
