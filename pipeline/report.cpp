@@ -153,9 +153,10 @@ std::string TrajectorySvg(const std::map<int, TrackPath>& paths, const std::vect
       s += "<polyline fill=\"none\" stroke=\"" + c + "\" stroke-width=\"" +
            (p.target ? "3" : "1.5") + "\" points=\"";
       for (const Point& q : p.points) s += X(q.x) + "," + Y(q.y) + " ";
+      const bool right = (p.points.back().x - x0) * scale > w - 70;  // keep the label inside
       s += "\"/><text x=\"" + X(p.points.back().x) + "\" y=\"" + Y(p.points.back().y) +
-           "\" font-size=\"12\" fill=\"" + c + "\">" + (p.target ? "target " : "") +
-           std::to_string(id) + "</text>";
+           (right ? "\" text-anchor=\"end" : "") + "\" font-size=\"12\" fill=\"" + c + "\">" +
+           (p.target ? "target " : "") + std::to_string(id) + "</text>";
     }
   s += "<text x=\"4\" y=\"" + Fixed(h - 4, 0) + "\" font-size=\"11\" fill=\"#666\">grid 1 m; x " +
        Fixed(x0, 0) + "…" + Fixed(x1, 0) + " m, y " + Fixed(y0, 0) + "…" + Fixed(y1, 0) +
@@ -289,14 +290,14 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
   h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">";
   h += "<title>pptrack run: " + Escape(s.input.empty() ? dir_name : s.input) + "</title>";
   h += "<style>body{font:14px/1.4 sans-serif;margin:24px;color:#222;max-width:1400px}"
-       "h1{font-size:22px}h2{font-size:17px;margin-top:28px;border-bottom:1px solid #ccc}"
+       "h1{font-size:22px}h2{font-size:17px;margin-top:22px;border-bottom:1px solid #ccc}"
        "table{border-collapse:collapse}td,th{padding:3px 10px;text-align:right;"
        "border-bottom:1px solid #eee}td:first-child,th:first-child{text-align:left}"
        ".figs{display:flex;gap:24px;flex-wrap:wrap}.figs .fig{flex:0 0 auto}"
-       ".kpi{display:flex;gap:12px;flex-wrap:wrap}.kpi div{background:#f3f3f6;padding:10px 16px;"
-       "border-radius:6px}.kpi b{display:block;font-size:22px}"
+       ".kpi{display:flex;gap:12px;flex-wrap:wrap}.kpi div{background:#f3f3f6;padding:8px 12px;"
+       "border-radius:6px}.kpi b{display:block;font-size:20px}"
        ".strip{display:flex;gap:8px;overflow-x:auto}.strip figure{margin:0}"
-       ".strip img{height:180px}figcaption{font-size:12px;color:#555}"
+       ".strip img{height:150px}figcaption{font-size:12px;color:#555}"
        ".fig img{max-width:640px}.bar{background:#69c;height:10px;display:inline-block}"
        ".warn{color:#a40}pre{background:#f6f6f6;padding:8px;font-size:12px}</style></head>"
        "<body>\n";
@@ -313,19 +314,21 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
   kpi("frames", std::to_string(s.frames));
   kpi("failed frames", std::to_string(s.failed_frames));
   kpi("seconds of input", Fixed(s.duration_s, 1));
-  kpi("people (confirmed tracks)", std::to_string(s.people));
+  kpi("people (confirmed)", std::to_string(s.people));
   std::string targets;
   for (int id : s.target_ids) targets += (targets.empty() ? "" : ", ") + std::to_string(id);
   kpi("target id", targets.empty() ? "none" : targets);
   kpi("target kept", s.target_chosen_frame < 0 ? "-" : Fixed(100 * s.target_kept, 1) + " %");
   kpi("frames target lost", std::to_string(s.target_lost_frames));
-  kpi("detections per frame", Fixed(s.detections_per_frame, 2));
+  kpi("detections / frame", Fixed(s.detections_per_frame, 2));
   for (const StageSummary& st : s.stages)
-    if (st.stage == "total") kpi("ms per frame (median)", Fixed(st.median_ms, 1));
+    if (st.stage == "total") kpi("ms / frame (median)", Fixed(st.median_ms, 1));
   h += "</div>";
+  h += "<div class=\"figs\">";  // evaluation and timings side by side
   if (s.mot) {
     const MotMetrics& m = *s.mot;
-    h += "<h2 id=\"evaluation\">Evaluation against the ground truth</h2><table><tr><th>metric</th>"
+    h += "<div class=\"fig\"><h2 id=\"evaluation\">Evaluation against the ground "
+         "truth</h2><table><tr><th>metric</th>"
          "<th>value</th></tr>";
     auto row = [&](const std::string& k, const std::string& v) {
       h += "<tr><td>" + k + "</td><td>" + v + "</td></tr>";
@@ -339,21 +342,23 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     row("mostly tracked / partially / mostly lost", std::to_string(m.mostly_tracked) + " / " +
                                                         std::to_string(m.partially_tracked) +
                                                         " / " + std::to_string(m.mostly_lost));
-    h += "</table><p>Matched within 0.50 m on the floor; ground truth at least 25 % visible "
-         "(as <code>pptrack eval</code>).</p>";
+    h += "</table><p>As <code>pptrack eval</code>: matched within 0.50 m on the floor,<br>ground "
+         "truth at least 25 % visible.</p></div>";
   }
   if (!s.stages.empty()) {
     double top = 0;
     for (const StageSummary& st : s.stages) top = std::max(top, st.p95_ms);
-    h += "<h2 id=\"timings\">Time per stage</h2><table><tr><th>stage</th><th>median [ms]</th>"
+    h += "<div class=\"fig\"><h2 id=\"timings\">Time per "
+         "stage</h2><table><tr><th>stage</th><th>median [ms]</th>"
          "<th>95th pct [ms]</th><th>mean [ms]</th><th></th></tr>";
     for (const StageSummary& st : s.stages)
       h += "<tr><td>" + st.stage + "</td><td>" + Fixed(st.median_ms, 2) + "</td><td>" +
            Fixed(st.p95_ms, 2) + "</td><td>" + Fixed(st.mean_ms, 2) +
            "</td><td style=\"text-align:left\"><span class=\"bar\" style=\"width:" +
-           Fixed(top > 0 ? 300 * st.median_ms / top : 0, 0) + "px\"></span></td></tr>";
-    h += "</table><p>Wall time on the machine that ran it, one frame at a time.</p>";
+           Fixed(top > 0 ? 160 * st.median_ms / top : 0, 0) + "px\"></span></td></tr>";
+    h += "</table><p>Wall time on the machine that ran it.</p></div>";
   }
+  h += "</div>";
   h += "<h2 id=\"plots\">Similarity and trajectories</h2><div class=\"figs\">";
   const std::string sim = ImageTag(dir / "similarity.png", "similarity plot", &s.images);
   if (sim.empty()) s.missing.push_back("similarity.png");
@@ -361,8 +366,8 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
        "<figcaption>The target's joint similarity (Eq. 19) and its motion, colour and HOG "
        "terms.</figcaption></div>";
   h += "<div class=\"fig\">" + TrajectorySvg(paths, robot) +
-       "<figcaption>Confirmed tracks on the floor (world frame); the target thick magenta, the "
-       "robot dashed blue.</figcaption></div>";
+       "<figcaption>Confirmed tracks on the floor (world frame); the target thick magenta" +
+       (robot.empty() ? "" : ", the robot dashed blue") + ".</figcaption></div>";
   const std::string map = ImageTag(dir / "map.png", "floor map", &s.images);
   if (!map.empty())
     h += "<div class=\"fig\">" + map +

@@ -23,8 +23,8 @@ int RunReport(const ReportArgs& a) {
     std::cerr << "pptrack report: " << error << "\n";
     return 1;
   }
-  std::printf("report: %d frames (%d failed), %d people, target kept %.1f %%", s.frames,
-              s.failed_frames, s.people, 100 * s.target_kept);
+  std::printf("report: %d frames (%d failed), %d %s, target kept %.1f %%", s.frames,
+              s.failed_frames, s.people, s.people == 1 ? "person" : "people", 100 * s.target_kept);
   if (s.mot) std::printf(", MOTA %.3f IDF1 %.3f", s.mot->mota, s.mot->idf1);
   std::printf(", %d images\n", s.images);
   for (const std::string& m : s.missing) std::printf("  without %s\n", m.c_str());

@@ -68,16 +68,17 @@ nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlo
 
 /// Wall time of one frame's stages [ms]: detection's own (StageTimes), the tracker's (what
 /// PeopleTracking::Process spent beyond detection) and the map's (insertion + floor grid).
-nlohmann::json TimesJson(const StageTimes& d, double process_ms, double map_ms) {
-  return {{"voxel", d.voxel_ms},
-          {"ground", d.ground_ms},
-          {"cluster", d.cluster_ms},
-          {"subcluster", d.subcluster_ms},
-          {"hog", d.hog_ms},
-          {"detection", d.total_ms},
-          {"tracking", std::max(0.0, process_ms - d.total_ms)},
-          {"map", map_ms},
-          {"total", process_ms + map_ms}};
+nlohmann::json TimesJson(const StageTimes& d, double process_ms, std::optional<double> map_ms) {
+  nlohmann::json j = {{"voxel", d.voxel_ms},
+                      {"ground", d.ground_ms},
+                      {"cluster", d.cluster_ms},
+                      {"subcluster", d.subcluster_ms},
+                      {"hog", d.hog_ms},
+                      {"detection", d.total_ms},
+                      {"tracking", std::max(0.0, process_ms - d.total_ms)},
+                      {"total", process_ms + map_ms.value_or(0.0)}};
+  if (map_ms) j["map"] = *map_ms;  // a --map run
+  return j;
 }
 
 nlohmann::json FrameJson(int index, const TrackingResult& r) {
@@ -344,7 +345,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     const double process_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!r.detection.ok) ++failed;
-    double map_ms = 0;
+    std::optional<double> map_ms;
     if (navigator) {
       const NavigationStep step = navigator->Step(r);
       map_ms = step.map_ms + step.grid_ms;
