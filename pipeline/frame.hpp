@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Geometry>
+#include <chrono>
 #include <optional>
 #include <string>
 
@@ -18,6 +19,9 @@ struct Frame {
   std::optional<Eigen::Isometry3f> T_world_camera;  ///< pose when known
   std::string name;                                 ///< where it came from (file path)
   int index = 0;                                    ///< position in its sequence
+  /// When a live source (a sensor, `track --live`) received it: the frame's latency is the time
+  /// from here to its result.
+  std::optional<std::chrono::steady_clock::time_point> received;
 };
 
 /// @brief The colour image of a cloud: its pixels when organized, else its points projected with

@@ -1,7 +1,7 @@
 #include "pipeline/people_detector.hpp"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "people/euclidean_clustering.hpp"

@@ -240,6 +240,10 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
         p.points.push_back({x, y});
     }
     s.target_tracked_frames += target_tracked;
+    if (j.contains("latency_ms") && j["latency_ms"].is_number())
+      times["latency"].push_back(j["latency_ms"].get<double>());
+    if (j.contains("dropped") && j["dropped"].is_number_integer())
+      s.dropped_frames = std::max<long>(s.dropped_frames, j["dropped"].get<long>());
     if (j.contains("ms") && j["ms"].is_object())
       for (const char* k : kStages)
         if (j["ms"].contains(k) && j["ms"][k].is_number())
@@ -274,6 +278,12 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     for (double v : it->second) sum += v;
     s.stages.push_back({k, Percentile(it->second, 0.5), Percentile(it->second, 0.95),
                         sum / double(it->second.size())});
+  }
+  if (const auto it = times.find("latency"); it != times.end() && !it->second.empty()) {
+    double sum = 0;
+    for (double v : it->second) sum += v;
+    s.latency = StageSummary{"latency", Percentile(it->second, 0.5), Percentile(it->second, 0.95),
+                             sum / double(it->second.size())};
   }
   if (fs::exists(dir / "gt.csv") && fs::exists(dir / "tracks_mot.csv")) {
     std::vector<MotObject> gt, hyp;
@@ -323,6 +333,10 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
   kpi("detections / frame", Fixed(s.detections_per_frame, 2));
   for (const StageSummary& st : s.stages)
     if (st.stage == "total") kpi("ms / frame (median)", Fixed(st.median_ms, 1));
+  if (s.latency) {
+    kpi("latency ms (median, live)", Fixed(s.latency->median_ms, 1));
+    kpi("frames dropped (live)", std::to_string(s.dropped_frames));
+  }
   h += "</div>";
   h += "<div class=\"figs\">";  // evaluation and timings side by side
   if (s.mot) {

@@ -30,6 +30,8 @@ struct RunSummary {
   double target_kept = 0;            ///< tracked / frames since the target was chosen
   double detections_per_frame = 0;   ///< mean
   std::vector<StageSummary> stages;  ///< voxel … total, those the run recorded
+  std::optional<StageSummary> latency;  ///< sensor → result, for live input
+  long dropped_frames = 0;              ///< live input: frames the newest-wins queue dropped
   std::optional<MotMetrics> mot;     ///< when gt.csv and tracks_mot.csv are there
   int images = 0;                    ///< images embedded in the page
   std::vector<std::string> missing;  ///< optional inputs the page goes without

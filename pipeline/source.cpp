@@ -1,11 +1,13 @@
 #include "pipeline/source.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
 #include <thread>
 
+#include "pipeline/latest_queue.hpp"
 #include "pipeline/pcd_source.hpp"
 #include "pipeline/simulator.hpp"
 #include "pipeline/tum_source.hpp"
@@ -98,6 +100,7 @@ class StallGuardSource final : public FrameSource {
     return waiting_ ? nullptr : shared_->source->truth();
   }
   bool Drive(double v, double w) override { return !waiting_ && shared_->source->Drive(v, w); }
+  std::size_t dropped() const override { return shared_->source->dropped(); }
 
  private:
   struct Shared {
@@ -137,6 +140,79 @@ class StallGuardSource final : public FrameSource {
 
 }  // namespace
 
+namespace {
+
+class LiveSensorSource final : public FrameSource {
+ public:
+  explicit LiveSensorSource(std::unique_ptr<FrameSource> recording)
+      : recording_(std::move(recording)), size_(recording_->size()) {
+    reader_ = std::thread([this] { Read(); });
+  }
+  ~LiveSensorSource() override {
+    stop_ = true;
+    queue_.Close();
+    reader_.join();
+  }
+  Status Next(Frame* frame, std::string* error) override {
+    std::optional<Item> item = queue_.Pop();
+    if (!item) return Status::kEnd;
+    *frame = std::move(item->frame);
+    *error = item->error;
+    truth_ = std::move(item->truth);
+    name_ = item->name;
+    return item->status;
+  }
+  std::optional<std::size_t> size() const override { return size_; }
+  std::string NextName() const override { return name_; }
+  const std::vector<GroundTruth>* truth() const override { return has_truth_ ? &truth_ : nullptr; }
+  std::size_t dropped() const override { return queue_.dropped(); }
+
+ private:
+  struct Item {
+    Status status;
+    Frame frame;
+    std::string error, name;
+    std::vector<GroundTruth> truth;
+  };
+  // The sensor: frames at their recorded pace, whether or not anyone takes them.
+  void Read() {
+    const auto start = std::chrono::steady_clock::now();
+    std::optional<double> first;
+    while (!stop_) {
+      Item item;
+      item.name = recording_->NextName();
+      item.status = recording_->Next(&item.frame, &item.error);
+      if (item.status == Status::kEnd) break;
+      if (item.status == Status::kFrame) {
+        if (!first) first = item.frame.stamp_s;
+        std::this_thread::sleep_until(
+            start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(item.frame.stamp_s - *first)));
+        item.frame.received = std::chrono::steady_clock::now();
+      }
+      if (const auto* t = recording_->truth()) {
+        item.truth = *t;
+        has_truth_ = true;
+      }
+      queue_.Push(std::move(item));
+    }
+    queue_.Close();
+  }
+  std::unique_ptr<FrameSource> recording_;
+  std::optional<std::size_t> size_;
+  LatestQueue<Item> queue_{1};
+  std::thread reader_;
+  std::atomic<bool> stop_{false}, has_truth_{false};
+  std::vector<GroundTruth> truth_;
+  std::string name_ = "live";
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> AsLiveSensor(std::unique_ptr<FrameSource> recording) {
+  return std::make_unique<LiveSensorSource>(std::move(recording));
+}
+
 std::unique_ptr<FrameSource> WithStallTimeout(std::unique_ptr<FrameSource> source,
                                               double timeout_s) {
   return std::make_unique<StallGuardSource>(std::move(source), timeout_s);
@@ -155,6 +231,8 @@ std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraInt
     }
     return std::make_unique<SimFrameSource>(std::move(sim), options.stall_at);
   }
+  if (spec == "openni2" || spec.rfind("openni2:", 0) == 0)
+    return OpenOpenNI2(spec, intrinsics, error);
   if (IsTumSequence(spec)) {
     auto tum = TumSource::Open(spec, intrinsics, error);
     if (!tum) return nullptr;

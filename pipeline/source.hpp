@@ -29,6 +29,9 @@ class FrameSource {
   /// @brief Sends a velocity command to the robot that carries the sensor; false when the source
   /// cannot move (recordings). The simulator executes it from the next frame on (closed loop).
   virtual bool Drive(double /*v*/, double /*w*/) { return false; }
+  /// @brief Frames a live source dropped because the pipeline was slower than the sensor (the
+  /// newest frame wins); 0 for recordings read one by one.
+  virtual std::size_t dropped() const { return 0; }
 };
 
 /// @brief `source` read on a thread of its own, so that a stream that stops delivering (a
@@ -39,9 +42,24 @@ class FrameSource {
 std::unique_ptr<FrameSource> WithStallTimeout(std::unique_ptr<FrameSource> source,
                                               double timeout_s);
 
-/// @brief `sim:SCENARIO?seed=N&frames=M&real=PATH`, a TUM RGB-D sequence (a directory with
-/// rgb.txt and depth.txt), a PCD file, or a directory of PCD files.
-/// nullptr + *error when the spec names nothing usable.
+/// @brief `recording` played as a live sensor (`track --live`): a thread of its own reads it at
+/// its recorded pace (stamps) and hands over frames through a newest-wins queue of one, so a
+/// pipeline slower than the sensor gets the latest frame and the ones in between are dropped
+/// (counted by dropped()), exactly as with a camera. Each frame's `received` is set when it is
+/// read. Ground truth travels with its frame. A recording cannot be driven.
+std::unique_ptr<FrameSource> AsLiveSensor(std::unique_ptr<FrameSource> recording);
+
+/// @brief `openni2` (the first device) or `openni2:URI` (a device URI as OpenNI2 lists it, or an
+/// `.oni` recording): PCL's OpenNI2Grabber delivering organized XYZRGBA clouds into a
+/// newest-wins queue of one (dropped frames counted), each frame's stamp the grabber's and its
+/// `received` the time it arrived. nullptr + *error "no OpenNI2 device found" (with the devices
+/// OpenNI2 does list) when there is none or the URI is not among them.
+std::unique_ptr<FrameSource> OpenOpenNI2(const std::string& spec,
+                                         const CameraIntrinsics& intrinsics, std::string* error);
+
+/// @brief `sim:SCENARIO?seed=N&frames=M&real=PATH`, `openni2[:URI]`, a TUM RGB-D sequence (a
+/// directory with rgb.txt and depth.txt), a PCD file, or a directory of PCD files. nullptr + *error
+/// when the spec names nothing usable.
 std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraIntrinsics& intrinsics,
                                         double fps, std::string* error);
 

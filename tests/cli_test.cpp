@@ -516,6 +516,31 @@ TEST_F(CliTest, ReportNamesWhatIsMissingAndSkipsAnUnfinishedLine) {
   EXPECT_TRUE(fs::exists(Path("cut.html")));
 }
 
+TEST_F(CliTest, LiveInputReportsDroppedFramesAndLatencyAndNoDeviceIsOneLine) {
+  RunResult r = Pptrack("track 'sim:normal?frames=60' --live --no-progress --out " + Path("l"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("live input: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("latency sensor to result: median "), std::string::npos) << r.out;
+  std::ifstream in(Path("l/tracks.jsonl"));
+  int lines = 0, with_latency = 0;
+  for (std::string line; std::getline(in, line); ++lines) {
+    const auto j = nlohmann::json::parse(line);
+    with_latency +=
+        j.contains("latency_ms") && j["latency_ms"].get<double>() >= 0 && j.contains("dropped");
+  }
+  EXPECT_GT(lines, 30);
+  EXPECT_EQ(with_latency, lines);
+  r = Pptrack("report " + Path("l"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("live: latency median "), std::string::npos) << r.out;
+  EXPECT_EQ(Pptrack("track sim:normal --live --realtime --out " + Path("l2")).code, 2);
+  r = Pptrack("track openni2 --out " + Path("o"));
+  if (r.code == 0) GTEST_SKIP() << "an OpenNI2 device is connected";
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(CountLines(r.out, "no OpenNI2 device found"), 1) << r.out;
+  EXPECT_FALSE(fs::exists(Path("o/tracks.jsonl"))) << "nothing written without input";
+}
+
 TEST_F(CliTest, TrackAndEvalRejectBadInput) {
   const std::string scene = Scene();
   fs::create_directories(dir_ / "seq");

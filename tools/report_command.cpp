@@ -26,6 +26,9 @@ int RunReport(const ReportArgs& a) {
   std::printf("report: %d frames (%d failed), %d %s, target kept %.1f %%", s.frames,
               s.failed_frames, s.people, s.people == 1 ? "person" : "people", 100 * s.target_kept);
   if (s.mot) std::printf(", MOTA %.3f IDF1 %.3f", s.mot->mota, s.mot->idf1);
+  if (s.latency)
+    std::printf(", live: latency median %.1f ms, %ld dropped", s.latency->median_ms,
+                s.dropped_frames);
   std::printf(", %d images\n", s.images);
   for (const std::string& m : s.missing) std::printf("  without %s\n", m.c_str());
   if (s.unreadable_lines)

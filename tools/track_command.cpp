@@ -45,6 +45,7 @@ struct TrackArgs {
   bool map = false;         // map.bt, map.png, commands.jsonl
   bool drive = true;        // the simulator executes the commands
   bool realtime = false;    // play back at the recorded speed
+  bool live = false;        // play a recording as a live sensor: newest frame wins
   bool progress = true;     // a progress line on a terminal
   std::string video;        // --video FILE
   int snapshots = 12;       // annotated frames kept in frames/ for `pptrack report`
@@ -222,6 +223,12 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     std::cerr << "pptrack track: " << error << "\n";
     return 1;
   }
+  if (a.live && a.realtime) {
+    std::cerr << "pptrack track: --live and --realtime exclude each other (--live already plays "
+                 "at the recorded pace)\n";
+    return 2;
+  }
+  if (a.live) source = AsLiveSensor(std::move(source));
   if (a.stall_timeout_s > 0) source = WithStallTimeout(std::move(source), a.stall_timeout_s);
   std::vector<std::pair<double, Eigen::Isometry3f>> poses;
   if (!a.poses.empty()) {
@@ -292,6 +299,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   mot << "frame,id,x,y,is_target\n";
   std::vector<SimilaritySample> similarity;
   int frames = 0, failed = 0, target_frames = 0;
+  std::vector<double> latencies;  // live sources
   std::string stalled;
   const auto wall_start = std::chrono::steady_clock::now();
   auto last_progress = wall_start;
@@ -355,6 +363,14 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     }
     nlohmann::json line = FrameJson(frame.index, r);
     line["ms"] = TimesJson(r.detection.times, process_ms, map_ms);
+    if (frame.received) {  // a live source: sensor → result
+      const double latency = std::chrono::duration<double, std::milli>(
+                                 std::chrono::steady_clock::now() - *frame.received)
+                                 .count();
+      line["latency_ms"] = latency;
+      line["dropped"] = source->dropped();
+      latencies.push_back(latency);
+    }
     jsonl << line.dump() << std::endl;  // a line at a time, flushed
     if (video && !video->Add(frame, r, &error)) {
       std::cerr << "pptrack track: " << error << "\n";
@@ -440,6 +456,16 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   std::cerr << "pptrack track: " << frames << " frames, " << failed << " failed, target tracked in "
             << target_frames << "; results in " << a.out << ": " << outputs
             << (gt.is_open() ? ", gt.csv" : "") << "\n";
+  if (!latencies.empty()) {
+    std::sort(latencies.begin(), latencies.end());
+    std::fprintf(
+        stderr,
+        "pptrack track: live input: %zu frame(s) dropped (the pipeline was slower than the "
+        "sensor; the newest frame wins); latency sensor to result: median %.1f ms, 95th "
+        "percentile %.1f ms, max %.1f ms\n",
+        source->dropped(), latencies[latencies.size() / 2],
+        latencies[std::min(latencies.size() - 1, latencies.size() * 95 / 100)], latencies.back());
+  }
   if (!stalled.empty()) {
     std::cerr << "pptrack track: the input stalled after " << frames
               << " frames; the results above are complete up to there\n";
@@ -657,7 +683,8 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
                   "optionally in sections); flags override it; `pptrack config dump` prints one");
   cmd->add_option(
          "input", args->input,
-         "PCD file, directory of PCD files, TUM RGB-D sequence directory, or sim:SCENARIO?seed=N")
+         "PCD file, directory of PCD files, TUM RGB-D sequence directory, openni2[:URI|FILE.oni] "
+         "(a live OpenNI2 device or recording), or sim:SCENARIO?seed=N")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();
   cmd->add_option(
@@ -712,6 +739,10 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   cmd->add_flag("--realtime", args->realtime,
                 "play the input back at its recorded speed (stamps), not as fast as possible");
+  cmd->add_flag("--live", args->live,
+                "play the input as a live sensor would deliver it: at its recorded pace, the "
+                "newest frame winning when processing is slower (dropped frames and latency "
+                "reported); openni2 inputs are always live");
   cmd->add_flag("!--no-progress", args->progress,
                 "no progress line (shown only when stderr is a terminal)");
   cmd->add_flag("!--no-drive", args->drive,

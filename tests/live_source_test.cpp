@@ -1,0 +1,108 @@
+// Live input: the newest-wins queue between a sensor and a slower pipeline, a recording played as
+// a live sensor, and OpenNI2's error when no device is there (issue 8).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "pipeline/latest_queue.hpp"
+#include "pipeline/source.hpp"
+
+namespace pptrack {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(LatestQueue, ASlowConsumerGetsTheNewestItemsAndTheRestAreCounted) {
+  LatestQueue<int> queue(1);
+  std::thread sensor([&] {
+    for (int i = 0; i < 200; ++i) {
+      queue.Push(i);
+      std::this_thread::sleep_for(1ms);
+    }
+    queue.Close();
+  });
+  std::vector<int> got;
+  while (auto item = queue.Pop()) {
+    got.push_back(*item);
+    std::this_thread::sleep_for(10ms);  // ten times slower than the sensor
+  }
+  sensor.join();
+  ASSERT_FALSE(got.empty());
+  for (std::size_t k = 1; k < got.size(); ++k) EXPECT_GT(got[k], got[k - 1]);  // in order
+  EXPECT_EQ(got.back(), 199) << "the last frame is never the one dropped";
+  EXPECT_EQ(queue.pushed(), 200u);
+  EXPECT_EQ(queue.dropped() + got.size(), 200u);
+  EXPECT_GT(queue.dropped(), 100u);
+  EXPECT_LT(got.size(), 60u);
+}
+
+TEST(LatestQueue, CapacityKeepsThatManyAndPopTimesOut) {
+  LatestQueue<int> queue(3);
+  for (int i = 0; i < 5; ++i) queue.Push(i);
+  EXPECT_EQ(queue.dropped(), 2u);
+  EXPECT_EQ(queue.Pop(0ms), 2);
+  EXPECT_EQ(queue.Pop(0ms), 3);
+  EXPECT_EQ(queue.Pop(0ms), 4);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(queue.Pop(50ms).has_value());
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 45ms);
+  queue.Close();
+  queue.Push(9);  // after Close: ignored
+  EXPECT_FALSE(queue.Pop().has_value());
+  EXPECT_TRUE(queue.closed());
+}
+
+TEST(LiveSensor, ARecordingPlayedLiveDropsWhatASlowPipelineCannotTake) {
+  std::string error;
+  // One second of the simulator (30 frames) taken by a pipeline needing 100 ms per frame.
+  auto source = OpenSource("sim:normal?frames=30", CameraIntrinsics{}, 30, &error);
+  ASSERT_TRUE(source) << error;
+  auto live = AsLiveSensor(std::move(source));
+  EXPECT_FALSE(live->Drive(0.1, 0)) << "a recording cannot be driven";
+  std::vector<int> indices;
+  int with_truth = 0;
+  double max_latency_ms = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    Frame f;
+    const auto status = live->Next(&f, &error);
+    if (status == FrameSource::Status::kEnd) break;
+    ASSERT_EQ(status, FrameSource::Status::kFrame) << error;
+    ASSERT_TRUE(f.received.has_value());
+    max_latency_ms = std::max(max_latency_ms, std::chrono::duration<double, std::milli>(
+                                                  std::chrono::steady_clock::now() - *f.received)
+                                                  .count());
+    indices.push_back(f.index);
+    with_truth += live->truth() && !live->truth()->empty();  // ground truth came with it
+    std::this_thread::sleep_for(100ms);
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // 30 fps against 10 fps: about a third taken (more where rendering is slower, as under the
+  // sanitizers, and the sensor with it).
+  ASSERT_GE(indices.size(), 5u);
+  EXPECT_LE(indices.size(), 24u);
+  EXPECT_GE(live->dropped(), 6u);
+  for (std::size_t k = 1; k < indices.size(); ++k) EXPECT_GT(indices[k], indices[k - 1]);
+  EXPECT_EQ(indices.back(), 29);
+  EXPECT_EQ(live->dropped() + indices.size(), 30u);
+  EXPECT_EQ(with_truth, int(indices.size()));
+  // A frame waits at most one pipeline step (plus rendering) for the pipeline: the queue holds
+  // one, so nothing grows old in it.
+  EXPECT_LT(max_latency_ms, 250);
+  EXPECT_LT(wall_s, 0.1 * 30) << "the sensor's pace, not the pipeline's times every frame";
+}
+
+TEST(OpenNI2, NoDeviceIsAClearError) {
+  std::string error;
+  auto source = OpenSource("openni2", CameraIntrinsics{}, 30, &error);
+  if (source) GTEST_SKIP() << "an OpenNI2 device is connected: " << source->NextName();
+  EXPECT_NE(error.find("openni2: no OpenNI2 device found"), std::string::npos) << error;
+  error.clear();
+  EXPECT_FALSE(OpenSource("openni2:/nowhere/walk.oni", CameraIntrinsics{}, 30, &error));
+  EXPECT_EQ(error, "/nowhere/walk.oni: no such .oni recording");
+}
+
+}  // namespace
+}  // namespace pptrack
