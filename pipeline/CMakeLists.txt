@@ -8,3 +8,9 @@ target_link_libraries(pptrack_pipeline PUBLIC pptrack_mapping pptrack_people ppt
   PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
           ${PCL_IO_LIBRARIES})
 target_include_directories(pptrack_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# `track --view` (PCLVisualizer, VTK) in a library of its own, so that only the command line
+# links VTK.
+add_library(pptrack_viewer STATIC viewer.cpp)
+target_link_libraries(pptrack_viewer PUBLIC pptrack_pipeline PRIVATE ${PCL_VISUALIZATION_LIBRARIES} X11)
+target_include_directories(pptrack_viewer PRIVATE ${PCL_INCLUDE_DIRS})

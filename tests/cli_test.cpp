@@ -541,6 +541,40 @@ TEST_F(CliTest, LiveInputReportsDroppedFramesAndLatencyAndNoDeviceIsOneLine) {
   EXPECT_FALSE(fs::exists(Path("o/tracks.jsonl"))) << "nothing written without input";
 }
 
+TEST_F(CliTest, ViewShowsTheCloudAndTheTargetsBoxUnderXvfb) {
+  // Without a display: one line, exit 2, before any output is written.
+  const RunResult r = Pptrack("track 'sim:normal?frames=5' --view --out " + Path("nd"));
+  if (std::getenv("DISPLAY") == nullptr) {
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.out.find("--view needs a display (DISPLAY is not set"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(Path("nd/tracks.jsonl")));
+  }
+  if (!fs::exists("/usr/bin/xvfb-run"))
+    GTEST_SKIP() << "Debian xvfb is not installed (scripts/test installs it)";
+  const std::string shot = Path("view.png");
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(PPTRACK_BIN) +
+                          " track 'sim:normal?frames=20' --view-shot " + shot +
+                          " --no-progress --out " + Path("v") + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
+  ASSERT_EQ(pclose(pipe), 0) << out;
+  const cv::Mat img = cv::imread(shot);
+  ASSERT_EQ(img.cols, 960) << out;
+  ASSERT_EQ(img.rows, 720);
+  // The corridor's cloud in its colours fills the view; the target's box is magenta.
+  int magenta = 0, lit = 0;
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const cv::Vec3b& p = img.at<cv::Vec3b>(v, u);
+      magenta += p[0] > 200 && p[2] > 200 && p[1] < 60;
+      lit += p[0] + p[1] + p[2] > 150;
+    }
+  EXPECT_GT(magenta, 300);
+  EXPECT_GT(lit, img.total() / 3);
+}
+
 TEST_F(CliTest, TrackAndEvalRejectBadInput) {
   const std::string scene = Scene();
   fs::create_directories(dir_ / "seq");

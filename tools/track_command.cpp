@@ -20,6 +20,7 @@
 #include "pipeline/people_tracking.hpp"
 #include "pipeline/simulator.hpp"
 #include "pipeline/source.hpp"
+#include "pipeline/viewer.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/config_file.hpp"
 
@@ -49,6 +50,8 @@ struct TrackArgs {
   bool progress = true;     // a progress line on a terminal
   std::string video;        // --video FILE
   int snapshots = 12;       // annotated frames kept in frames/ for `pptrack report`
+  bool view = false;        // a live PCLVisualizer window
+  std::string view_shot;    // the window's last view, saved at the end
   NavigationConfig navigation;
 };
 
@@ -249,6 +252,15 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
       return 2;
     }
   }
+  std::unique_ptr<LiveViewer> viewer;
+  if (a.view || !a.view_shot.empty()) {
+    viewer = LiveViewer::Create(960, 720, &error);
+    if (!viewer) {
+      std::cerr << "pptrack track: " << error << "\n";
+      return 2;
+    }
+  }
+  bool window_closed = false;
   std::error_code ec;
   fs::create_directories(a.out, ec);
   std::ofstream jsonl(fs::path(a.out) / "tracks.jsonl"), mot(fs::path(a.out) / "tracks_mot.csv");
@@ -306,7 +318,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   std::optional<double> first_stamp;
   const bool show_progress = a.progress && isatty(fileno(stderr));  // quiet in logs
   for (int i = 0;; ++i) {
-    if (g_stop_signal) break;
+    if (g_stop_signal || window_closed) break;
     Frame frame;
     const auto status = source->Next(&frame, &error);
     if (status == FrameSource::Status::kFrame && a.realtime) {
@@ -381,6 +393,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
       std::cerr << "pptrack track: " << error << "\n";
       ++failed;
     }
+    if (viewer && !viewer->Show(frame, r)) window_closed = true;  // the run ends, written
     for (const auto& t : r.tracks.tracks) {
       if (t.state != TrackState::kConfirmed && t.state != TrackState::kOccluded) continue;
       char row[128];
@@ -448,6 +461,17 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     }
     outputs += ", commands.jsonl, map.bt, map.png";
   }
+  if (viewer && !a.view_shot.empty()) {
+    if (viewer->SaveScreenshot(a.view_shot, &error))
+      outputs += ", " + a.view_shot;
+    else {
+      std::cerr << "pptrack track: " << error << "\n";
+      ++failed;
+    }
+  }
+  if (window_closed)
+    std::cerr << "pptrack track: the viewer window was closed after " << frames
+              << " frames; the results are complete up to there\n";
   if (a.target > 0 && !tracking->TrackExisted(a.target)) {
     std::cerr << "pptrack track: --target " << a.target << ": no track " << a.target
               << " was ever created\n";
@@ -739,6 +763,11 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   cmd->add_flag("--realtime", args->realtime,
                 "play the input back at its recorded speed (stamps), not as fast as possible");
+  cmd->add_flag("--view", args->view,
+                "a live 3-D window (PCLVisualizer): the cloud, each person's box and id, the "
+                "tracks' paths; closing it ends the run with its results written");
+  cmd->add_option("--view-shot", args->view_shot,
+                  "save the window's last view as a PNG at the end (implies --view)");
   cmd->add_flag("--live", args->live,
                 "play the input as a live sensor would deliver it: at its recorded pace, the "
                 "newest frame winning when processing is slower (dropped frames and latency "
