@@ -641,13 +641,30 @@ TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {
   std::ifstream in(Path("o/config.yaml"));
   std::stringstream used;
   used << in.rdbuf();
-  EXPECT_NE(used.str().find("\ngamma: 0.5 "), std::string::npos) << "from the file";
-  EXPECT_NE(used.str().find("\nparticles: 70 "), std::string::npos) << "the flag wins";
-  EXPECT_NE(used.str().find("\nconfirm-hits: 2 "), std::string::npos);
+  EXPECT_NE(used.str().find("\n  gamma: 0.5 "), std::string::npos) << "from the file";
+  EXPECT_NE(used.str().find("\n  particles: 70 "), std::string::npos) << "the flag wins";
+  EXPECT_NE(used.str().find("\n  confirm-hits: 2 "), std::string::npos);
   // The recorded file runs again as it is.
   r = Pptrack("track 'sim:normal?frames=5' --config " + Path("o/config.yaml") + " --out " +
               Path("o2"));
   EXPECT_EQ(r.code, 0) << r.out;
+
+  // One section per stage, and the dump is itself a config file that changes nothing.
+  for (const char* section : {"\nrun:\n", "\ncamera:\n", "\nvoxel:\n", "\nground:\n",
+                              "\nclustering:\n", "\nperson:\n", "\nhog:\n", "\ntracker:\n",
+                              "\nmap:\n", "\ncontrol:\n", "\noutput:\n"})
+    EXPECT_NE(d.out.find(section), std::string::npos) << section;
+  std::ofstream(Path("dump.yaml")) << d.out;
+  ASSERT_EQ(Pptrack("track 'sim:crowd?frames=20' --config " + Path("dump.yaml") + " --out " +
+                    Path("with-dump"))
+                .code,
+            0);
+  ASSERT_EQ(Pptrack("track 'sim:crowd?frames=20' --out " + Path("without")).code, 0);
+  auto read = [](const std::string& p) {
+    std::ifstream f(p);
+    return std::string((std::istreambuf_iterator<char>(f)), {});
+  };
+  EXPECT_EQ(read(Path("with-dump/tracks_mot.csv")), read(Path("without/tracks_mot.csv")));
 
   std::ofstream(Path("typo.yaml")) << "gamma: 0.5\ngama: 0.4\n";
   r = Pptrack("track sim:normal --config " + Path("typo.yaml") + " --out " + Path("x"));

@@ -15,6 +15,20 @@ std::optional<std::vector<float>> ParseNumberList(const std::string& text, std::
 /// @brief `$PPTRACK_DATA`, else `../shared/data` beside the source tree (set at build time).
 std::string DataDir();
 
+/// @brief Option groups: `pptrack config dump` writes each as a YAML section, `--help` lists
+/// them apart.
+inline constexpr const char* kRunGroup = "run";
+inline constexpr const char* kOutputGroup = "output";
+inline constexpr const char* kCameraGroup = "camera";
+inline constexpr const char* kVoxelGroup = "voxel";
+inline constexpr const char* kGroundGroup = "ground";
+inline constexpr const char* kClusterGroup = "clustering";
+inline constexpr const char* kPersonGroup = "person";
+inline constexpr const char* kHogGroup = "hog";
+inline constexpr const char* kTrackerGroup = "tracker";
+inline constexpr const char* kMapGroup = "map";
+inline constexpr const char* kControlGroup = "control";
+
 /// @brief Options every detecting subcommand takes, bound to a PipelineConfig.
 struct DetectorOptions {
   std::string svm_path;
@@ -28,6 +42,16 @@ struct DetectorOptions {
   bool partial_views = true;
   float max_refit_deg = GroundConfig{}.max_refit_deg;
   float max_refit_shift = GroundConfig{}.max_refit_shift_m;
+  // The rest of each stage's settings. NaN / -1: derived from --voxel as PCL's people app does.
+  float ground_band = std::numeric_limits<float>::quiet_NaN();
+  int ground_min_inliers = -1;
+  GroundConfig ground;  // max_tilt_deg, ransac_iterations, seed
+  float cluster_tolerance = std::numeric_limits<float>::quiet_NaN();
+  int cluster_min_points = -1, cluster_max_points = -1;
+  SubclusterConfig person;  // heads, merge, prominence, min points, partial-view limits
+  float height_bin = std::numeric_limits<float>::quiet_NaN();
+  HogConfig hog;           // scales, search margin, stride
+  std::string hog_scales;  // comma-separated; empty: HogConfig's
 
   void AddTo(CLI::App* app);
   /// @brief The config these options describe; false + *error for bad values.

@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace pptrack::cli {
@@ -18,6 +20,14 @@ std::string Scalar(const std::string& v) {
   return e.c_str();
 }
 
+// The sections `pptrack config dump` writes, in the pipeline's order ("" = the top level).
+const std::vector<std::string>& Sections() {
+  static const std::vector<std::string> kOrder = {"",        "run",        "camera",  "voxel",
+                                                  "ground",  "clustering", "person",  "hog",
+                                                  "tracker", "map",        "control", "output"};
+  return kOrder;
+}
+
 bool Flatten(const YAML::Node& map, const std::string& path, const CLI::App& cmd,
              std::vector<std::string>* tokens, std::string* error) {
   for (const auto& kv : map) {
@@ -28,6 +38,10 @@ bool Flatten(const YAML::Node& map, const std::string& path, const CLI::App& cmd
       if (!Flatten(v, path, cmd, tokens, error)) return false;
       continue;
     }
+    const auto& known = Sections();
+    if (v.IsNull() && !cmd.get_option_no_throw("--" + key) &&
+        std::find(known.begin(), known.end(), key) != known.end())
+      continue;  // a section whose options are all left at their defaults (commented out)
     const CLI::Option* o = cmd.get_option_no_throw("--" + key);
     if (!o || Skipped(o)) {
       *error = where + ": unknown key '" + key + "' (no option --" + key + " of pptrack " +
@@ -84,24 +98,49 @@ bool ConfigTokens(const std::string& path, const CLI::App& cmd, std::vector<std:
 std::string ConfigYaml(const CLI::App& cmd, bool defaults_only) {
   std::ostringstream out;
   out << "# pptrack " << cmd.get_name()
-      << ": every option (flags on the command line override this file)\n";
+      << ": every option (flags on the command line override this file), one section per "
+         "stage\n";
+  // Options in the order they were added, each under its group's section (first seen first);
+  // options of no group stay at the top.
+  std::vector<std::string> sections;
+  std::map<std::string, std::vector<const CLI::Option*>> by_section;
   for (const CLI::Option* o : cmd.get_options()) {
     if (Skipped(o)) continue;
-    const std::string& name = o->get_lnames().front();
-    std::string value;
-    if (o->get_expected_min() == 0) {
-      const bool given = !defaults_only && o->count() > 0;
-      value = given ? "true" : "false";
-    } else if (!defaults_only && o->count() > 0) {
-      value = Scalar(o->results().back());  // given twice (file, then flag): the last counts
-    } else if (!o->get_default_str().empty()) {
-      value = Scalar(o->get_default_str());
+    const std::string& g = o->get_group();
+    const std::string key = g == "Options" ? std::string() : g;
+    if (!by_section.count(key)) sections.push_back(key);
+    by_section[key].push_back(o);
+  }
+  // The pipeline's order: input, each detection stage, tracking, mapping, outputs.
+  static const std::vector<std::string> kOrder = {"",        "run",        "camera",  "voxel",
+                                                  "ground",  "clustering", "person",  "hog",
+                                                  "tracker", "map",        "control", "output"};
+  auto rank = [](const std::string& k) {
+    return std::find(kOrder.begin(), kOrder.end(), k) - kOrder.begin();
+  };
+  std::stable_sort(sections.begin(), sections.end(),
+                   [&](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
+  for (const std::string& section : sections) {
+    const std::string indent = section.empty() ? "" : "  ";
+    if (!section.empty()) out << section << ":\n";
+    for (const CLI::Option* o : by_section[section]) {
+      const std::string& name = o->get_lnames().front();
+      std::string value;
+      if (o->get_expected_min() == 0) {
+        const bool given = !defaults_only && o->count() > 0;
+        value = given ? "true" : "false";
+      } else if (!defaults_only && o->count() > 0) {
+        value = Scalar(o->results().back());  // given twice (file, then flag): the last counts
+      } else if (!o->get_default_str().empty()) {
+        value = Scalar(o->get_default_str());
+      }
+      std::string description = o->get_description();
+      for (char& c : description)
+        if (c == '\n') c = ' ';
+      // No default to show (unset by default): left as a comment, so that the file reads back.
+      out << indent << (value.empty() ? "# " : "") << name << ": " << value << "  # " << description
+          << "\n";
     }
-    std::string description = o->get_description();
-    for (char& c : description)
-      if (c == '\n') c = ' ';
-    // No default to show (unset by default): left as a comment, so that the file reads back.
-    out << (value.empty() ? "# " : "") << name << ": " << value << "  # " << description << "\n";
   }
   return out.str();
 }

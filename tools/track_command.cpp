@@ -792,7 +792,109 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   cmd->add_flag("--unknown-free", n.traversability.unknown_traversable,
                 "unknown cells are traversable");
+  ParticleFilterConfig& pf = t.filter;
+  cmd->add_option("--sigma-accel", pf.sigma_accel,
+                  "Eqs. 3-4: sigma of the constant-velocity model's acceleration [m/s^2]")
+      ->capture_default_str();
+  cmd->add_option("--init-speed-sigma", pf.init_speed_sigma,
+                  "spread of a new track's initial velocity [m/s]")
+      ->capture_default_str();
+  cmd->add_option("--model-rate", t.model_rate,
+                  "colour model adaptation per confident match (0: fixed model)")
+      ->capture_default_str();
+  cmd->add_option("--model-min-rho", t.model_min_rho,
+                  "adapt the colour model only when rho_color is at least this")
+      ->capture_default_str();
+  cmd->add_option("--recover-max-color-distance", t.recover_max_color_distance,
+                  "a lost track takes back only a detection this similar in colour "
+                  "(Bhattacharyya distance) ...")
+      ->capture_default_str();
+  cmd->add_option("--recover-min-rho-hog", t.recover_min_rho_hog,
+                  "... that looks like a person at least this much (rho_HOG, Eq. 18)")
+      ->capture_default_str();
+  cmd->add_flag("!--no-appearance", t.use_appearance,
+                "motion only (alpha = beta = 0), the paper's particle-filter "
+                "baseline");
+  ControlConfig& c = n.control;
+  cmd->add_option("--v-max", c.v_max, "forward speed limit [m/s]")->capture_default_str();
+  cmd->add_option("--w-max", c.w_max, "turn rate limit [rad/s]")->capture_default_str();
+  cmd->add_option("--a-max", c.a_max, "linear acceleration limit [m/s^2]")->capture_default_str();
+  cmd->add_option("--dw-max", c.dw_max, "angular acceleration limit [rad/s^2]")
+      ->capture_default_str();
+  cmd->add_option("--k-v", c.k_v, "proportional gain on the distance error [1/s]")
+      ->capture_default_str();
+  cmd->add_option("--k-w", c.k_w, "proportional gain on the bearing [1/s]")->capture_default_str();
+  cmd->add_option("--turn-deadband", c.turn_deadband_rad,
+                  "a bearing below this judges 'no turn' [rad]")
+      ->capture_default_str();
+  cmd->add_option("--move-deadband", c.move_deadband_m,
+                  "a distance error below this judges 'no move' [m]")
+      ->capture_default_str();
+  cmd->add_option("--turn-in-place", c.turn_in_place_rad,
+                  "a waypoint further off than this: turn before moving [rad]")
+      ->capture_default_str();
+  cmd->add_option("--lookahead", c.lookahead_m,
+                  "driving a path: steer at the point this far along it [m]")
+      ->capture_default_str();
+  cmd->add_option("--goal-reached", c.goal_reached_m,
+                  "a path's goal counts as reached this close [m]")
+      ->capture_default_str();
+  cmd->add_option("--clearance", n.traversability.clearance_m,
+                  "paths keep this much clear of inflated obstacles [m]")
+      ->capture_default_str();
+  cmd->add_option("--floor-margin", n.map.floor_margin_m,
+                  "obstacles start this far above the floor [m]")
+      ->capture_default_str();
+  cmd->add_option("--person-radius", n.map.person_radius_m,
+                  "points this close to a tracked person stay out of the map [m]")
+      ->capture_default_str();
+  cmd->add_option("--replan-every", n.replan_every,
+                  "search / go-to paths are planned again this often [frames]")
+      ->capture_default_str();
+  cmd->add_option("--search-view-distance", n.search_view_distance_m,
+                  "a search point is looked at from this far, not driven to [m]")
+      ->capture_default_str();
   args->detector.AddTo(cmd);
+  // Sections of the config file (and of --help); the detector's own options group themselves.
+  const std::vector<std::pair<const char*, std::vector<const char*>>> groups = {
+      {kRunGroup, {"input", "out", "poses", "seed", "fps", "stall-timeout", "realtime", "live"}},
+      {kOutputGroup, {"video", "snapshots", "view", "view-shot", "no-progress"}},
+      {kTrackerGroup,
+       {"target",
+        "particles",
+        "sigma-accel",
+        "init-speed-sigma",
+        "gamma",
+        "alpha",
+        "beta",
+        "gate",
+        "body-sigma",
+        "body-offset",
+        "confirm-hits",
+        "confirm-window",
+        "lost-after",
+        "delete-after",
+        "forget-target-after",
+        "merge-distance",
+        "alert-after",
+        "model-rate",
+        "model-min-rho",
+        "recover-max-color-distance",
+        "recover-min-rho-hog",
+        "no-appearance"}},
+      {kMapGroup,
+       {"map", "no-drive", "map-every", "map-resolution", "max-range", "robot-radius",
+        "robot-height", "unknown-free", "clearance", "floor-margin", "person-radius",
+        "replan-every", "search-view-distance"}},
+      {kControlGroup,
+       {"follow-distance", "action-frames", "v-max", "w-max", "a-max", "dw-max", "k-v", "k-w",
+        "turn-deadband", "move-deadband", "turn-in-place", "lookahead", "goal-reached"}},
+  };
+  for (const auto& [group, names] : groups)
+    for (const char* name : names)
+      if (CLI::Option* o = cmd->get_option_no_throw(
+              std::string(name == std::string("input") ? "" : "--") + name))
+        o->group(group);
   cmd->callback([args, exit_code, cmd] {
     args->config_yaml = "# input: " + args->input +
                         "  (repeat the run: pptrack track INPUT --config config.yaml)\n" +
