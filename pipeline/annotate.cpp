@@ -165,6 +165,59 @@ bool TrackVideo::Close(std::string* error) {
   return true;
 }
 
+bool WritePlotPanels(const std::string& path, const std::vector<PlotPanel>& panels,
+                     std::string* error) {
+  const int PW = 560, H = 420, left = 70, right = 20, top = 40, bottom = 55;
+  cv::Mat img(H, PW * int(std::max<std::size_t>(1, panels.size())), CV_8UC3, cv::Scalar::all(255));
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    const PlotPanel& panel = panels[k];
+    const int x0 = int(k) * PW;
+    double xmax = 0, ymax = 0;
+    for (const auto& s : panel.series)
+      for (const auto& [x, y] : s.xy) {
+        if (std::isfinite(x)) xmax = std::max(xmax, x);
+        if (std::isfinite(y)) ymax = std::max(ymax, y);
+      }
+    xmax = xmax > 0 ? xmax * 1.05 : 1;
+    ymax = ymax > 0 ? ymax * 1.1 : 1;
+    auto X = [&](double x) { return x0 + left + int(x / xmax * (PW - left - right)); };
+    auto Y = [&](double y) { return H - bottom - int(y / ymax * (H - top - bottom)); };
+    for (int g = 0; g <= 5; ++g) {
+      const double yv = ymax * g / 5, xv = xmax * g / 5;
+      cv::line(img, {X(0), Y(yv)}, {X(xmax), Y(yv)}, cv::Scalar::all(g ? 230 : 120), 1);
+      cv::line(img, {X(xv), Y(0)}, {X(xv), Y(ymax)}, cv::Scalar::all(g ? 230 : 120), 1);
+      cv::putText(img, cv::format(ymax < 10 ? "%.1f" : "%.0f", yv), {x0 + 8, Y(yv) + 5},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar::all(60), 1, cv::LINE_AA);
+      cv::putText(img, cv::format(xmax < 10 ? "%.1f" : "%.0f", xv), {X(xv) - 14, H - bottom + 18},
+                  cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar::all(60), 1, cv::LINE_AA);
+    }
+    cv::putText(img, panel.title, {x0 + left, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.55,
+                cv::Scalar::all(20), 1, cv::LINE_AA);
+    cv::putText(img, panel.x_label, {x0 + left + 120, H - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar::all(40), 1, cv::LINE_AA);
+    cv::putText(img, panel.y_label, {x0 + 8, top - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar::all(40), 1, cv::LINE_AA);
+    int legend = 0;
+    for (const auto& s : panel.series) {
+      const cv::Scalar c(s.rgb[2], s.rgb[1], s.rgb[0]);
+      auto pts = s.xy;
+      std::sort(pts.begin(), pts.end());
+      std::vector<cv::Point> line;
+      for (const auto& [x, y] : pts) {
+        if (!std::isfinite(x) || !std::isfinite(y)) continue;
+        cv::circle(img, {X(x), Y(y)}, 4, c, cv::FILLED, cv::LINE_AA);
+        line.push_back({X(x), Y(y)});
+      }
+      if (line.size() > 1) cv::polylines(img, line, false, c, 1, cv::LINE_AA);
+      cv::circle(img, {x0 + left + 12, top + 12 + 18 * legend}, 4, c, cv::FILLED, cv::LINE_AA);
+      cv::putText(img, s.name, {x0 + left + 22, top + 17 + 18 * legend}, cv::FONT_HERSHEY_SIMPLEX,
+                  0.45, c, 1, cv::LINE_AA);
+      ++legend;
+    }
+  }
+  return WriteImage(path, img, error);
+}
+
 bool WriteSimilarityPlot(const std::string& path, const std::vector<SimilaritySample>& samples,
                          std::string* error) {
   const int W = 960, H = 420, left = 60, right = 20, top = 40, bottom = 50;

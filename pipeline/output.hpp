@@ -1,4 +1,6 @@
 #pragma once
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,6 +67,24 @@ class TrackVideo {
   double fps_ = 30;
   int frames_ = 0;
 };
+
+/// @brief One set of points of a scatter plot, drawn in one colour (r, g, b) and joined in x order.
+struct PlotSeries {
+  std::string name;
+  std::array<std::uint8_t, 3> rgb{0, 0, 0};
+  std::vector<std::pair<double, double>> xy;
+};
+
+/// @brief One panel of a scatter plot: its title, axis labels and series.
+struct PlotPanel {
+  std::string title, x_label, y_label;
+  std::vector<PlotSeries> series;
+};
+
+/// @brief Panels side by side as a PNG (`bench clustering`: time per frame against points and
+/// against people, for both detectors). Axes start at 0. False + *error when it cannot be written.
+bool WritePlotPanels(const std::string& path, const std::vector<PlotPanel>& panels,
+                     std::string* error);
 
 /// @brief map.png: the floor grid (free white, occupied black, unknown grey) with the robot's
 /// (blue) and the target's (red) trajectories, the current plan (green) and the search points

@@ -222,15 +222,19 @@ bool Build(const std::string& name, Scenario* s) {
     AddWalls(&s->boxes, 0.0f, 8.0f, -3.0f, 3.0f, {205, 195, 175});
     s->boxes.push_back(Furniture(5.2f, -2.4f, 1.0f, 0.8f, 0.8f, {130, 95, 60}));
     s->boxes.push_back(Furniture(7.4f, 2.2f, 0.8f, 1.2f, 1.2f, {90, 100, 120}));
-    for (int id = 0; id < 6; ++id) {
+    // Six in the middle of the room (crowd's figures); more spread over all of it.
+    const bool many = s->crowd_people > 6;
+    const float x0 = many ? 2.6f : 3.0f, x1 = many ? 7.2f : 6.0f, y1 = many ? 2.7f : 2.0f;
+    const float wx1 = many ? 7.2f : 6.2f, wy1 = many ? 2.7f : 2.3f;
+    for (int id = 0; id < s->crowd_people; ++id) {
       ScriptedPerson p;
       p.id = id;
       p.height_m = id == 0 ? 1.78f : ex.Uniform(1.5f, 1.9f);
       p.look = id == 0 ? kTargetLook : ex.RandomLook();
-      Eigen::Vector2f at(ex.Uniform(3.0f, 6.0f), ex.Uniform(-2.0f, 2.0f));
+      Eigen::Vector2f at(ex.Uniform(x0, x1), ex.Uniform(-y1, y1));
       p.track.points.push_back({at, 0, 0});
       for (int k = 0; k < 10; ++k) {
-        at = {ex.Uniform(3.0f, 6.2f), ex.Uniform(-2.3f, 2.3f)};
+        at = {ex.Uniform(x0, wx1), ex.Uniform(-wy1, wy1)};
         const bool stop = ex.Uniform(0.0f, 1.0f) < 0.3f;
         p.track.points.push_back(
             {at, ex.Uniform(0.3f, 1.5f), stop ? ex.Uniform(0.5f, 2.0f) : 0.0f});
@@ -337,10 +341,11 @@ const std::vector<std::string>& ScenarioNames() {
 }
 
 bool MakeScenario(const std::string& name, std::uint32_t seed, Scenario* scenario,
-                  std::string* error) {
+                  std::string* error, int crowd_people) {
   Scenario s;
   s.name = name;
   s.seed = seed;
+  s.crowd_people = crowd_people;
   if (!Build(name, &s)) {
     std::string list;
     for (const auto& n : ScenarioNames()) list += (list.empty() ? "" : ", ") + n;

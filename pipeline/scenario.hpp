@@ -61,6 +61,9 @@ struct Scenario {
   float camera_pitch_rad = 0.0f;       ///< looking down [rad]
   SensorModel sensor;
   std::vector<LightingKey> lighting;  ///< empty: constant default lighting
+  /// `crowd` / `soak`: how many people walk (6; `bench clustering` asks for 1 to 30). More than
+  /// six spread over the whole room.
+  int crowd_people = 6;
 
   Lighting LightingAt(double t) const;
   /// @brief People (posed, walking) and lighting at time t.
@@ -72,6 +75,6 @@ const std::vector<std::string>& ScenarioNames();
 
 /// @brief The scenario `name` with `seed`; false + *error (listing the valid names) otherwise.
 bool MakeScenario(const std::string& name, std::uint32_t seed, Scenario* scenario,
-                  std::string* error);
+                  std::string* error, int crowd_people = 6);
 
 }  // namespace pptrack

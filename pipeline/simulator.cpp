@@ -14,7 +14,35 @@ namespace pptrack {
 std::unique_ptr<Simulator> Simulator::Create(const std::string& scenario, const SimOptions& options,
                                              std::string* error) {
   auto sim = std::unique_ptr<Simulator>(new Simulator);
-  if (!MakeScenario(scenario, options.seed, &sim->scenario_, error)) return nullptr;
+  if (options.people != 0 && scenario != "crowd" && scenario != "soak") {
+    *error = "people=N is a parameter of the crowd and soak scenarios";
+    return nullptr;
+  }
+  if (options.people < 0 || options.people > 40) {
+    *error = "people must be 1..40, got " + std::to_string(options.people);
+    return nullptr;
+  }
+  if (!MakeScenario(scenario, options.seed, &sim->scenario_, error,
+                    options.people ? options.people : 6))
+    return nullptr;
+  if (options.width || options.height) {
+    if (options.width < 16 || options.height < 16 || options.width > 4096 ||
+        options.height > 4096) {
+      *error = "size must be WxH with 16..4096 pixels each, got " + std::to_string(options.width) +
+               "x" + std::to_string(options.height);
+      return nullptr;
+    }
+    // The same camera (field of view) at another resolution.
+    CameraIntrinsics& k = sim->scenario_.sensor.intrinsics;
+    const float sx = float(options.width) / float(k.width),
+                sy = float(options.height) / float(k.height);
+    k.fx *= sx;
+    k.fy *= sy;
+    k.cx = (k.cx + 0.5f) * sx - 0.5f;
+    k.cy = (k.cy + 0.5f) * sy - 0.5f;
+    k.width = options.width;
+    k.height = options.height;
+  }
   if (options.frames < 0) {
     *error =
         "frames must be >= 0 (0 = the scenario's length), got " + std::to_string(options.frames);
@@ -133,13 +161,24 @@ bool ParseSimSpec(const std::string& spec, std::string* name, SimOptions* option
       } else if (key == "stall") {
         options->stall_at = std::stoi(value, &used);
         if (used != value.size() || options->stall_at < 0) throw std::invalid_argument(value);
+      } else if (key == "people") {
+        options->people = std::stoi(value, &used);
+        if (used != value.size() || options->people < 1) throw std::invalid_argument(value);
+      } else if (key == "size") {
+        const auto x = value.find('x');
+        if (x == std::string::npos) throw std::invalid_argument(value);
+        std::size_t u1 = 0, u2 = 0;
+        options->width = std::stoi(value.substr(0, x), &u1);
+        options->height = std::stoi(value.substr(x + 1), &u2);
+        if (u1 != x || u2 != value.size() - x - 1) throw std::invalid_argument(value);
       } else {
-        *error = spec + ": unknown parameter '" + key + "' (valid: seed, frames, real, stall)";
+        *error = spec + ": unknown parameter '" + key +
+                 "' (valid: seed, frames, real, stall, people, size)";
         return false;
       }
     } catch (const std::exception&) {
       *error = spec + ": bad value '" + value + "' for " + key +
-               " (seed: 0..4294967295, frames: >= 1, stall: >= 0)";
+               " (seed: 0..4294967295, frames: >= 1, stall: >= 0, people: >= 1, size: WxH)";
       return false;
     }
   }

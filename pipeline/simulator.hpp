@@ -30,6 +30,8 @@ struct SimOptions {
   /// Fault injection: the source stops delivering at this frame (for 60 s), like a sensor whose
   /// driver hung — to try `track --stall-timeout`. −1: never.
   int stall_at = -1;
+  int people = 0;             ///< crowd / soak: this many people (1..40); 0: the scenario's six
+  int width = 0, height = 0;  ///< sensor resolution (intrinsics scaled from 640×480); 0: 640×480
 };
 
 /// @brief Renders a scenario frame by frame, from the robot's scripted path or, once

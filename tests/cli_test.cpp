@@ -105,7 +105,7 @@ TEST_F(CliTest, SimulateRejectsBadScenariosAndParameters) {
   EXPECT_NE(Pptrack("simulate crowd --frames -3 --out " + Path("x")).code, 0);
   const RunResult spec = Pptrack("detect 'sim:crowd?sed=1'");
   EXPECT_EQ(spec.code, 1);
-  EXPECT_NE(spec.out.find("unknown parameter 'sed' (valid: seed, frames, real, stall)"),
+  EXPECT_NE(spec.out.find("unknown parameter 'sed' (valid: seed, frames, real, stall, people, size)"),
             std::string::npos)
       << spec.out;
 }
@@ -575,6 +575,34 @@ TEST_F(CliTest, ViewShowsTheCloudAndTheTargetsBoxUnderXvfb) {
   EXPECT_GT(lit, img.total() / 3);
 }
 
+TEST_F(CliTest, ClusteringBenchComparesWithPclOnCloudsAndCrowds) {
+  PPTRACK_REQUIRE_DATA(five, "pcl/five_people.pcd");
+  PPTRACK_REQUIRE_DATA(svm, "pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml");
+  RunResult r = Pptrack("bench clustering " + five + " --svm " + svm +
+                        " --crowds 1,5 --sizes 320x240 --repeats 2 --out " + Path("b"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream csv(Path("b/clustering.csv"));
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(csv, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 4u) << r.out;
+  // PCL's test cloud: five people for both, the same five (no ground truth: -1).
+  EXPECT_NE(rows[1].find(",-1,-1,5,5,5,"), std::string::npos) << rows[1];
+  // The lone simulated person is found by both detectors, where the ground truth has it.
+  EXPECT_NE(rows[2].find("\"crowd 1 @ 320x240\",default,76800,"), std::string::npos) << rows[2];
+  EXPECT_NE(rows[2].find(",1,1,1,1,1,"), std::string::npos) << rows[2];
+  EXPECT_NE(rows[2].find(",1.000,1.000,1.000,1.000"), std::string::npos) << rows[2];
+  const cv::Mat plot = cv::imread(Path("b/clustering.png"));
+  EXPECT_EQ(plot.cols, 2 * 560);
+  r = Pptrack(
+      "bench clustering --crowds 1 --sizes 320x240 --repeats 1 --no-pcl --sweep "
+      "voxel=0.06,0.09 --out " +
+      Path("s"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(CountLines(r.out, "voxel=0.0"), 2) << r.out;
+  EXPECT_EQ(Pptrack("bench clustering --sweep colour=1 --out " + Path("x")).code, 2);
+  EXPECT_EQ(Pptrack("bench clustering --crowds 1,zero --out " + Path("x")).code, 1);
+}
+
 TEST_F(CliTest, TrackAndEvalRejectBadInput) {
   const std::string scene = Scene();
   fs::create_directories(dir_ / "seq");
@@ -650,9 +678,9 @@ TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {
   EXPECT_EQ(r.code, 0) << r.out;
 
   // One section per stage, and the dump is itself a config file that changes nothing.
-  for (const char* section : {"\nrun:\n", "\ncamera:\n", "\nvoxel:\n", "\nground:\n",
-                              "\nclustering:\n", "\nperson:\n", "\nhog:\n", "\ntracker:\n",
-                              "\nmap:\n", "\ncontrol:\n", "\noutput:\n"})
+  for (const char* section :
+       {"\nrun:\n", "\ncamera:\n", "\nvoxel:\n", "\nground:\n", "\nclustering:\n", "\nperson:\n",
+        "\nhog:\n", "\ntracker:\n", "\nmap:\n", "\ncontrol:\n", "\noutput:\n"})
     EXPECT_NE(d.out.find(section), std::string::npos) << section;
   std::ofstream(Path("dump.yaml")) << d.out;
   ASSERT_EQ(Pptrack("track 'sim:crowd?frames=20' --config " + Path("dump.yaml") + " --out " +

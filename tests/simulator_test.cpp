@@ -360,3 +360,42 @@ TEST(RealPeople, CutsTheFivePeopleOutOfThePclFrame) {
 
 }  // namespace
 }  // namespace pptrack
+
+namespace pptrack {
+namespace {
+
+TEST(SimulatorOptions, CrowdSizeAndResolutionAreParameters) {
+  std::string name, error;
+  SimOptions o;
+  ASSERT_TRUE(ParseSimSpec("sim:crowd?people=12&size=320x240&frames=2", &name, &o, &error))
+      << error;
+  auto sim = Simulator::Create(name, o, &error);
+  ASSERT_TRUE(sim) << error;
+  Frame f;
+  std::vector<GroundTruth> truth;
+  ASSERT_TRUE(sim->Next(&f, &truth));
+  EXPECT_EQ(truth.size(), 12u);
+  EXPECT_EQ(f.cloud->width, 320u);
+  EXPECT_EQ(f.cloud->height, 240u);
+  EXPECT_FLOAT_EQ(f.intrinsics.fx, 262.5f);  // the same field of view
+  EXPECT_FLOAT_EQ(f.intrinsics.cx, 159.5f);
+  // Six (the default) is crowd itself.
+  SimOptions six;
+  six.people = 6;
+  auto a = Simulator::Create("crowd", six, &error), b = Simulator::Create("crowd", {}, &error);
+  std::vector<GroundTruth> ta, tb;
+  Frame fa, fb;
+  ASSERT_TRUE(a->Next(&fa, &ta) && b->Next(&fb, &tb));
+  ASSERT_EQ(ta.size(), tb.size());
+  for (std::size_t i = 0; i < ta.size(); ++i) EXPECT_EQ(ta[i].position, tb[i].position);
+  SimOptions bad;
+  EXPECT_FALSE(ParseSimSpec("sim:crowd?size=320", &name, &bad, &error));
+  EXPECT_FALSE(ParseSimSpec("sim:crowd?people=0", &name, &bad, &error));
+  bad.people = 3;
+  EXPECT_FALSE(Simulator::Create("normal", bad, &error));
+  EXPECT_NE(error.find("people=N is a parameter of the crowd and soak scenarios"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace pptrack

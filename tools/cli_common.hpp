@@ -74,5 +74,6 @@ void AddReportCommand(CLI::App* app, int* exit_code);
 void AddMapBench(CLI::App* bench, int* exit_code);
 void AddFollowBench(CLI::App* bench, int* exit_code);
 void AddSoakBench(CLI::App* bench, int* exit_code);
+void AddClusteringBench(CLI::App* bench, int* exit_code);
 
 }  // namespace pptrack::cli
