@@ -15,3 +15,12 @@ target_compile_definitions(pptrack_commands PRIVATE
 
 add_executable(pptrack pptrack.cpp)
 target_link_libraries(pptrack PRIVATE pptrack_commands ${PCL_IO_LIBRARIES})
+
+# Google Benchmark micro-benchmarks of the hot stages beside PCL's (run on demand, not a test).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(pptrack_microbench microbench.cpp)
+  target_link_libraries(pptrack_microbench PRIVATE pptrack_pipeline benchmark::benchmark
+    ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
+  target_include_directories(pptrack_microbench PRIVATE ${PCL_INCLUDE_DIRS})
+endif()
