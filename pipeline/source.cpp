@@ -185,9 +185,12 @@ class LiveSensorSource final : public FrameSource {
       if (item.status == Status::kEnd) break;
       if (item.status == Status::kFrame) {
         if (!first) first = item.frame.stamp_s;
-        std::this_thread::sleep_until(
-            start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>(item.frame.stamp_s - *first)));
+        const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(item.frame.stamp_s - *first));
+        // In steps, so that a gap in the stamps does not keep the destructor waiting.
+        while (!stop_ && std::chrono::steady_clock::now() < due)
+          std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+              due - std::chrono::steady_clock::now(), std::chrono::milliseconds(50)));
         item.frame.received = std::chrono::steady_clock::now();
       }
       if (const auto* t = recording_->truth()) {
