@@ -52,15 +52,14 @@ bool LiveViewer::Show(const Frame& frame, const TrackingResult& r) {
   auto& viewer = *impl_->viewer;
   if (viewer.wasStopped()) return false;
   if (frame.cloud) {
+    // Replaced, not updatePointCloud: PCL 1.13's updatePointCloud casts the actor's
+    // vtkDataSetMapper to a vtkPolyDataMapper (undefined behaviour, UBSan's vptr check).
     const pcl::visualization::PointCloudColorHandlerRGBAField<PointT> colour(frame.cloud);
-    if (!impl_->has_cloud) {
-      viewer.addPointCloud<PointT>(frame.cloud, colour, "cloud");
-      viewer.setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE, 2,
-                                              "cloud");
-      impl_->has_cloud = true;
-    } else {
-      viewer.updatePointCloud<PointT>(frame.cloud, colour, "cloud");
-    }
+    if (impl_->has_cloud) viewer.removePointCloud("cloud");
+    viewer.addPointCloud<PointT>(frame.cloud, colour, "cloud");
+    viewer.setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE, 2,
+                                            "cloud");
+    impl_->has_cloud = true;
   }
   viewer.removeAllShapes();
   const Eigen::Isometry3f camera_from_world = r.T_world_camera.inverse();

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "pipeline/latest_queue.hpp"
+#include "pipeline/simulator.hpp"
 #include "pipeline/source.hpp"
 
 namespace pptrack {
@@ -53,12 +54,33 @@ TEST(LatestQueue, CapacityKeepsThatManyAndPopTimesOut) {
   EXPECT_TRUE(queue.closed());
 }
 
+// A recording of `n` frames at 30 fps that costs nothing to read (the simulator's rendering
+// is slower than 30 fps under the sanitizers), with ground truth per frame.
+class Recording final : public FrameSource {
+ public:
+  explicit Recording(int n) : n_(n) {}
+  Status Next(Frame* f, std::string*) override {
+    if (next_ == n_) return Status::kEnd;
+    f->index = next_;
+    f->stamp_s = next_ / 30.0;
+    f->cloud = std::make_shared<Cloud>();
+    truth_.assign(1, GroundTruth{});
+    truth_[0].frame = next_++;
+    return Status::kFrame;
+  }
+  std::optional<std::size_t> size() const override { return std::size_t(n_); }
+  std::string NextName() const override { return "recording"; }
+  const std::vector<GroundTruth>* truth() const override { return &truth_; }
+
+ private:
+  int n_, next_ = 0;
+  std::vector<GroundTruth> truth_;
+};
+
 TEST(LiveSensor, ARecordingPlayedLiveDropsWhatASlowPipelineCannotTake) {
   std::string error;
-  // One second of the simulator (30 frames) taken by a pipeline needing 100 ms per frame.
-  auto source = OpenSource("sim:normal?frames=30", CameraIntrinsics{}, 30, &error);
-  ASSERT_TRUE(source) << error;
-  auto live = AsLiveSensor(std::move(source));
+  // One second of a 30 fps sensor taken by a pipeline needing 100 ms per frame.
+  auto live = AsLiveSensor(std::make_unique<Recording>(30));
   EXPECT_FALSE(live->Drive(0.1, 0)) << "a recording cannot be driven";
   std::vector<int> indices;
   int with_truth = 0;
@@ -74,23 +96,24 @@ TEST(LiveSensor, ARecordingPlayedLiveDropsWhatASlowPipelineCannotTake) {
                                                   std::chrono::steady_clock::now() - *f.received)
                                                   .count());
     indices.push_back(f.index);
-    with_truth += live->truth() && !live->truth()->empty();  // ground truth came with it
+    // Its own ground truth came with it.
+    with_truth +=
+        live->truth() && live->truth()->size() == 1 && live->truth()->front().frame == f.index;
     std::this_thread::sleep_for(100ms);
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // 30 fps against 10 fps: about a third taken (more where rendering is slower, as under the
-  // sanitizers, and the sensor with it).
+  // 30 fps against 10 fps: about a third taken.
   ASSERT_GE(indices.size(), 5u);
-  EXPECT_LE(indices.size(), 24u);
-  EXPECT_GE(live->dropped(), 6u);
+  EXPECT_LE(indices.size(), 16u);
+  EXPECT_GE(live->dropped(), 14u);
   for (std::size_t k = 1; k < indices.size(); ++k) EXPECT_GT(indices[k], indices[k - 1]);
   EXPECT_EQ(indices.back(), 29);
   EXPECT_EQ(live->dropped() + indices.size(), 30u);
   EXPECT_EQ(with_truth, int(indices.size()));
-  // A frame waits at most one pipeline step (plus rendering) for the pipeline: the queue holds
-  // one, so nothing grows old in it.
-  EXPECT_LT(max_latency_ms, 250);
+  // A frame waits at most one sensor period for the pipeline: the queue holds one, so nothing
+  // grows old in it.
+  EXPECT_LT(max_latency_ms, 120);
   EXPECT_LT(wall_s, 0.1 * 30) << "the sensor's pace, not the pipeline's times every frame";
 }
 
