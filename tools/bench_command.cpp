@@ -27,13 +27,6 @@ struct BenchArgs {
   DetectorOptions detector;
 };
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 double PeakRssMb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);

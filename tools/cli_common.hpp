@@ -1,6 +1,7 @@
 #pragma once
 /// @file Helpers shared by the pptrack subcommands: option parsing and data locations.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,13 @@ namespace pptrack::cli {
 
 /// @brief "a,b,c,d" (or other counts) → numbers; nullopt unless exactly `count` finite numbers.
 std::optional<std::vector<float>> ParseNumberList(const std::string& text, std::size_t count);
+
+/// @brief The median of benchmark samples (the mean of the middle two for an even count); 0 when
+/// there are none.
+double Median(std::vector<double> samples);
+
+/// @brief Milliseconds since `start`, on the steady clock.
+double MsSince(std::chrono::steady_clock::time_point start);
 
 /// @brief `$PPTRACK_DATA`, else `../shared/data` beside the source tree (set at build time).
 std::string DataDir();

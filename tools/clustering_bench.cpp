@@ -25,16 +25,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Ms(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-double MedianOf(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
+double Ms(Clock::time_point t0) { return MsSince(t0); }
 
 struct ClusteringArgs {
   std::vector<std::string> inputs;  // PCD files or directories
@@ -217,9 +208,9 @@ bool Measure(const ClusteringArgs& a, const Input& in, const DetectorOptions& op
   row->clusters = r.detection.clusters;
   row->ours = int(r.detection.people.size());
   row->people = in.people;
-  row->voxel = MedianOf(vox), row->ground = MedianOf(gnd), row->cluster = MedianOf(clu);
-  row->subcluster = MedianOf(sub), row->hog = MedianOf(hog), row->detection = MedianOf(det);
-  row->tracking = MedianOf(trk), row->map = MedianOf(map);
+  row->voxel = Median(vox), row->ground = Median(gnd), row->cluster = Median(clu);
+  row->subcluster = Median(sub), row->hog = Median(hog), row->detection = Median(det);
+  row->tracking = Median(trk), row->map = Median(map);
   // Floor positions: pptrack's feet and PCL's (above PCL's own confidence minimum).
   auto floor = [&](const Eigen::Vector3f& foot) {
     const Eigen::Vector3f w = r.T_world_camera * foot;
@@ -231,7 +222,7 @@ bool Measure(const ClusteringArgs& a, const Input& in, const DetectorOptions& op
     const double min_conf = DefaultHogBounds(HogClassifierKind::kPcl).min_confidence;
     for (const auto& p : theirs)
       if (p.confidence > min_conf) pcls.push_back(floor(p.foot));
-    row->pcl_ms = MedianOf(pcl);
+    row->pcl_ms = Median(pcl);
     row->pcl = int(pcls.size());
     // The same person for both: feet (head centroid dropped on the ground, as PCL's
     // getTBottom) within --match; PCL's getTCenter is its box's centre, not the points' mean.

@@ -20,14 +20,7 @@ namespace pptrack::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Ms(Clock::time_point a) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
-}
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+double Ms(Clock::time_point a) { return MsSince(a); }
 
 struct PlanArgs {
   std::string map, from, to;
