@@ -59,10 +59,13 @@ class OpenNI2Source final : public FrameSource {
     f.received = std::chrono::steady_clock::now();
     f.cloud = std::make_shared<Cloud>(*cloud);  // PointT is PointXYZRGBA
     f.has_color = true;
+    if (!have_intrinsics_) {  // the device's own, once it streams; else the configured ones
+      double fx = 0, fy = 0, cx = 0, cy = 0;
+      grabber_->getDepthCameraIntrinsics(fx, fy, cx, cy);
+      if (fx > 0 && fy > 0) intrinsics_ = {float(fx), float(fy), float(cx), float(cy)};
+      have_intrinsics_ = true;
+    }
     f.intrinsics = intrinsics_;
-    double fx, fy, cx, cy;
-    grabber_->getDepthCameraIntrinsics(fx, fy, cx, cy);
-    if (fx > 0 && fy > 0) f.intrinsics = {float(fx), float(fy), float(cx), float(cy)};
     f.intrinsics.width = int(cloud->width);
     f.intrinsics.height = int(cloud->height);
     f.image = ImageFromCloud(*f.cloud, f.intrinsics);
@@ -73,7 +76,8 @@ class OpenNI2Source final : public FrameSource {
 
   std::unique_ptr<pcl::io::OpenNI2Grabber> grabber_;
   std::string name_;
-  CameraIntrinsics intrinsics_;
+  CameraIntrinsics intrinsics_;  // written and read on the grabber's thread only
+  bool have_intrinsics_ = false;
   boost::signals2::connection connection_;
   LatestQueue<Frame> queue_{1};
   int next_ = 0;

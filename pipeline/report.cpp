@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "pipeline/mot_io.hpp"
+#include "pipeline/output.hpp"
 
 namespace fs = std::filesystem;
 
@@ -187,8 +188,9 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     return false;
   }
   RunSummary s;
-  if (const auto cfg = ReadBytes(dir / "config.yaml")) {
-    std::istringstream in(*cfg);
+  const std::optional<std::string> config = ReadBytes(dir / "config.yaml");
+  if (config) {
+    std::istringstream in(*config);
     for (std::string line; std::getline(in, line);)
       if (line.rfind("# input: ", 0) == 0) s.input = line.substr(9, line.find("  (") - 9);
   }
@@ -410,10 +412,10 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     }
     h += "</div>";
   }
-  if (const auto cfg = ReadBytes(dir / "config.yaml"))
+  if (config)
     h += "<h2 id=\"config\">Configuration</h2><details><summary>config.yaml (repeat the run with "
          "<code>pptrack track INPUT --config config.yaml</code>)</summary><pre>" +
-         Escape(*cfg) + "</pre></details>";
+         Escape(*config) + "</pre></details>";
   // The page records how many of its images the browser decoded (a test reads it).
   h += "\n<script>window.addEventListener('load',function(){var im=document.images,n=0;"
        "for(var i=0;i<im.length;i++)if(im[i].complete&&im[i].naturalWidth>0)n++;"
@@ -421,22 +423,16 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
        "document.body.setAttribute('data-images-loaded',n);});</script>\n";
   h += "</body></html>\n";
 
-  const fs::path out(html);
-  const fs::path tmp =
-      out.parent_path() / (out.stem().string() + ".partial" + out.extension().string());
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!(f << h) || !f.flush()) {
-      *error = tmp.string() + ": cannot write";
-      fs::remove(tmp, ec);
-      return false;
-    }
-  }
-  fs::rename(tmp, out, ec);
-  if (ec) {
-    *error = html + ": cannot rename from " + tmp.string() + " (" + ec.message() + ")";
+  if (!WriteAtomically(
+          html,
+          [&](const std::string& tmp, std::string* e) {
+            std::ofstream f(tmp, std::ios::binary);
+            if (f << h && f.flush()) return true;
+            *e = tmp + ": cannot write";
+            return false;
+          },
+          error))
     return false;
-  }
   *summary = std::move(s);
   return true;
 }

@@ -29,14 +29,18 @@ struct RunResult {
   std::string out;  // stdout and stderr
 };
 
-RunResult Pptrack(const std::string& args) {
-  const std::string cmd = std::string(PPTRACK_BIN) + " " + args + " 2>&1";
+/// A shell command's exit code and its stdout (add 2>&1 for stderr).
+RunResult Shell(const std::string& cmd) {
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
   while (std::size_t n = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+RunResult Pptrack(const std::string& args) {
+  return Shell(std::string(PPTRACK_BIN) + " " + args + " 2>&1");
 }
 
 int CountLines(const std::string& text, const std::string& needle) {
@@ -105,8 +109,9 @@ TEST_F(CliTest, SimulateRejectsBadScenariosAndParameters) {
   EXPECT_NE(Pptrack("simulate crowd --frames -3 --out " + Path("x")).code, 0);
   const RunResult spec = Pptrack("detect 'sim:crowd?sed=1'");
   EXPECT_EQ(spec.code, 1);
-  EXPECT_NE(spec.out.find("unknown parameter 'sed' (valid: seed, frames, real, stall, people, size)"),
-            std::string::npos)
+  EXPECT_NE(
+      spec.out.find("unknown parameter 'sed' (valid: seed, frames, real, stall, people, size)"),
+      std::string::npos)
       << spec.out;
 }
 
@@ -457,17 +462,11 @@ TEST_F(CliTest, ReportIsOneSelfContainedPageThatRendersInChromium) {
       Path("chromium-profile") + " ";
   const std::string url = "file://" + fs::absolute(html).string();
   // The page's own script counts the images the browser decoded after loading.
-  std::string dom;
-  {
-    const std::string cmd =
-        "timeout 120 " + chromium + flags + "--dump-dom " + url + " 2>/dev/null";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    char buf[4096];
-    while (std::size_t n = fread(buf, 1, sizeof(buf), pipe)) dom.append(buf, n);
-    ASSERT_EQ(pclose(pipe), 0);
-  }
-  EXPECT_NE(dom.find("data-images=\"8\" data-images-loaded=\"8\""), std::string::npos)
-      << dom.substr(0, 400);
+  const RunResult dom =
+      Shell("timeout 120 " + chromium + flags + "--dump-dom " + url + " 2>/dev/null");
+  ASSERT_EQ(dom.code, 0);
+  EXPECT_NE(dom.out.find("data-images=\"8\" data-images-loaded=\"8\""), std::string::npos)
+      << dom.out.substr(0, 400);
   const std::string shot = Path("report.png");
   ASSERT_EQ(
       std::system(("timeout 120 " + chromium + flags +
@@ -552,16 +551,13 @@ TEST_F(CliTest, ViewShowsTheCloudAndTheTargetsBoxUnderXvfb) {
   if (!fs::exists("/usr/bin/xvfb-run"))
     GTEST_SKIP() << "Debian xvfb is not installed (scripts/test installs it)";
   const std::string shot = Path("view.png");
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(PPTRACK_BIN) +
-                          " track 'sim:normal?frames=20' --view-shot " + shot +
-                          " --no-progress --out " + Path("v") + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
-  ASSERT_EQ(pclose(pipe), 0) << out;
+  const RunResult run =
+      Shell("xvfb-run -a -s '-screen 0 1280x1024x24' " + std::string(PPTRACK_BIN) +
+            " track 'sim:normal?frames=20' --view-shot " + shot + " --no-progress --out " +
+            Path("v") + " 2>&1");
+  ASSERT_EQ(run.code, 0) << run.out;
   const cv::Mat img = cv::imread(shot);
-  ASSERT_EQ(img.cols, 960) << out;
+  ASSERT_EQ(img.cols, 960) << run.out;
   ASSERT_EQ(img.rows, 720);
   // The corridor's cloud in its colours fills the view; the target's box is magenta.
   int magenta = 0, lit = 0;

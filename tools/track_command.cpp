@@ -136,27 +136,6 @@ class StopSignals {
   void (*term_)(int) = SIG_DFL;
 };
 
-/// A summary file is written to a temporary name beside it and renamed, so a run killed while
-/// writing it leaves the previous file or none, never a truncated one.
-bool WriteAtomically(const fs::path& path,
-                     const std::function<bool(const std::string& tmp, std::string* error)>& write,
-                     std::string* error) {
-  const fs::path tmp =
-      path.parent_path() / (path.stem().string() + ".partial" + path.extension().string());
-  if (!write(tmp.string(), error)) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    return false;
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    *error = path.string() + ": cannot rename from " + tmp.string() + " (" + ec.message() + ")";
-    return false;
-  }
-  return true;
-}
-
 /// A handful of annotated frames spread evenly over a run of any length, for `pptrack report`:
 /// every `every_`-th frame is kept in DIR/frames/; when more than `max` are kept, every second
 /// one is deleted and the spacing doubles.
@@ -269,7 +248,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     return 2;
   }
   if (!WriteAtomically(  // the run can be repeated
-          fs::path(a.out) / "config.yaml",
+          (fs::path(a.out) / "config.yaml").string(),
           [&](const std::string& tmp, std::string* e) {
             std::ofstream out(tmp);
             if (out << a.config_yaml && out.flush()) return true;
@@ -423,12 +402,11 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   }
   mot.flush();
   if (show_progress) std::fprintf(stderr, "\n");
-  if (!WriteAtomically(
-          fs::path(a.out) / "similarity.png",
-          [&](const std::string& tmp, std::string* e) {
-            return WriteSimilarityPlot(tmp, similarity, e);
-          },
-          &error)) {
+  if (!WriteAtomically((fs::path(a.out) / "similarity.png").string(),
+                       [&](const std::string& tmp, std::string* e) {
+                         return WriteSimilarityPlot(tmp, similarity, e);
+                       },
+                       &error)) {
     std::cerr << "pptrack track: " << error << "\n";
     ++failed;
   }
@@ -446,11 +424,11 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   if (navigator) {
     const fs::path bt = fs::path(a.out) / "map.bt", png = fs::path(a.out) / "map.png";
     if (!WriteAtomically(
-            bt,
+            bt.string(),
             [&](const std::string& tmp, std::string* e) { return navigator->map().Save(tmp, e); },
             &error) ||
         !WriteAtomically(
-            png,
+            png.string(),
             [&](const std::string& tmp, std::string* e) {
               return WriteMapImage(tmp, navigator->Floor(), navigator->robot_path(),
                                    navigator->target_path(), navigator->plan(), last_search, 3, e);
