@@ -27,27 +27,65 @@ VoxelGridResult VoxelGrid::Filter(const Cloud& input) {
   result.cloud.height = 1;
   result.cloud.is_dense = true;
   const float inv_leaf = 1.0f / config.leaf_size_m;  // as PCL: Array4f::Ones() / leaf_size_
-  auto keep = [&](const PointT& p) {
-    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
-           p.z >= config.min_depth_m && p.z <= config.max_depth_m;
-  };
-  auto cell = [&](float v) { return static_cast<std::int32_t>(std::floor(v * inv_leaf)); };
+  auto cell = [&](float v) { return FloorToInt(v * inv_leaf); };
 
-  // Pass 1: counts and the integer bounds of the kept points.
+  // One pass over the input (its memory traffic is most of the cost): every kept point's cell
+  // (floor(x / leaf), floor(y / leaf), floor(z / leaf)), summed into that voxel's accumulator in
+  // input order. Neighbouring pixels mostly share a voxel, so the hash table (open addressing)
+  // is consulted only when the cell changes. The table is sized from the previous frame's voxel
+  // count (load <= 1/4) and doubled when half full.
+  std::size_t capacity = 1024;
+  while (capacity < 4 * voxels_.size()) capacity *= 2;
+  table_.assign(capacity, kEmpty);
+  shift_ = 64 - __builtin_ctzll(capacity);
+  voxels_.clear();
+  auto slot_of = [&](const Cell& c) -> std::uint32_t {
+    const std::size_t mask = table_.size() - 1;
+    for (std::size_t h = Hash(c);; h = (h + 1) & mask) {
+      const std::uint32_t s = table_[h];
+      if (s == kEmpty) {
+        table_[h] = std::uint32_t(voxels_.size());
+        voxels_.push_back(Accumulator{c});
+        if (2 * voxels_.size() > table_.size()) Grow();
+        return std::uint32_t(voxels_.size() - 1);
+      }
+      if (voxels_[s].cell == c) return s;
+    }
+  };
+  // The voxel of the current run is summed in registers: loaded when the run starts, stored when
+  // it ends, so every voxel still sums its points one by one in input order.
+  Cell current_cell{};
+  std::uint32_t current = kEmpty;
+  Accumulator run{};
+  for (const PointT& p : input) {
+    // v - v is 0 for a finite v and NaN for NaN or ±inf: one test for all three coordinates.
+    if (!((p.x - p.x) + (p.y - p.y) + (p.z - p.z) == 0.0f)) continue;
+    ++result.points_finite;
+    if (!(p.z >= config.min_depth_m && p.z <= config.max_depth_m)) continue;
+    ++result.points_in_range;
+    const Cell c{cell(p.x), cell(p.y), cell(p.z)};
+    if (current == kEmpty || !(c == current_cell)) {
+      if (current != kEmpty) voxels_[current] = run;
+      current = slot_of(c);
+      current_cell = c;
+      run = voxels_[current];
+    }
+    ++run.count;
+    run.x += p.x, run.y += p.y, run.z += p.z;
+    run.r += p.r, run.g += p.g, run.b += p.b, run.a += p.a;
+  }
+  if (current != kEmpty) voxels_[current] = run;
+  if (voxels_.empty()) return result;
+
+  // PCL's linear key (i - min_i) + (j - min_j)·dx + (k - min_k)·dx·dy; the bounds of the cells
+  // of the points are those of the voxels.
   std::int32_t lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX};
   std::int32_t hi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
-  for (const PointT& p : input) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    ++result.points_finite;
-    if (!keep(p)) continue;
-    ++result.points_in_range;
-    const std::int32_t c[3] = {cell(p.x), cell(p.y), cell(p.z)};
+  for (const Accumulator& v : voxels_)
     for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], c[a]);
-      hi[a] = std::max(hi[a], c[a]);
+      lo[a] = std::min(lo[a], v.cell.c[a]);
+      hi[a] = std::max(hi[a], v.cell.c[a]);
     }
-  }
-  if (result.points_in_range == 0) return result;
   const std::int64_t dx = std::int64_t(hi[0]) - lo[0] + 1;
   const std::int64_t dy = std::int64_t(hi[1]) - lo[1] + 1;
   const std::int64_t dz = std::int64_t(hi[2]) - lo[2] + 1;
@@ -55,65 +93,42 @@ VoxelGridResult VoxelGrid::Filter(const Cloud& input) {
     result.error = "voxel leaf size too small for the cloud's extent (voxel index would overflow)";
     return result;
   }
-
-  // Pass 2: PCL's linear keys, (i - min_i) + (j - min_j)·dx + (k - min_k)·dx·dy.
-  items_.resize(result.points_in_range);
-  std::size_t n = 0;
-  for (std::uint32_t i = 0; i < input.size(); ++i) {
-    const PointT& p = input[i];
-    if (!keep(p)) continue;
-    items_[n++] = {static_cast<std::uint32_t>((cell(p.x) - lo[0]) + (cell(p.y) - lo[1]) * dx +
-                                              (cell(p.z) - lo[2]) * dx * dy),
-                   i};
+  keys_.resize(voxels_.size());
+  for (std::uint32_t s = 0; s < voxels_.size(); ++s) {
+    const Cell& c = voxels_[s].cell;
+    keys_[s] = {static_cast<std::uint32_t>((c.c[0] - lo[0]) + (c.c[1] - lo[1]) * dx +
+                                           (c.c[2] - lo[2]) * dx * dy),
+                s};
   }
+  std::sort(keys_.begin(), keys_.end(),
+            [](const KeyedVoxel& a, const KeyedVoxel& b) { return a.key < b.key; });
 
-  // LSD radix sort on 16-bit digits; stable, so points of one voxel stay in input order.
-  const auto max_key = static_cast<std::uint32_t>(dx * dy * dz - 1);
-  buffer_.resize(items_.size());
-  count_.resize(1u << 16);
-  for (int shift = 0; shift < 32; shift += 16) {
-    if (shift > 0 && (max_key >> shift) == 0) break;
-    std::fill(count_.begin(), count_.end(), 0u);
-    for (const auto& it : items_) ++count_[(it.key >> shift) & 0xFFFFu];
-    std::uint32_t sum = 0;
-    for (auto& c : count_) {
-      const std::uint32_t here = c;
-      c = sum;
-      sum += here;
-    }
-    for (const auto& it : items_) buffer_[count_[(it.key >> shift) & 0xFFFFu]++] = it;
-    items_.swap(buffer_);
-  }
-
-  // Pass 3: one centroid per run of equal keys (pcl::CentroidPoint: float sums, truncated colour).
-  result.cloud.reserve(items_.size() / 4 + 1);
-  for (std::size_t begin = 0; begin < items_.size();) {
-    std::size_t end = begin + 1;
-    while (end < items_.size() && items_[end].key == items_[begin].key) ++end;
-    float sx = 0, sy = 0, sz = 0, sr = 0, sg = 0, sb = 0, sa = 0;
-    for (std::size_t k = begin; k < end; ++k) {
-      const PointT& p = input[items_[k].point];
-      sx += p.x;
-      sy += p.y;
-      sz += p.z;
-      sr += p.r;
-      sg += p.g;
-      sb += p.b;
-      sa += p.a;
-    }
-    const auto cnt = static_cast<float>(end - begin);
-    PointT out;
-    out.x = sx / cnt;
-    out.y = sy / cnt;
-    out.z = sz / cnt;
-    out.r = static_cast<std::uint8_t>(sr / cnt);
-    out.g = static_cast<std::uint8_t>(sg / cnt);
-    out.b = static_cast<std::uint8_t>(sb / cnt);
-    out.a = static_cast<std::uint8_t>(sa / cnt);
-    result.cloud.push_back(out);
-    begin = end;
+  // One centroid per voxel in key order (pcl::CentroidPoint: float sums, truncated colour).
+  result.cloud.resize(keys_.size());
+  for (std::size_t i = 0; i < keys_.size(); ++i) {
+    const Accumulator& v = voxels_[keys_[i].voxel];
+    const auto cnt = static_cast<float>(v.count);
+    PointT& out = result.cloud[i];
+    out.x = v.x / cnt;
+    out.y = v.y / cnt;
+    out.z = v.z / cnt;
+    out.r = static_cast<std::uint8_t>(v.r / cnt);
+    out.g = static_cast<std::uint8_t>(v.g / cnt);
+    out.b = static_cast<std::uint8_t>(v.b / cnt);
+    out.a = static_cast<std::uint8_t>(v.a / cnt);
   }
   return result;
+}
+
+void VoxelGrid::Grow() {
+  table_.assign(table_.size() * 2, kEmpty);
+  shift_ = 64 - __builtin_ctzll(table_.size());
+  const std::size_t mask = table_.size() - 1;
+  for (std::uint32_t s = 0; s < voxels_.size(); ++s) {
+    std::size_t h = Hash(voxels_[s].cell);
+    while (table_[h] != kEmpty) h = (h + 1) & mask;
+    table_[h] = s;
+  }
 }
 
 }  // namespace pptrack

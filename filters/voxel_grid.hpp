@@ -31,20 +31,43 @@ struct VoxelGridResult {
 
 /// @brief Range crop then voxel-grid downsampling; the same voxels, centroids, colours and order as
 /// `pcl::VoxelGrid` with `setFilterFieldName("z")`, `setFilterLimits(min, max)` on the same input,
-/// computed with a radix sort instead of `std::sort`. Keeps its scratch memory from frame to frame.
+/// computed with one hash-table look-up per run of neighbouring points in one voxel instead of
+/// PCL's `std::sort` of all points. Keeps its scratch memory from frame to frame.
 class VoxelGrid {
  public:
   explicit VoxelGrid(const VoxelGridConfig& config) : config_(config) {}
   VoxelGridResult Filter(const Cloud& input);
 
  private:
-  struct KeyedIndex {
-    std::uint32_t key;    // PCL's linear voxel index
-    std::uint32_t point;  // index into the input
+  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  struct Cell {  // (floor(x / leaf), floor(y / leaf), floor(z / leaf))
+    std::int32_t c[3];
+    bool operator==(const Cell& o) const {
+      return c[0] == o.c[0] && c[1] == o.c[1] && c[2] == o.c[2];
+    }
   };
+  struct Accumulator {  // one voxel: its cell and the sums of its points (float, as PCL's)
+    Cell cell;
+    std::uint32_t count = 0;
+    float x = 0, y = 0, z = 0, r = 0, g = 0, b = 0, a = 0;
+  };
+  struct KeyedVoxel {
+    std::uint32_t key;    // PCL's linear voxel index
+    std::uint32_t voxel;  // index into voxels_
+  };
+  std::size_t Hash(const Cell& c) const {  // Fibonacci hashing into the table's size
+    const std::uint64_t h = (std::uint64_t(std::uint32_t(c.c[0])) * 73856093u) ^
+                            (std::uint64_t(std::uint32_t(c.c[1])) * 19349663u) ^
+                            (std::uint64_t(std::uint32_t(c.c[2])) * 83492791u);
+    return std::size_t((h * 0x9E3779B97F4A7C15ull) >> shift_);
+  }
+  void Grow();  // doubles the table and re-inserts every voxel
+
   VoxelGridConfig config_;
-  std::vector<KeyedIndex> items_, buffer_;
-  std::vector<std::uint32_t> count_;
+  std::vector<std::uint32_t> table_;  // hash slot -> index into voxels_, kEmpty when free
+  int shift_ = 54;
+  std::vector<Accumulator> voxels_;  // in order of first appearance
+  std::vector<KeyedVoxel> keys_;     // voxels_ sorted by PCL's key
 };
 
 /// @brief One-off `VoxelGrid(config).Filter(input)`.

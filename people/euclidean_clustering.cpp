@@ -42,9 +42,9 @@ std::vector<std::vector<int>> EuclideanClusters(const Cloud& cloud, const std::v
   std::vector<std::int32_t> coord(3 * std::size_t(n));
   for (int a = 0; a < n; ++a) {
     const PointT& p = cloud[indices[a]];
-    const auto i = std::int32_t(std::floor(p.x * inv));
-    const auto j = std::int32_t(std::floor(p.y * inv));
-    const auto k = std::int32_t(std::floor(p.z * inv));
+    const auto i = FloorToInt(p.x * inv);
+    const auto j = FloorToInt(p.y * inv);
+    const auto k = FloorToInt(p.z * inv);
     coord[3 * a] = i;
     coord[3 * a + 1] = j;
     coord[3 * a + 2] = k;
@@ -53,46 +53,65 @@ std::vector<std::vector<int>> EuclideanClusters(const Cloud& cloud, const std::v
   std::sort(grid.begin(), grid.end(), [](const CellPoint& l, const CellPoint& r) {
     return l.cell < r.cell || (l.cell == r.cell && l.point < r.point);
   });
+  // The occupied cells, each point's position in sorted order, and the positions themselves in
+  // that order (the flood fill reads them cell by cell).
   std::vector<std::uint64_t> cell_keys;
-  std::vector<int> cell_start;
+  std::vector<int> cell_start, cell_of(n), sorted_of(n);
+  std::vector<float> xyz(3 * std::size_t(n));
   for (int s = 0; s < n; ++s) {
     if (s == 0 || grid[s].cell != grid[s - 1].cell) {
       cell_keys.push_back(grid[s].cell);
       cell_start.push_back(s);
     }
+    const int a = grid[s].point;
+    cell_of[s] = int(cell_keys.size()) - 1;
+    sorted_of[a] = s;
+    const PointT& p = cloud[indices[a]];
+    xyz[3 * s] = p.x, xyz[3 * s + 1] = p.y, xyz[3 * s + 2] = p.z;
   }
   cell_start.push_back(n);
 
-  // Breadth-first flood fill over the 27 neighbouring cells.
+  // Every cell's occupied neighbours among its 27, found once per cell (not once per point): the
+  // three k-cells of one (i, j) column are contiguous keys, so one search finds them.
+  const int cells = int(cell_keys.size());
+  std::vector<int> neighbour_start(cells + 1), neighbours;
+  neighbours.reserve(std::size_t(cells) * 9);
+  for (int ci = 0; ci < cells; ++ci) {
+    neighbour_start[ci] = int(neighbours.size());
+    const std::int32_t* c = &coord[3 * grid[cell_start[ci]].point];
+    for (int di = -1; di <= 1; ++di) {
+      for (int dj = -1; dj <= 1; ++dj) {
+        const std::uint64_t first = CellKey(c[0] + di, c[1] + dj, c[2] - 1);
+        auto it = std::lower_bound(cell_keys.begin(), cell_keys.end(), first);
+        for (; it != cell_keys.end() && *it <= first + 2; ++it)
+          neighbours.push_back(int(it - cell_keys.begin()));
+      }
+    }
+  }
+  neighbour_start[cells] = int(neighbours.size());
+
+  // Breadth-first flood fill, seeded in input order.
   std::vector<char> visited(n, 0);
   std::vector<int> queue;
   std::vector<std::vector<int>> clusters;
-  for (int seed = 0; seed < n; ++seed) {
+  for (int seed_a = 0; seed_a < n; ++seed_a) {
+    const int seed = sorted_of[seed_a];
     if (visited[seed]) continue;
     queue.clear();
     queue.push_back(seed);
     visited[seed] = 1;
     for (std::size_t q = 0; q < queue.size(); ++q) {
-      const int a = queue[q];
-      const PointT& pa = cloud[indices[a]];
-      const std::int32_t* c = &coord[3 * a];
-      for (int di = -1; di <= 1; ++di) {
-        for (int dj = -1; dj <= 1; ++dj) {
-          // The three k-cells of one (i, j) column are contiguous keys: one search finds them.
-          const std::uint64_t first = CellKey(c[0] + di, c[1] + dj, c[2] - 1);
-          auto it = std::lower_bound(cell_keys.begin(), cell_keys.end(), first);
-          for (; it != cell_keys.end() && *it <= first + 2; ++it) {
-            const std::size_t cell = std::size_t(it - cell_keys.begin());
-            for (int s = cell_start[cell]; s < cell_start[cell + 1]; ++s) {
-              const int b = grid[s].point;
-              if (visited[b]) continue;
-              const PointT& pb = cloud[indices[b]];
-              const float dx = pa.x - pb.x, dy = pa.y - pb.y, dz = pa.z - pb.z;
-              if (dx * dx + dy * dy + dz * dz < tol2) {
-                visited[b] = 1;
-                queue.push_back(b);
-              }
-            }
+      const int sa = queue[q];
+      const float ax = xyz[3 * sa], ay = xyz[3 * sa + 1], az = xyz[3 * sa + 2];
+      const int ci = cell_of[sa];
+      for (int k = neighbour_start[ci]; k < neighbour_start[ci + 1]; ++k) {
+        const int cell = neighbours[k];
+        for (int sb = cell_start[cell]; sb < cell_start[cell + 1]; ++sb) {
+          if (visited[sb]) continue;
+          const float dx = ax - xyz[3 * sb], dy = ay - xyz[3 * sb + 1], dz = az - xyz[3 * sb + 2];
+          if (dx * dx + dy * dy + dz * dz < tol2) {
+            visited[sb] = 1;
+            queue.push_back(sb);
           }
         }
       }
@@ -100,7 +119,7 @@ std::vector<std::vector<int>> EuclideanClusters(const Cloud& cloud, const std::v
     if (int(queue.size()) < config.min_points || int(queue.size()) > config.max_points) continue;
     std::vector<int> cluster;
     cluster.reserve(queue.size());
-    for (int a : queue) cluster.push_back(indices[a]);
+    for (int sa : queue) cluster.push_back(indices[grid[sa].point]);
     std::sort(cluster.begin(), cluster.end());
     clusters.push_back(std::move(cluster));
   }

@@ -84,6 +84,23 @@ TEST(VoxelGrid, MatchesPclOnRealKinectFrame) {
   ExpectSameAsPcl(*f.cloud, all_range);
 }
 
+TEST(FloorToInt, EqualsStdFloorAroundEveryIntegerAndOverAWideRange) {
+  for (int i = -70000; i <= 70000; ++i) {  // each integer and the floats either side of it
+    const float f = float(i);
+    for (float v : {std::nextafter(f, -1e9f), f, std::nextafter(f, 1e9f), f + 0.5f})
+      ASSERT_EQ(FloorToInt(v), std::int32_t(std::floor(v))) << v;
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> wide(-2e9f, 2e9f), narrow(-3.0f, 3.0f);
+  for (int k = 0; k < 200000; ++k) {
+    const float a = wide(rng), b = narrow(rng), c = narrow(rng) * 1e-6f;
+    ASSERT_EQ(FloorToInt(a), std::int32_t(std::floor(a))) << a;
+    ASSERT_EQ(FloorToInt(b), std::int32_t(std::floor(b))) << b;
+    ASSERT_EQ(FloorToInt(c), std::int32_t(std::floor(c))) << c;
+  }
+  EXPECT_EQ(FloorToInt(-0.0f), 0);
+}
+
 TEST(VoxelGrid, CountsWhatItDrops) {
   Cloud c;
   PointT p;

@@ -20,7 +20,7 @@ target_link_libraries(pptrack PRIVATE pptrack_commands ${PCL_IO_LIBRARIES})
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(pptrack_microbench microbench.cpp)
-  target_link_libraries(pptrack_microbench PRIVATE pptrack_pipeline benchmark::benchmark
+  target_link_libraries(pptrack_microbench PRIVATE pptrack_commands benchmark::benchmark
     ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
   target_include_directories(pptrack_microbench PRIVATE ${PCL_INCLUDE_DIRS})
 endif()

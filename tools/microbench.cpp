@@ -1,6 +1,7 @@
 // Google Benchmark micro-benchmarks of pptrack's hot stages beside PCL's implementations of the
-// same stages, on the project's own synthetic scene (640 × 480, fixed seed) — issue 9. Built with
-// the project, run on demand: build/tools/pptrack_microbench [--benchmark_filter=Voxel].
+// same stages, on the project's own synthetic scene (640 × 480, fixed seed) and, where the data is
+// there, on the real Kinect frame five_people.pcd — issue 9. Built with the project, run on
+// demand: build/tools/pptrack_microbench [--benchmark_filter=Voxel].
 #include <benchmark/benchmark.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/search/kdtree.h>
@@ -10,7 +11,9 @@
 #include "filters/voxel_grid.hpp"
 #include "people/euclidean_clustering.hpp"
 #include "pipeline/frame.hpp"
+#include "pipeline/pcd_source.hpp"
 #include "pipeline/synthetic_scene.hpp"
+#include "tools/cli_common.hpp"
 
 namespace pptrack {
 namespace {
@@ -36,29 +39,54 @@ const Scene& TheScene() {
   return s;
 }
 
-void BM_VoxelGrid_pptrack(benchmark::State& state) {
-  const Scene& s = TheScene();
-  VoxelGrid grid(s.voxel);  // keeps its scratch memory, as the detector's does
-  for (auto _ : state) benchmark::DoNotOptimize(grid.Filter(s.cloud).cloud.size());
-  state.counters["points"] = double(s.cloud.size());
+// five_people.pcd from $PPTRACK_DATA (or ../shared/data); empty when it is not there.
+const Cloud& RealCloud() {
+  static const Cloud cloud = [] {
+    Frame f;
+    std::string error;
+    if (!LoadPcdFrame(cli::DataDir() + "/pcl/five_people.pcd", CameraIntrinsics{}, &f, &error))
+      return Cloud{};
+    return *f.cloud;
+  }();
+  return cloud;
 }
-BENCHMARK(BM_VoxelGrid_pptrack)->Unit(benchmark::kMillisecond);
 
-void BM_VoxelGrid_pcl(benchmark::State& state) {
-  const Scene& s = TheScene();
-  auto in = pcl::make_shared<Cloud>(s.cloud);
+const Cloud* Input(benchmark::State& state, bool real) {
+  if (!real) return &TheScene().cloud;
+  if (RealCloud().empty()) {
+    state.SkipWithError("five_people.pcd not found (set PPTRACK_DATA)");
+    return nullptr;
+  }
+  return &RealCloud();
+}
+
+void BM_VoxelGrid_pptrack(benchmark::State& state, bool real) {
+  const Cloud* in = Input(state, real);
+  if (!in) return;
+  VoxelGrid grid(VoxelGridConfig{});  // keeps its scratch memory, as the detector's does
+  for (auto _ : state) benchmark::DoNotOptimize(grid.Filter(*in).cloud.size());
+  state.counters["points"] = double(in->size());
+}
+BENCHMARK_CAPTURE(BM_VoxelGrid_pptrack, synthetic, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VoxelGrid_pptrack, five_people, true)->Unit(benchmark::kMillisecond);
+
+void BM_VoxelGrid_pcl(benchmark::State& state, bool real) {
+  const Cloud* in = Input(state, real);
+  if (!in) return;
+  const VoxelGridConfig c;
   pcl::VoxelGrid<PointT> grid;
-  grid.setInputCloud(in);
-  grid.setLeafSize(s.voxel.leaf_size_m, s.voxel.leaf_size_m, s.voxel.leaf_size_m);
+  grid.setInputCloud(pcl::make_shared<Cloud>(*in));
+  grid.setLeafSize(c.leaf_size_m, c.leaf_size_m, c.leaf_size_m);
   grid.setFilterFieldName("z");
-  grid.setFilterLimits(s.voxel.min_depth_m, s.voxel.max_depth_m);
+  grid.setFilterLimits(c.min_depth_m, c.max_depth_m);
   Cloud out;
   for (auto _ : state) {
     grid.filter(out);
     benchmark::DoNotOptimize(out.size());
   }
 }
-BENCHMARK(BM_VoxelGrid_pcl)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VoxelGrid_pcl, synthetic, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VoxelGrid_pcl, five_people, true)->Unit(benchmark::kMillisecond);
 
 void BM_GroundRefit_pptrack(benchmark::State& state) {
   const Scene& s = TheScene();
