@@ -20,16 +20,30 @@ bool OccupancyConfig::IsValid(std::string* error) const {
   return true;
 }
 
+/// A scan being inserted a part at a time: its rays, then its cell updates.
+struct OccupancyMap::PendingScan {
+  octomap::Pointcloud scan;
+  octomap::point3d origin;
+  std::size_t next_ray = 0, rays_per_step = 0;
+  octomap::KeySet free, occupied;  // of the rays cast so far, disjoint after each part
+  bool cast = false;               // every ray is cast; the updates are being applied
+  octomap::KeySet::iterator next_free, next_occupied;
+  std::size_t updates_per_step = 0;
+  int update_steps = 1;  // calls that apply the updates
+};
+
 OccupancyMap::OccupancyMap(const OccupancyConfig& config)
     : config_(config), tree_(std::make_unique<octomap::OcTree>(config.resolution_m)) {}
 
 OccupancyMap::~OccupancyMap() = default;
 
-void OccupancyMap::Insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
-                          const std::vector<Eigen::Vector2f>& people) {
+namespace {
+
+octomap::Pointcloud WithoutPeople(const std::vector<Eigen::Vector3f>& points,
+                                  const std::vector<Eigen::Vector2f>& people, float radius) {
   octomap::Pointcloud scan;
   scan.reserve(points.size());
-  const float r2 = config_.person_radius_m * config_.person_radius_m;
+  const float r2 = radius * radius;
   for (const Eigen::Vector3f& p : points) {
     if (!p.allFinite()) continue;
     bool person = false;
@@ -40,8 +54,84 @@ void OccupancyMap::Insert(const std::vector<Eigen::Vector3f>& points, const Eige
       }
     if (!person) scan.push_back(p.x(), p.y(), p.z());
   }
+  return scan;
+}
+
+}  // namespace
+
+void OccupancyMap::Insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
+                          const std::vector<Eigen::Vector2f>& people) {
+  Finish();
+  const octomap::Pointcloud scan = WithoutPeople(points, people, config_.person_radius_m);
   tree_->insertPointCloud(scan, octomap::point3d(sensor.x(), sensor.y(), sensor.z()),
                           config_.max_range_m, /*lazy_eval=*/false, config_.discretize);
+}
+
+void OccupancyMap::BeginInsert(const std::vector<Eigen::Vector3f>& points,
+                               const Eigen::Vector3f& sensor,
+                               const std::vector<Eigen::Vector2f>& people, int steps) {
+  Finish();
+  pending_ = std::make_unique<PendingScan>();
+  PendingScan& s = *pending_;
+  s.scan = WithoutPeople(points, people, config_.person_radius_m);
+  s.origin = octomap::point3d(sensor.x(), sensor.y(), sensor.z());
+  // About half the time goes to casting the rays and half to updating the cells
+  // (`pptrack bench map`), so each gets half of the steps.
+  steps = std::max(1, steps);
+  const int ray_steps = std::max(1, steps / 2);
+  s.update_steps = steps - ray_steps;  // 0: the updates follow the rays in the same call
+  s.rays_per_step = std::max<std::size_t>(1, (s.scan.size() + ray_steps - 1) / ray_steps);
+}
+
+bool OccupancyMap::Continue() {
+  if (!pending_) return false;
+  PendingScan& s = *pending_;
+  if (!s.cast) {
+    // A part of the rays, through OctoMap's own computeUpdate. It adds to the sets it is given
+    // and then drops the free cells that are occupied, so after the last part the sets are those
+    // of computeUpdate on the whole scan (insertPointCloud's first step).
+    const std::size_t end = std::min(s.scan.size(), s.next_ray + s.rays_per_step);
+    octomap::Pointcloud part;
+    part.reserve(end - s.next_ray);
+    for (std::size_t i = s.next_ray; i < end; ++i) part.push_back(s.scan[i]);
+    s.next_ray = end;
+    if (config_.discretize)
+      tree_->computeDiscreteUpdate(part, s.origin, s.free, s.occupied, config_.max_range_m);
+    else
+      tree_->computeUpdate(part, s.origin, s.free, s.occupied, config_.max_range_m);
+    if (s.next_ray < s.scan.size()) return true;
+    s.cast = true;
+    s.next_free = s.free.begin();
+    s.next_occupied = s.occupied.begin();
+    const std::size_t updates = s.free.size() + s.occupied.size();
+    s.updates_per_step = s.update_steps == 0
+                             ? updates
+                             : std::max<std::size_t>(
+                                   1, (updates + s.update_steps - 1) / std::size_t(s.update_steps));
+    if (s.update_steps > 0) return true;
+  }
+  // insertPointCloud's second step, a part at a time: the free cells, then the occupied ones.
+  for (std::size_t n = 0; n < s.updates_per_step; ++n) {
+    // Each key is erased once applied: freeing a few hundred thousand set nodes at once would
+    // cost the last part several milliseconds.
+    if (s.next_free != s.free.end()) {
+      tree_->updateNode(*s.next_free, /*occupied=*/false, /*lazy_eval=*/false);
+      s.next_free = s.free.erase(s.next_free);
+    } else if (s.next_occupied != s.occupied.end()) {
+      tree_->updateNode(*s.next_occupied, /*occupied=*/true, /*lazy_eval=*/false);
+      s.next_occupied = s.occupied.erase(s.next_occupied);
+    } else {
+      break;
+    }
+  }
+  if (s.next_free != s.free.end() || s.next_occupied != s.occupied.end()) return true;
+  pending_.reset();
+  return false;
+}
+
+void OccupancyMap::Finish() {
+  while (Continue()) {
+  }
 }
 
 Grid2D OccupancyMap::Project() const {

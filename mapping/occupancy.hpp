@@ -39,6 +39,18 @@ class OccupancyMap {
   /// are left out, so people do not become walls; NaN points are skipped.
   void Insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
               const std::vector<Eigen::Vector2f>& people = {});
+  /// @brief The same insertion spread over `steps` calls of Continue() (the first `steps / 2`
+  /// cast the rays, the rest update the cells), so a frame that goes into the map costs a
+  /// fraction of one insertion. Once Continue() returns false the map is what Insert would have
+  /// made. A scan still pending is finished first.
+  void BeginInsert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
+                   const std::vector<Eigen::Vector2f>& people, int steps);
+  /// @brief One part of the pending insertion; false when nothing is pending any more.
+  bool Continue();
+  /// @brief Completes the pending insertion, if any.
+  void Finish();
+  bool pending() const { return pending_ != nullptr; }
+
   /// @brief The floor grid over everything known: a cell is occupied when an occupied voxel
   /// lies between floor + margin and the robot's height above it, free when only free voxels do,
   /// unknown otherwise.
@@ -58,8 +70,10 @@ class OccupancyMap {
   std::size_t Leaves() const;
 
  private:
+  struct PendingScan;
   OccupancyConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
+  std::unique_ptr<PendingScan> pending_;
 };
 
 }  // namespace pptrack

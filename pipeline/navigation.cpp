@@ -10,6 +10,7 @@ namespace pptrack {
 bool NavigationConfig::IsValid(std::string* error) const {
   if (!map.IsValid(error) || !traversability.IsValid(error) || !control.IsValid(error))
     return false;
+  if (threads < 1) return Violation(error, "threads >= 1");
   if (map_every < 1 || replan_every < 1)
     return Violation(error, "navigation map_every, replan_every >= 1");
   if (!(search_view_distance_m >= 0))
@@ -33,8 +34,21 @@ std::unique_ptr<Navigator> Navigator::Create(const NavigationConfig& config, std
   return std::make_unique<Navigator>(config);
 }
 
+void Navigator::CollectInsertion() {
+  if (!Inserting()) return;
+  insertion_.get();
+  stale_ = true;
+}
+
+void Navigator::FinishMap() {
+  CollectInsertion();
+  if (!map_.pending()) return;
+  map_.Finish();
+  stale_ = true;
+}
+
 const Grid2D& Navigator::Floor() {
-  if (stale_) {
+  if (stale_ && !Inserting()) {  // never reads the octree while its thread writes it
     const auto start = std::chrono::steady_clock::now();
     floor_ = map_.Project();
     free_ = Traversable(floor_, config_.traversability);
@@ -73,22 +87,47 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
   robot_path_.push_back(out.robot.position);
   const double t = r.tracks.t;
 
-  // The map: this frame's filtered cloud in the world frame, without the people in it.
-  if (frames_++ % config_.map_every == 0 && r.detection.filtered &&
-      !r.detection.filtered->empty()) {
-    const auto start = std::chrono::steady_clock::now();
+  // The map: this frame's filtered cloud in the world frame, without the people in it, inserted
+  // at once or spread over the frames until the next one goes in (each frame then pays a part).
+  const auto start = std::chrono::steady_clock::now();
+  const int frame = frames_++;
+  if (frame % config_.map_every == 0 && r.detection.filtered && !r.detection.filtered->empty()) {
     std::vector<Eigen::Vector3f> points;
     points.reserve(r.detection.filtered->size());
     for (const auto& p : *r.detection.filtered) points.push_back(T * p.getVector3fMap());
     std::vector<Eigen::Vector2f> people;
     for (const auto& d : r.inputs) people.push_back(d.position);
     for (const auto& tr : r.tracks.tracks) people.push_back(tr.x.head<2>());
-    map_.Insert(points, T.translation(), people);
-    stale_ = true;
+    if (config_.threads > 1) {
+      CollectInsertion();  // (in already unless map_every is 1)
+      insertion_due_ = frame + config_.map_every - 1;
+      insertion_ =
+          std::async(std::launch::async,
+                     [this, points = std::move(points), origin = Eigen::Vector3f(T.translation()),
+                      people = std::move(people)] { map_.Insert(points, origin, people); });
+    } else if (config_.map_spread) {
+      map_.BeginInsert(points, T.translation(), people, config_.map_every);
+    } else {
+      map_.Insert(points, T.translation(), people);
+      stale_ = true;
+    }
     out.map_updated = true;
+  }
+  // The thread's insertion is taken in (waited for) in the frame in which the spread one would
+  // be complete, so both plan with the same map in every frame: the same commands, whatever the
+  // timing of the thread.
+  if (Inserting() && frame >= insertion_due_) {
+    out.map_updated = true;
+    CollectInsertion();
+  }
+  if (Inserting()) out.map_updated = true;  // a part of the scan is going in, on the thread
+  if (map_.pending()) {
+    out.map_updated = true;
+    if (!map_.Continue()) stale_ = true;  // the whole scan is in: project the grid again
+  }
+  if (out.map_updated)
     out.map_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  }
 
   const TrackReport* target = nullptr;
   for (const auto& tr : r.tracks.tracks)

@@ -1,4 +1,5 @@
 #pragma once
+#include <future>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,14 @@ struct NavigationConfig {
   /// The map takes every this-many-th frame: ray casting a VGA frame costs more than detecting
   /// people in it (../shared/ANCHORS.md), and the room changes slower than the people.
   int map_every = 5;
+  /// Each map frame's insertion is spread over the map_every frames until the next one, so no
+  /// frame pays a whole ray cast (the map is the same once the scan is in); false: at once.
+  bool map_spread = true;
+  /// 1: everything on the caller's thread (the reference figure). 2 or more: each map frame is
+  /// inserted whole on a thread of its own while the next frames are processed, and taken in in
+  /// the frame in which the spread insertion would be complete: the same map in every frame, so
+  /// the same plans and commands, as with one thread and map_spread.
+  int threads = 1;
   int replan_every = 10;  ///< search / go-to paths are planned again this often [frames]
   /// A search point is looked at from this far, not driven to: a camera 1 m up with a 49°
   /// vertical field of view sees a whole person (what a lost target's recovery needs: §4.2 ③,
@@ -30,8 +39,8 @@ struct NavigationStep {
   Command command;
   BasePose robot;
   Plan plan;                 ///< the path being driven (empty when none)
-  bool map_updated = false;  ///< this frame went into the map
-  double map_ms = 0;         ///< time spent inserting it
+  bool map_updated = false;  ///< this frame went into the map, or a part of a pending scan did
+  double map_ms = 0;         ///< time spent on the map in this frame
   double grid_ms = 0;        ///< time spent projecting and inflating the floor grid
 };
 
@@ -51,6 +60,8 @@ class Navigator {
   void GoTo(const Eigen::Vector2f& goal) { goto_ = goal; }
 
   const OccupancyMap& map() const { return map_; }
+  /// @brief Completes a spread insertion still pending (before the map is saved).
+  void FinishMap();
   /// @brief The traversable grid of the current map (projected when the map changed).
   const BoolGrid& Traversability();
   const Grid2D& Floor();
@@ -83,6 +94,10 @@ class Navigator {
   std::vector<Eigen::Vector2f> search_;
   std::optional<Eigen::Vector2f> goto_;
   std::vector<Eigen::Vector2f> robot_path_, target_path_;
+  std::future<void> insertion_;  // the map insertion running on its own thread (threads >= 2)
+  bool Inserting() const { return insertion_.valid(); }
+  int insertion_due_ = 0;   // the frame in which it is waited for
+  void CollectInsertion();  // waits for it, then marks the grid stale
 };
 
 /// @brief The robot base's pose on the floor from the camera's: its position under the camera,

@@ -654,6 +654,38 @@ TEST_F(CliTest, TrackWithMapDrivesTheSimulatedRobotAndPlanUsesItsMap) {
   EXPECT_NE(p.out.find("map_every"), std::string::npos) << p.out;
 }
 
+std::string FileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream all;
+  all << in.rdbuf();
+  return all.str();
+}
+
+// commands.jsonl without its timings (they differ from run to run).
+std::string WithoutTimes(std::string text) {
+  for (const char* key : {"\"grid_ms\":", "\"map_ms\":"})
+    for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at))
+      text.erase(at, text.find(',', at) + 1 - at);
+  return text;
+}
+
+TEST_F(CliTest, TheMapOnItsOwnThreadGivesTheSameRunAsOneCore) {
+  const std::string run = "track 'sim:follow?frames=40' --map --no-progress --snapshots 0 --out ";
+  ASSERT_EQ(Pptrack(run + Path("one")).code, 0);
+  const RunResult two = Pptrack(run + Path("two") + " --threads 2");
+  ASSERT_EQ(two.code, 0) << two.out;
+  for (const char* f : {"tracks_mot.csv", "map.bt"})
+    EXPECT_TRUE(FileText(Path(std::string("one/") + f)) == FileText(Path(std::string("two/") + f)))
+        << f;
+  const std::string one_cmds = WithoutTimes(FileText(Path("one/commands.jsonl")));
+  EXPECT_EQ(CountLines(one_cmds, "\"map_updated\":true"), 40) << "every frame takes a part";
+  EXPECT_EQ(one_cmds, WithoutTimes(FileText(Path("two/commands.jsonl"))));
+  // At once: every 5th frame is a map frame, and the map is the same at the end.
+  ASSERT_EQ(Pptrack(run + Path("once") + " --map-at-once").code, 0);
+  EXPECT_EQ(CountLines(FileText(Path("once/commands.jsonl")), "\"map_updated\":true"), 8);
+  EXPECT_EQ(Pptrack(run + Path("bad") + " --threads 0").code, 2);
+}
+
 TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {
   RunResult d = Pptrack("config dump");
   ASSERT_EQ(d.code, 0) << d.out;

@@ -149,9 +149,10 @@ std::vector<SimBox> Flat() {
   };
 }
 
-/// The sensor (1 m high, level) turns on the spot at `spots`, 8 views each, into `map`.
+/// The sensor (1 m high, level) turns on the spot at `spots`, 8 views each, into `map`: each view
+/// at once, or spread over `steps` calls of Continue() when steps > 0.
 void Scan(OccupancyMap* map, const SimWorld& world, const std::vector<Eigen::Vector2f>& spots,
-          const std::vector<Eigen::Vector2f>& people_to_leave_out) {
+          const std::vector<Eigen::Vector2f>& people_to_leave_out, int steps = 0) {
   SensorModel sensor;
   SimRenderer renderer;
   int k = 0;
@@ -168,7 +169,14 @@ void Scan(OccupancyMap* map, const SimWorld& world, const std::vector<Eigen::Vec
         const auto& p = r.cloud[i];
         if (std::isfinite(p.z)) pts.push_back(T * p.getVector3fMap());
       }
-      map->Insert(pts, T.translation(), people_to_leave_out);
+      if (steps == 0) {
+        map->Insert(pts, T.translation(), people_to_leave_out);
+        continue;
+      }
+      map->BeginInsert(pts, T.translation(), people_to_leave_out, steps);
+      int calls = 0;
+      while (map->Continue()) ++calls;
+      EXPECT_EQ(calls + 1, steps) << "one call per step";
     }
   }
 }
@@ -248,6 +256,46 @@ TEST_F(RoomMap, PeopleDoNotBecomeWalls) {
     }
   EXPECT_GT(with_occ, 10) << "inserted like anything else, the person is an obstacle";
   EXPECT_EQ(without_occ, 0);
+}
+
+std::string Bytes(const OccupancyMap& map, const std::string& name) {
+  const std::string path = testing::TempDir() + "/" + name;
+  std::string error;
+  EXPECT_TRUE(map.Save(path, &error)) << error;
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST_F(RoomMap, AnInsertionSpreadOverFramesGivesTheSameMap) {
+  SimWorld world;
+  world.boxes = Flat();
+  SimPerson someone;
+  someone.position = {2.0f, -1.2f};
+  world.people.push_back(someone);
+  const std::vector<Eigen::Vector2f> spots = {{3.0f, 0.5f}};  // 8 views through both rooms
+  OccupancyMap at_once{OccupancyConfig{}};
+  Scan(&at_once, world, spots, {someone.position});
+  for (int steps : {1, 5}) {
+    OccupancyMap spread{OccupancyConfig{}};
+    Scan(&spread, world, spots, {someone.position}, steps);
+    EXPECT_FALSE(spread.pending());
+    EXPECT_EQ(spread.Leaves(), at_once.Leaves()) << steps << " steps";
+    EXPECT_TRUE(Bytes(spread, "spread.bt") == Bytes(at_once, "at_once.bt")) << steps << " steps";
+  }
+  // Half-way, the map holds part of the scan; Finish completes it; Insert finishes a pending one.
+  OccupancyMap half{OccupancyConfig{}};
+  Scan(&half, world, {{1.0f, 0.0f}}, {}, 0);
+  const std::size_t before = half.Leaves();
+  std::vector<Eigen::Vector3f> wall;
+  for (float y = -1.5f; y <= 1.5f; y += 0.05f)
+    for (float z = 0.1f; z <= 1.0f; z += 0.05f) wall.push_back({3.99f, y, z});
+  half.BeginInsert(wall, {1.0f, 0.0f, 1.0f}, {}, 4);
+  EXPECT_TRUE(half.pending());
+  EXPECT_TRUE(half.Continue());
+  EXPECT_EQ(half.Leaves(), before) << "rays cast, no cell updated yet";
+  half.Insert(wall, {1.0f, 0.0f, 1.0f});
+  EXPECT_FALSE(half.pending());
+  EXPECT_EQ(half.Query({3.99f, 0.0f, 0.5f}), Cell::kOccupied);
 }
 
 TEST_F(RoomMap, SavesAndLoadsABtFileAndNamesBadFiles) {

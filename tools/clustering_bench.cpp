@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "mapping/occupancy.hpp"
+#include "pipeline/navigation.hpp"
 #include "pipeline/output.hpp"
 #include "pipeline/pcd_source.hpp"
 #include "pipeline/people_tracking.hpp"
@@ -54,7 +55,7 @@ struct Row {
   std::size_t points_in = 0, points_voxel = 0, points_above = 0;
   int clusters = 0, ours = 0, pcl = -1, both = -1, truth = -1, people = -1;
   double voxel = 0, ground = 0, cluster = 0, subcluster = 0, hog = 0, detection = 0, tracking = 0,
-         map = 0, pcl_ms = NAN;
+         map = 0, map_part = 0, pcl_ms = NAN;
   double ours_precision = NAN, ours_recall = NAN, pcl_precision = NAN, pcl_recall = NAN;
 };
 
@@ -164,7 +165,7 @@ bool Measure(const ClusteringArgs& a, const Input& in, const DetectorOptions& op
   }
   auto tracking = PeopleTracking::Create(tc, error);
   if (!tracking) return false;
-  std::vector<double> vox, gnd, clu, sub, hog, det, trk, map, pcl;
+  std::vector<double> vox, gnd, clu, sub, hog, det, trk, map, part, pcl;
   TrackingResult r;
   std::vector<ReferencePerson> theirs;
   // The two detectors alternate repeat by repeat, so a slow spell of the machine falls on both;
@@ -202,6 +203,19 @@ bool Measure(const ClusteringArgs& a, const Input& in, const DetectorOptions& op
     const auto t0 = Clock::now();
     octree.Insert(points, r.T_world_camera.translation());
     map.push_back(Ms(t0));
+    // The same insertion spread over the frames until the next map frame, as track does: the
+    // longest part is what the worst frame of the cycle pays.
+    OccupancyMap spread{OccupancyConfig{}};
+    const int steps = NavigationConfig{}.map_every;
+    auto t1 = Clock::now();
+    spread.BeginInsert(points, r.T_world_camera.translation(), {}, steps);
+    double longest = 0;
+    for (bool more = true; more;) {
+      more = spread.Continue();
+      longest = std::max(longest, Ms(t1));
+      t1 = Clock::now();
+    }
+    part.push_back(longest);
   }
   row->input = in.name;
   row->setting = setting;
@@ -213,7 +227,7 @@ bool Measure(const ClusteringArgs& a, const Input& in, const DetectorOptions& op
   row->people = in.people;
   row->voxel = Median(vox), row->ground = Median(gnd), row->cluster = Median(clu);
   row->subcluster = Median(sub), row->hog = Median(hog), row->detection = Median(det);
-  row->tracking = Median(trk), row->map = Median(map);
+  row->tracking = Median(trk), row->map = Median(map), row->map_part = Median(part);
   // Floor positions: pptrack's feet and PCL's (above PCL's own confidence minimum).
   auto floor = [&](const Eigen::Vector3f& foot) {
     const Eigen::Vector3f w = r.T_world_camera * foot;
@@ -333,7 +347,8 @@ int RunClusteringBench(ClusteringArgs a) {
   }
   csv << "input,setting,points_in,points_voxel,points_above_ground,clusters,people_simulated,"
          "people_visible,found_pptrack,found_pcl,found_both,voxel_ms,ground_ms,cluster_ms,"
-         "subcluster_ms,hog_ms,detection_ms,tracking_ms,map_ms,pcl_ms,ratio,precision_pptrack,"
+         "subcluster_ms,hog_ms,detection_ms,tracking_ms,map_ms,map_part_ms,frame_ms,pcl_ms,ratio,"
+         "precision_pptrack,"
          "recall_pptrack,precision_pcl,recall_pcl\n";
   std::printf(
       "bench clustering: %zu inputs x %zu setting(s), %d repeats each, medians [ms], one "
@@ -345,10 +360,11 @@ int RunClusteringBench(ClusteringArgs a) {
                                  : "PCL's SVM (as PCL's app)",
       a.pcl ? "" : " (off: --no-pcl)");
   std::printf(
-      "%-24s %-14s %8s %7s %6s %6s %6s %6s %7s %6s %6s %6s %7s %6s %6s %7s %6s %5s/%-4s "
-      "%9s %9s\n",
+      "%-24s %-14s %8s %7s %6s %6s %6s %6s %7s %6s %6s %6s %7s %6s %6s %6s %6s %7s %6s "
+      "%5s/%-4s %9s %9s\n",
       "input", "setting", "points", "voxel", "above", "vox", "gnd", "clu", "sub", "hog", "det",
-      "trk", "map", "PCL", "ratio", "people", "found", "PCL", "both", "P/R ours", "P/R PCL");
+      "trk", "map", "part", "frame", "PCL", "ratio", "people", "found", "PCL", "both", "P/R ours",
+      "P/R PCL");
   std::vector<Row> rows;
   int status = 0;
   // PCL's app with the same settings and the frame's own camera.
@@ -392,12 +408,13 @@ int RunClusteringBench(ClusteringArgs a) {
       }
       const double ratio = row.detection / row.pcl_ms;
       std::printf(
-          "%-24s %-14s %8zu %7zu %6zu %6.2f %6.2f %6.2f %7.2f %6.2f %6.2f %6.2f %7.2f %6s %6s "
-          "%7s %6d %4s/%-4s %4s/%-4s %4s/%-4s\n",
+          "%-24s %-14s %8zu %7zu %6zu %6.2f %6.2f %6.2f %7.2f %6.2f %6.2f %6.2f %7.2f %6.2f "
+          "%6.2f %6s %6s %7s %6d %4s/%-4s %4s/%-4s %4s/%-4s\n",
           row.input.substr(std::max<int>(0, int(row.input.size()) - 24)).c_str(),
           row.setting.c_str(), row.points_in, row.points_voxel, row.points_above, row.voxel,
           row.ground, row.cluster, row.subcluster, row.hog, row.detection, row.tracking, row.map,
-          Num(row.pcl_ms, 2).c_str(), Num(ratio, 3).c_str(),
+          row.map_part, row.detection + row.tracking + row.map_part, Num(row.pcl_ms, 2).c_str(),
+          Num(ratio, 3).c_str(),
           row.truth >= 0 ? (std::to_string(row.truth) + "/" + std::to_string(row.people)).c_str()
                          : "-",
           row.ours, row.pcl >= 0 ? std::to_string(row.pcl).c_str() : "-",
@@ -410,6 +427,7 @@ int RunClusteringBench(ClusteringArgs a) {
           << ',' << row.truth << ',' << row.ours << ',' << row.pcl << ',' << row.both << ','
           << row.voxel << ',' << row.ground << ',' << row.cluster << ',' << row.subcluster << ','
           << row.hog << ',' << row.detection << ',' << row.tracking << ',' << row.map << ','
+          << row.map_part << ',' << row.detection + row.tracking + row.map_part << ','
           << Num(row.pcl_ms, 4) << ',' << Num(ratio, 4) << ',' << Num(row.ours_precision, 3) << ','
           << Num(row.ours_recall, 3) << ',' << Num(row.pcl_precision, 3) << ','
           << Num(row.pcl_recall, 3) << "\n";
@@ -421,7 +439,9 @@ int RunClusteringBench(ClusteringArgs a) {
       "the people at least %.0f %% visible, within %.2f m on the floor; both: feet "
       "within %.2f m; det: pptrack's detection with building the colour image, as PCL's app "
       "does; ratio: det / PCL; trk: the tracker's update with this frame's detections; map: "
-      "OctoMap insertion of the voxel cloud, which track --map does every 5th frame)\n",
+      "OctoMap insertion of the voxel cloud, which track --map does every 5th frame, spread "
+      "over 5 frames; part: the longest of those 5 parts; frame: det + trk + part, the worst "
+      "frame of one core)\n",
       100 * a.min_visible, a.truth_m, a.match_m);
   // Growth of cost: time per frame against points per frame and against people per frame.
   PlotSeries op{"pptrack detection", {200, 40, 40}, {}}, pp{"PCL app", {40, 90, 200}, {}};

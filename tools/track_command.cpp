@@ -422,6 +422,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     }
   }
   if (navigator) {
+    navigator->FinishMap();
     const fs::path bt = fs::path(a.out) / "map.bt", png = fs::path(a.out) / "map.png";
     if (!WriteAtomically(
             bt.string(),
@@ -761,6 +762,11 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--map-every", n.map_every, "every n-th frame goes into the map")
       ->capture_default_str();
+  cmd->add_option("--threads", n.threads,
+                  "1: one core (the reference); 2+: the map is inserted on a thread of its own")
+      ->capture_default_str();
+  cmd->add_flag("!--map-at-once", n.map_spread,
+                "insert a map frame whole, not spread over the frames until the next one");
   cmd->add_option("--map-resolution", n.map.resolution_m, "octree leaf [m]")->capture_default_str();
   cmd->add_option("--max-range", n.map.max_range_m, "rays beyond this mark nothing [m]")
       ->capture_default_str();
@@ -835,7 +841,8 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   args->detector.AddTo(cmd);
   // Sections of the config file (and of --help); the detector's own options group themselves.
   const std::vector<std::pair<const char*, std::vector<const char*>>> groups = {
-      {kRunGroup, {"input", "out", "poses", "seed", "fps", "stall-timeout", "realtime", "live"}},
+      {kRunGroup,
+       {"input", "out", "poses", "seed", "fps", "stall-timeout", "realtime", "live", "threads"}},
       {kOutputGroup, {"video", "snapshots", "view", "view-shot", "no-progress"}},
       {kTrackerGroup,
        {"target",
@@ -861,9 +868,9 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
         "recover-min-rho-hog",
         "no-appearance"}},
       {kMapGroup,
-       {"map", "no-drive", "map-every", "map-resolution", "max-range", "robot-radius",
-        "robot-height", "unknown-free", "clearance", "floor-margin", "person-radius",
-        "replan-every", "search-view-distance"}},
+       {"map", "no-drive", "map-every", "map-at-once", "map-resolution", "max-range",
+        "robot-radius", "robot-height", "unknown-free", "clearance", "floor-margin",
+        "person-radius", "replan-every", "search-view-distance"}},
       {kControlGroup,
        {"follow-distance", "action-frames", "v-max", "w-max", "a-max", "dw-max", "k-v", "k-w",
         "turn-deadband", "move-deadband", "turn-in-place", "lookahead", "goal-reached"}},
