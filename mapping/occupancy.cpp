@@ -25,7 +25,7 @@ struct OccupancyMap::PendingScan {
   octomap::Pointcloud scan;
   octomap::point3d origin;
   std::size_t next_ray = 0, rays_per_step = 0;
-  octomap::KeySet free, occupied;  // of the rays cast so far, disjoint after each part
+  octomap::KeySet free, occupied;  // of the rays cast so far (disjoint once all are cast)
   bool cast = false;               // every ray is cast; the updates are being applied
   octomap::KeySet::iterator next_free, next_occupied;
   std::size_t updates_per_step = 0;
@@ -75,10 +75,11 @@ void OccupancyMap::BeginInsert(const std::vector<Eigen::Vector3f>& points,
   PendingScan& s = *pending_;
   s.scan = WithoutPeople(points, people, config_.person_radius_m);
   s.origin = octomap::point3d(sensor.x(), sensor.y(), sensor.z());
-  // About half the time goes to casting the rays and half to updating the cells
-  // (`pptrack bench map`), so each gets half of the steps.
+  // About a third of the time goes to casting the rays and two thirds to updating the cells
+  // (`pptrack bench clustering`, crowd 5 at 640 × 480: 12 ms and 23 ms), so the rays get 35 %
+  // of the steps.
   steps = std::max(1, steps);
-  const int ray_steps = std::max(1, steps / 2);
+  const int ray_steps = steps == 1 ? 1 : std::clamp((steps * 35 + 50) / 100, 1, steps - 1);
   s.update_steps = steps - ray_steps;  // 0: the updates follow the rays in the same call
   s.rays_per_step = std::max<std::size_t>(1, (s.scan.size() + ray_steps - 1) / ray_steps);
 }
@@ -87,19 +88,34 @@ bool OccupancyMap::Continue() {
   if (!pending_) return false;
   PendingScan& s = *pending_;
   if (!s.cast) {
-    // A part of the rays, through OctoMap's own computeUpdate. It adds to the sets it is given
-    // and then drops the free cells that are occupied, so after the last part the sets are those
-    // of computeUpdate on the whole scan (insertPointCloud's first step).
+    // A part of the rays. Without discretize this is OctoMap's computeUpdate (no bounding box)
+    // ray by ray into the scan's sets — free cells along each ray, its end cell occupied when it
+    // is within range, else the ray cut at max range and free only — with its last step, the
+    // free cells that are also occupied dropped, done once at the end over the (few) occupied
+    // cells instead of over all free cells after every part. With discretize: OctoMap's
+    // computeDiscreteUpdate on each part; the same sets once united.
     const std::size_t end = std::min(s.scan.size(), s.next_ray + s.rays_per_step);
-    octomap::Pointcloud part;
-    part.reserve(end - s.next_ray);
-    for (std::size_t i = s.next_ray; i < end; ++i) part.push_back(s.scan[i]);
+    const double max_range = config_.max_range_m;
+    if (config_.discretize) {
+      octomap::Pointcloud part;
+      part.reserve(end - s.next_ray);
+      for (std::size_t i = s.next_ray; i < end; ++i) part.push_back(s.scan[i]);
+      tree_->computeDiscreteUpdate(part, s.origin, s.free, s.occupied, max_range);
+    } else {
+      octomap::KeyRay ray;
+      for (std::size_t i = s.next_ray; i < end; ++i) {
+        const octomap::point3d& p = s.scan[i];
+        const bool in_range = (p - s.origin).norm() <= max_range;
+        const octomap::point3d ray_end =
+            in_range ? p : s.origin + (p - s.origin).normalized() * float(max_range);
+        if (tree_->computeRayKeys(s.origin, ray_end, ray)) s.free.insert(ray.begin(), ray.end());
+        octomap::OcTreeKey key;
+        if (in_range && tree_->coordToKeyChecked(p, key)) s.occupied.insert(key);
+      }
+    }
     s.next_ray = end;
-    if (config_.discretize)
-      tree_->computeDiscreteUpdate(part, s.origin, s.free, s.occupied, config_.max_range_m);
-    else
-      tree_->computeUpdate(part, s.origin, s.free, s.occupied, config_.max_range_m);
     if (s.next_ray < s.scan.size()) return true;
+    for (const octomap::OcTreeKey& k : s.occupied) s.free.erase(k);
     s.cast = true;
     s.next_free = s.free.begin();
     s.next_occupied = s.occupied.begin();

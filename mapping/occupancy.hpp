@@ -39,8 +39,8 @@ class OccupancyMap {
   /// are left out, so people do not become walls; NaN points are skipped.
   void Insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
               const std::vector<Eigen::Vector2f>& people = {});
-  /// @brief The same insertion spread over `steps` calls of Continue() (the first `steps / 2`
-  /// cast the rays, the rest update the cells), so a frame that goes into the map costs a
+  /// @brief The same insertion spread over `steps` calls of Continue() (the first 35 % cast
+  /// the rays, the rest update the cells), so a frame that goes into the map costs a
   /// fraction of one insertion. Once Continue() returns false the map is what Insert would have
   /// made. A scan still pending is finished first.
   void BeginInsert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,

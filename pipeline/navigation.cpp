@@ -84,7 +84,7 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
   NavigationStep out;
   const Eigen::Isometry3f& T = r.T_world_camera;
   out.robot = BaseFromCamera(T);
-  robot_path_.push_back(out.robot.position);
+  robot_path_.Add(out.robot.position);
   const double t = r.tracks.t;
 
   // The map: this frame's filtered cloud in the world frame, without the people in it, inserted
@@ -134,7 +134,7 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
     if (tr.is_target) target = &tr;
   const bool seen =
       target && (target->state == TrackState::kConfirmed || target->state == TrackState::kOccluded);
-  if (seen) target_path_.push_back(target->x.head<2>());
+  if (seen) target_path_.Add(target->x.head<2>());
 
   ++plan_age_;
   // Stop check: the stopping distance at full speed, plus a margin, must be clear.

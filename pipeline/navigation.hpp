@@ -7,6 +7,7 @@
 #include "mapping/controller.hpp"
 #include "mapping/occupancy.hpp"
 #include "pipeline/people_tracking.hpp"
+#include "pipeline/thinned_series.hpp"
 
 namespace pptrack {
 
@@ -16,8 +17,10 @@ struct NavigationConfig {
   TraversabilityConfig traversability;
   ControlConfig control;
   /// The map takes every this-many-th frame: ray casting a VGA frame costs more than detecting
-  /// people in it (../shared/ANCHORS.md), and the room changes slower than the people.
-  int map_every = 5;
+  /// people in it (../shared/ANCHORS.md: 73 ms), and the room changes slower than the people.
+  /// 10 (3 map frames a second at 30 fps, the robot moving at most 0.2 m in between) keeps each
+  /// frame's part of the spread insertion near 4 ms (`pptrack bench clustering`, column part).
+  int map_every = 10;
   /// Each map frame's insertion is spread over the map_every frames until the next one, so no
   /// frame pays a whole ray cast (the map is the same once the scan is in); false: at once.
   bool map_spread = true;
@@ -65,8 +68,9 @@ class Navigator {
   /// @brief The traversable grid of the current map (projected when the map changed).
   const BoolGrid& Traversability();
   const Grid2D& Floor();
-  const std::vector<Eigen::Vector2f>& robot_path() const { return robot_path_; }
-  const std::vector<Eigen::Vector2f>& target_path() const { return target_path_; }
+  /// @brief The robot's and the target's floor positions, evenly thinned on long runs.
+  const std::vector<Eigen::Vector2f>& robot_path() const { return robot_path_.items(); }
+  const std::vector<Eigen::Vector2f>& target_path() const { return target_path_.items(); }
   const Plan& plan() const { return plan_; }
   /// @brief Whether the robot may move `distance` metres forward (+) or backward (−) in a
   /// straight line without touching an obstacle or entering unknown space.
@@ -93,7 +97,7 @@ class Navigator {
   int search_index_ = 0;  // the search point being driven to
   std::vector<Eigen::Vector2f> search_;
   std::optional<Eigen::Vector2f> goto_;
-  std::vector<Eigen::Vector2f> robot_path_, target_path_;
+  ThinnedSeries<Eigen::Vector2f> robot_path_, target_path_;
   std::future<void> insertion_;  // the map insertion running on its own thread (threads >= 2)
   bool Inserting() const { return insertion_.valid(); }
   int insertion_due_ = 0;   // the frame in which it is waited for

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "pipeline/latest_queue.hpp"
+#include "pipeline/thinned_series.hpp"
 #include "pipeline/simulator.hpp"
 #include "pipeline/source.hpp"
 
@@ -13,6 +14,22 @@ namespace pptrack {
 namespace {
 
 using namespace std::chrono_literals;
+
+TEST(ThinnedSeries, KeepsEvenlySpacedItemsInBoundedMemory) {
+  ThinnedSeries<int> s(8);
+  for (int i = 0; i < 7; ++i) s.Add(i);
+  EXPECT_EQ(s.items(), (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));
+  s.Add(7);  // full: every other one goes, every 2nd is kept from now on
+  EXPECT_EQ(s.items(), (std::vector<int>{0, 2, 4, 6}));
+  for (int i = 8; i < 1000000; ++i) s.Add(i);
+  EXPECT_EQ(s.added(), 1000000u);
+  ASSERT_LT(s.items().size(), 8u);
+  ASSERT_GE(s.items().size(), 4u);
+  for (std::size_t k = 0; k < s.items().size(); ++k)
+    EXPECT_EQ(s.items()[k], int(k * s.stride())) << "item k is the k·stride-th added";
+  EXPECT_GT(s.items().back() + int(s.stride()) * 2, 1000000 - int(s.stride()) * 2)
+      << "the kept items reach the end of the series";
+}
 
 TEST(LatestQueue, ASlowConsumerGetsTheNewestItemsAndTheRestAreCounted) {
   LatestQueue<int> queue(1);

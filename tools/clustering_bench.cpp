@@ -439,10 +439,10 @@ int RunClusteringBench(ClusteringArgs a) {
       "the people at least %.0f %% visible, within %.2f m on the floor; both: feet "
       "within %.2f m; det: pptrack's detection with building the colour image, as PCL's app "
       "does; ratio: det / PCL; trk: the tracker's update with this frame's detections; map: "
-      "OctoMap insertion of the voxel cloud, which track --map does every 5th frame, spread "
-      "over 5 frames; part: the longest of those 5 parts; frame: det + trk + part, the worst "
-      "frame of one core)\n",
-      100 * a.min_visible, a.truth_m, a.match_m);
+      "OctoMap insertion of the voxel cloud, which track --map does every %dth frame, spread "
+      "over the frames until the next; part: the longest of those parts; frame: det + trk + "
+      "part, the worst frame of one core)\n",
+      100 * a.min_visible, a.truth_m, a.match_m, NavigationConfig{}.map_every);
   // Growth of cost: time per frame against points per frame and against people per frame.
   PlotSeries op{"pptrack detection", {200, 40, 40}, {}}, pp{"PCL app", {40, 90, 200}, {}};
   PlotSeries on{"pptrack detection", {200, 40, 40}, {}}, pn{"PCL app", {40, 90, 200}, {}};

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "pipeline/mot_io.hpp"
+#include "pipeline/thinned_series.hpp"
 #include "pipeline/navigation.hpp"
 #include "pipeline/output.hpp"
 #include "pipeline/people_tracking.hpp"
@@ -288,9 +289,10 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   Snapshots snapshots(a.out, a.snapshots);
   std::vector<Eigen::Vector2f> last_search;
   mot << "frame,id,x,y,is_target\n";
-  std::vector<SimilaritySample> similarity;
+  ThinnedSeries<SimilaritySample> similarity;  // bounded over a run of any length
   int frames = 0, failed = 0, target_frames = 0;
-  std::vector<double> latencies;  // live sources
+  ThinnedSeries<double> latencies;  // live sources
+  double max_latency = 0;
   std::string stalled;
   const auto wall_start = std::chrono::steady_clock::now();
   auto last_progress = wall_start;
@@ -360,7 +362,8 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
                                  .count();
       line["latency_ms"] = latency;
       line["dropped"] = source->dropped();
-      latencies.push_back(latency);
+      latencies.Add(latency);
+      max_latency = std::max(max_latency, latency);
     }
     jsonl << line.dump() << std::endl;  // a line at a time, flushed
     if (video && !video->Add(frame, r, &error)) {
@@ -389,7 +392,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
     for (const auto& t : r.tracks.tracks)
       if (t.is_target && t.detection >= 0)
         s = {frame.stamp_s, t.joint, t.rho_motion, t.rho_color, t.rho_hog};
-    similarity.push_back(s);  // zero while the target took no detection (lost, hidden)
+    similarity.Add(s);  // zero while the target took no detection (lost, hidden)
     if (const auto* truth = source->truth()) {
       if (!gt.is_open()) {
         gt.open(fs::path(a.out) / "gt.csv");
@@ -404,7 +407,7 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   if (show_progress) std::fprintf(stderr, "\n");
   if (!WriteAtomically((fs::path(a.out) / "similarity.png").string(),
                        [&](const std::string& tmp, std::string* e) {
-                         return WriteSimilarityPlot(tmp, similarity, e);
+                         return WriteSimilarityPlot(tmp, similarity.items(), e);
                        },
                        &error)) {
     std::cerr << "pptrack track: " << error << "\n";
@@ -459,15 +462,16 @@ int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
   std::cerr << "pptrack track: " << frames << " frames, " << failed << " failed, target tracked in "
             << target_frames << "; results in " << a.out << ": " << outputs
             << (gt.is_open() ? ", gt.csv" : "") << "\n";
-  if (!latencies.empty()) {
-    std::sort(latencies.begin(), latencies.end());
+  if (!latencies.empty()) {  // percentiles of an evenly spaced sample on long runs
+    std::vector<double> l = latencies.items();
+    std::sort(l.begin(), l.end());
     std::fprintf(
         stderr,
         "pptrack track: live input: %zu frame(s) dropped (the pipeline was slower than the "
         "sensor; the newest frame wins); latency sensor to result: median %.1f ms, 95th "
         "percentile %.1f ms, max %.1f ms\n",
-        source->dropped(), latencies[latencies.size() / 2],
-        latencies[std::min(latencies.size() - 1, latencies.size() * 95 / 100)], latencies.back());
+        source->dropped(), l[l.size() / 2], l[std::min(l.size() - 1, l.size() * 95 / 100)],
+        max_latency);
   }
   if (!stalled.empty()) {
     std::cerr << "pptrack track: the input stalled after " << frames
