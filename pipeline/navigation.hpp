@@ -18,9 +18,10 @@ struct NavigationConfig {
   ControlConfig control;
   /// The map takes every this-many-th frame: ray casting a VGA frame costs more than detecting
   /// people in it (../shared/ANCHORS.md: 73 ms), and the room changes slower than the people.
-  /// 10 (3 map frames a second at 30 fps, the robot moving at most 0.2 m in between) keeps each
-  /// frame's part of the spread insertion near 4 ms (`pptrack bench clustering`, column part).
-  int map_every = 10;
+  /// Spread over 5 frames each takes 5–9 ms of it (`pptrack bench clustering`, column part);
+  /// every 10th frame halves that but lags the map by 0.33 s, and the robot then followed less
+  /// closely (`bench follow`: 8 of 10 trials within 0.2 m of the follow distance, 10 of 10 at 5).
+  int map_every = 5;
   /// Each map frame's insertion is spread over the map_every frames until the next one, so no
   /// frame pays a whole ray cast (the map is the same once the scan is in); false: at once.
   bool map_spread = true;

@@ -680,9 +680,9 @@ TEST_F(CliTest, TheMapOnItsOwnThreadGivesTheSameRunAsOneCore) {
   const std::string one_cmds = WithoutTimes(FileText(Path("one/commands.jsonl")));
   EXPECT_EQ(CountLines(one_cmds, "\"map_updated\":true"), 40) << "every frame takes a part";
   EXPECT_EQ(one_cmds, WithoutTimes(FileText(Path("two/commands.jsonl"))));
-  // At once: every 10th frame is a map frame.
+  // At once: every 5th frame is a map frame.
   ASSERT_EQ(Pptrack(run + Path("once") + " --map-at-once").code, 0);
-  EXPECT_EQ(CountLines(FileText(Path("once/commands.jsonl")), "\"map_updated\":true"), 4);
+  EXPECT_EQ(CountLines(FileText(Path("once/commands.jsonl")), "\"map_updated\":true"), 8);
   EXPECT_EQ(Pptrack(run + Path("bad") + " --threads 0").code, 2);
 }
 
