@@ -1,0 +1,197 @@
+#include "people/mean_shift.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "filters/validate.hpp"
+
+namespace pptrack {
+
+bool MeanShiftConfig::IsValid(std::string* error) const {
+  if (grey_bits < 1 || grey_bits > 8) return Violation(error, "1 <= mean-shift grey_bits <= 8");
+  if (!(edge_threshold >= 0)) return Violation(error, "mean-shift edge_threshold >= 0");
+  if (!(min_shift_px > 0)) return Violation(error, "mean-shift min_shift_px > 0");
+  if (max_iterations < 1) return Violation(error, "mean-shift max_iterations >= 1");
+  if (scales.empty()) return Violation(error, "mean-shift scales not empty");
+  for (float s : scales)
+    if (!(s > 0.1f && s < 10.0f)) return Violation(error, "0.1 < mean-shift scale < 10");
+  if (!(scale_gamma > 0 && scale_gamma <= 1)) return Violation(error, "0 < scale_gamma <= 1");
+  if (!(lost_distance > 0 && lost_distance <= 1))
+    return Violation(error, "0 < mean-shift lost_distance <= 1");
+  return true;
+}
+
+cv::Mat FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config) {
+  CV_Assert(grey.type() == CV_8UC1);
+  const int shift = 8 - config.grey_bits;
+  cv::Mat features(grey.size(), CV_16UC1);
+  cv::Mat dx, dy;
+  if (config.edge_feature) {
+    cv::Sobel(grey, dx, CV_16S, 1, 0, 3);  // ∂I/∂x, ∂I/∂y by Sobel operators (§3.3)
+    cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
+  }
+  const float th2 = config.edge_threshold * config.edge_threshold;
+  const std::uint16_t edge_bin = std::uint16_t(1u << config.grey_bits);
+  for (int v = 0; v < grey.rows; ++v) {
+    const std::uint8_t* g = grey.ptr<std::uint8_t>(v);
+    std::uint16_t* f = features.ptr<std::uint16_t>(v);
+    const std::int16_t* gx = config.edge_feature ? dx.ptr<std::int16_t>(v) : nullptr;
+    const std::int16_t* gy = config.edge_feature ? dy.ptr<std::int16_t>(v) : nullptr;
+    for (int u = 0; u < grey.cols; ++u) {
+      std::uint16_t bin = std::uint16_t(g[u] >> shift);
+      // Eqs. (25), (27): G(x) = |∇I| > Th sets the edge bit (compared squared).
+      if (gx && float(gx[u]) * gx[u] + float(gy[u]) * gy[u] > th2) bin |= edge_bin;
+      f[u] = bin;
+    }
+  }
+  return features;
+}
+
+namespace {
+
+// Calls fn(u, v, bin, k) for each pixel of the ellipse inscribed in `box`, k = 1 − r² the
+// Epanechnikov profile at its normalised distance r from the centre.
+template <class Fn>
+void ForEachInEllipse(const cv::Mat& features, const ImageBox& box, Fn fn) {
+  const float a = box.w / 2, b = box.h / 2, cx = box.cx(), cy = box.cy();
+  if (!(a > 0 && b > 0)) return;
+  const int v0 = std::max(0, int(std::ceil(cy - b))), v1 = std::min(features.rows - 1, int(cy + b));
+  const float inv_a2 = 1 / (a * a), inv_b2 = 1 / (b * b);
+  for (int v = v0; v <= v1; ++v) {
+    const float dv2 = (v - cy) * (v - cy) * inv_b2;
+    if (dv2 >= 1) continue;
+    const float half = a * std::sqrt(1 - dv2);  // the ellipse's half-width on this row
+    const int u0 = std::max(0, int(std::ceil(cx - half)));
+    const int u1 = std::min(features.cols - 1, int(std::floor(cx + half)));
+    const std::uint16_t* f = features.ptr<std::uint16_t>(v);
+    for (int u = u0; u <= u1; ++u) {
+      const float r2 = (u - cx) * (u - cx) * inv_a2 + dv2;
+      if (r2 < 1) fn(u, v, f[u], 1 - r2);
+    }
+  }
+}
+
+ImageBox Centred(const ImageBox& b, float cx, float cy) {
+  return {cx - b.w / 2, cy - b.h / 2, b.w, b.h};
+}
+
+}  // namespace
+
+std::vector<float> EllipseHistogram(const cv::Mat& features, const ImageBox& box, int bins) {
+  std::vector<float> hist(std::size_t(bins), 0.0f);
+  double total = 0;
+  ForEachInEllipse(features, box, [&](int, int, std::uint16_t bin, float k) {
+    hist[bin] += k;  // Eq. (9): k(‖(x_i − x) / h‖²) δ[b(x_i) − u]
+    total += k;
+  });
+  if (total > 0)
+    for (float& h : hist) h = float(h / total);  // Eq. (10): C normalises to sum 1
+  return hist;
+}
+
+double Bhattacharyya(const std::vector<float>& p, const std::vector<float>& q) {
+  double rho = 0;
+  for (std::size_t u = 0; u < p.size() && u < q.size(); ++u) rho += std::sqrt(double(p[u]) * q[u]);
+  return std::min(1.0, rho);  // Eq. (29)
+}
+
+bool MeanShiftTracker::Init(const cv::Mat& grey, const ImageBox& box, std::string* error) {
+  if (!config_.IsValid(error)) return false;
+  if (grey.empty() || grey.type() != CV_8UC1) {
+    *error = "the first image is empty or not 8-bit grey";
+    return false;
+  }
+  if (!std::isfinite(box.x) || !std::isfinite(box.y) || !(box.w >= 2) || !(box.h >= 2) ||
+      !std::isfinite(box.w) || !std::isfinite(box.h)) {
+    *error = "the initial box needs finite x, y and w, h >= 2 px";
+    return false;
+  }
+  const float ix =
+      std::max(0.0f, std::min(box.x + box.w, float(grey.cols)) - std::max(box.x, 0.0f));
+  const float iy =
+      std::max(0.0f, std::min(box.y + box.h, float(grey.rows)) - std::max(box.y, 0.0f));
+  if (ix * iy < 0.5f * box.w * box.h) {
+    char text[200];
+    std::snprintf(text, sizeof(text),
+                  "the initial box %g,%g,%g,%g is not (at least half) inside the %dx%d image",
+                  box.x, box.y, box.w, box.h, grey.cols, grey.rows);
+    *error = text;
+    return false;
+  }
+  size_ = grey.size();
+  box_ = box;
+  vx_ = vy_ = 0;
+  model_ = EllipseHistogram(FeatureImage(grey, config_), box, bins());  // q̂, Eqs. (8)–(10)
+  return true;
+}
+
+MeanShiftResult MeanShiftTracker::Search(const cv::Mat& features, ImageBox box) const {
+  const int n = bins();
+  std::vector<float> p = EllipseHistogram(features, box, n);
+  double rho = Bhattacharyya(p, model_);
+  MeanShiftResult r;
+  for (r.iterations = 0; r.iterations < config_.max_iterations; ++r.iterations) {
+    // Eq. (17): w_i = sqrt(q_u / p_u(y0)) for the bin u of pixel i; with the Epanechnikov
+    // profile the new centre is the w-weighted mean of the pixels in the ellipse.
+    std::vector<float> w(std::size_t(n), 0.0f);
+    for (int u = 0; u < n; ++u)
+      if (p[u] > 0) w[u] = std::sqrt(model_[u] / p[u]);
+    double sw = 0, sx = 0, sy = 0;
+    ForEachInEllipse(features, box, [&](int u, int v, std::uint16_t bin, float) {
+      sw += w[bin];
+      sx += w[bin] * u;
+      sy += w[bin] * v;
+    });
+    if (!(sw > 0)) break;
+    ImageBox next = Centred(box, float(sx / sw), float(sy / sw));
+    std::vector<float> pn = EllipseHistogram(features, next, n);
+    double rn = Bhattacharyya(pn, model_);
+    // Comaniciu et al.'s step 5: while ρ fell, move half-way back.
+    for (int k = 0; k < 5 && rn < rho; ++k) {
+      const float dx = next.cx() - box.cx(), dy = next.cy() - box.cy();
+      if (std::hypot(dx, dy) < config_.min_shift_px) break;
+      next = Centred(box, box.cx() + dx / 2, box.cy() + dy / 2);
+      pn = EllipseHistogram(features, next, n);
+      rn = Bhattacharyya(pn, model_);
+    }
+    const float moved = std::hypot(next.cx() - box.cx(), next.cy() - box.cy());
+    box = next, p = std::move(pn), rho = rn;
+    if (moved < config_.min_shift_px) {
+      ++r.iterations;
+      break;
+    }
+  }
+  r.box = box;
+  r.rho = rho;
+  return r;
+}
+
+MeanShiftResult MeanShiftTracker::Track(const cv::Mat& grey) {
+  MeanShiftResult best;
+  if (model_.empty() || grey.size() != size_ || grey.type() != CV_8UC1) {
+    best.box = box_;
+    best.lost = true;
+    return best;
+  }
+  const cv::Mat features = FeatureImage(grey, config_);
+  best.rho = -1;
+  const float px = box_.cx() + (config_.predict_motion ? vx_ : 0);
+  const float py = box_.cy() + (config_.predict_motion ? vy_ : 0);
+  for (float s : config_.scales) {  // ±10 % sizes around the last one; the best ρ kept
+    const ImageBox start{px - box_.w * s / 2, py - box_.h * s / 2, box_.w * s, box_.h * s};
+    const MeanShiftResult r = Search(features, start);
+    if (r.rho > best.rho) best = r;
+  }
+  const float g = config_.scale_gamma;
+  const float w = g * best.box.w + (1 - g) * box_.w, h = g * best.box.h + (1 - g) * box_.h;
+  vx_ = best.box.cx() - box_.cx(), vy_ = best.box.cy() - box_.cy();
+  box_ = {best.box.cx() - w / 2, best.box.cy() - h / 2, w, h};
+  best.box = box_;
+  best.rho = Bhattacharyya(EllipseHistogram(features, box_, bins()), model_);
+  best.distance = std::sqrt(std::max(0.0, 1 - best.rho));  // Eq. (30)
+  best.lost = best.distance > config_.lost_distance;
+  return best;
+}
+
+}  // namespace pptrack

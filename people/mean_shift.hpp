@@ -1,0 +1,85 @@
+#pragma once
+/// @file Mean-shift tracking on a multi-feature (grey level + edge bit) histogram: the thermal
+/// branch's tracker (thermal-tracking.txt §2.4.1, §3.3–§3.4).
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace pptrack {
+
+/// @brief Settings of the multi-feature histogram and the mean-shift search.
+struct MeanShiftConfig {
+  int grey_bits = 4;  ///< M: grey levels quantised to 2^M bins; default 4 (measured on S1–S3)
+  /// The edge bit (Eqs. 25–27): set where the Sobel gradient magnitude exceeds edge_threshold,
+  /// giving 2^(M+1) bins. Off: the traditional single-feature (grey only) tracker, same code.
+  bool edge_feature = true;
+  float edge_threshold = 120.0f;  ///< Th on |∇I| of 3×3 Sobel on 8-bit grey; default 120
+  float min_shift_px = 0.5f;      ///< iterations stop when the centre moves less [px]
+  int max_iterations = 20;        ///< per scale and frame
+  /// Sizes tried around the last one each frame (Comaniciu et al.: ±10 %); the best is kept.
+  std::vector<float> scales{0.9f, 1.0f, 1.1f};
+  /// New size = γ · best + (1 − γ) · last (Comaniciu et al.'s γ = 0.1 damps the bias of the
+  /// Bhattacharyya coefficient towards smaller windows); 1 = the best size as it is.
+  float scale_gamma = 0.1f;
+  float lost_distance = 0.6f;  ///< d(y) (Eq. 30) above this flags the target lost
+  /// Start each frame's search where the last frame's motion leads (constant velocity) instead
+  /// of at the last position. Mean shift stops short of the maximum by a few pixels (the stop
+  /// rule of 0.5 px meets the shrinking steps of a uniformly warm target first), so a walking
+  /// person is otherwise trailed by 2–5 px; false: the thesis's tracker as it is.
+  bool predict_motion = true;
+  bool IsValid(std::string* error) const;
+};
+
+/// @brief An axis-aligned box in pixels: top-left corner and size (a benchmark's `x,y,w,h`).
+struct ImageBox {
+  float x = 0, y = 0, w = 0, h = 0;
+  float cx() const { return x + w / 2; }
+  float cy() const { return y + h / 2; }
+};
+
+/// @brief One frame of tracking.
+struct MeanShiftResult {
+  ImageBox box;         ///< where the target is now
+  double rho = 0;       ///< Bhattacharyya coefficient with the model, Eq. (29)
+  double distance = 1;  ///< d(y) = sqrt(1 − ρ), Eq. (30)
+  int iterations = 0;   ///< mean-shift steps at the chosen scale
+  bool lost = false;    ///< distance > lost_distance
+};
+
+/// @brief Each pixel's histogram bin b(x): its grey level's top M bits, plus 2^M where the edge
+/// bit is set (Eq. 27: the MSB of an M+1-bit feature). `grey` is 8-bit, one channel; CV_16U out.
+cv::Mat FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config);
+
+/// @brief The kernel-weighted histogram of the ellipse inscribed in `box` (Eqs. 9–10 / 12–13):
+/// Epanechnikov profile k(r²) = 1 − r², normalised to sum 1; all zero when the ellipse holds no
+/// pixel of the image.
+std::vector<float> EllipseHistogram(const cv::Mat& features, const ImageBox& box, int bins);
+
+/// @brief Bhattacharyya coefficient of two histograms of one size, Eq. (29).
+double Bhattacharyya(const std::vector<float>& p, const std::vector<float>& q);
+
+/// @brief The mean-shift tracker of Comaniciu et al. on the multi-feature histogram: the model
+/// of the first box (Eq. 9), in each frame mean-shift iterations with the weights of Eq. (17)
+/// from the last position at each of the scales, the best ρ kept.
+class MeanShiftTracker {
+ public:
+  explicit MeanShiftTracker(const MeanShiftConfig& config) : config_(config) {}
+  /// @brief Takes the target model from `box` in `grey` (8-bit). False + *error when the box is
+  /// empty, not finite, or not inside the image.
+  bool Init(const cv::Mat& grey, const ImageBox& box, std::string* error);
+  /// @brief The target in the next frame (8-bit grey, the size of the first).
+  MeanShiftResult Track(const cv::Mat& grey);
+  int bins() const { return (config_.edge_feature ? 2 : 1) << config_.grey_bits; }
+  const std::vector<float>& model() const { return model_; }
+
+ private:
+  /// Mean shift at one size from `start`; returns the converged box and its ρ.
+  MeanShiftResult Search(const cv::Mat& features, ImageBox start) const;
+  MeanShiftConfig config_;
+  std::vector<float> model_;
+  ImageBox box_;
+  float vx_ = 0, vy_ = 0;  // the last frame's motion of the centre [px / frame]
+  cv::Size size_;
+};
+
+}  // namespace pptrack

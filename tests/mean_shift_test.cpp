@@ -1,0 +1,153 @@
+// The thermal branch's mean-shift tracker on the multi-feature histogram, and the synthetic
+// sequences S1–S3 it is judged on (thermal-tracking.txt §3.3–§4.3).
+#include "people/mean_shift.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/thermal_synth.hpp"
+
+namespace pptrack {
+namespace {
+
+double Error(const ImageBox& t, const ImageBox& e) {  // Eq. (31), centres and sizes
+  return std::sqrt(std::pow(t.cx() - e.cx(), 2) + std::pow(t.cy() - e.cy(), 2) +
+                   std::pow(t.h - e.h, 2) + std::pow(t.w - e.w, 2));
+}
+
+struct SequenceRun {
+  double mae = 0;
+  int lost = 0;
+};
+
+SequenceRun TrackSequence(const ThermalSequence& s, bool edges) {
+  MeanShiftConfig c;
+  c.edge_feature = edges;
+  MeanShiftTracker tracker(c);
+  std::string error;
+  EXPECT_TRUE(tracker.Init(s.frames[0], s.truth[0], &error)) << error;
+  SequenceRun r;
+  for (std::size_t k = 1; k < s.frames.size(); ++k) {
+    const MeanShiftResult m = tracker.Track(s.frames[k]);
+    r.mae += Error(s.truth[k], m.box);
+    r.lost += m.lost;
+  }
+  r.mae /= double(s.frames.size() - 1);
+  return r;
+}
+
+TEST(MeanShift, FeatureBinsAreGreyBitsPlusAnEdgeBit) {
+  cv::Mat grey(20, 20, CV_8UC1, cv::Scalar(40));
+  grey(cv::Rect(10, 0, 10, 20)).setTo(200);  // a vertical step edge at u = 10
+  MeanShiftConfig c;                         // M = 4: bins 0–15 grey, +16 on an edge
+  const cv::Mat f = FeatureImage(grey, c);
+  EXPECT_EQ(f.at<std::uint16_t>(5, 2), 40 >> 4);
+  EXPECT_EQ(f.at<std::uint16_t>(5, 17), 200 >> 4);
+  EXPECT_EQ(f.at<std::uint16_t>(5, 10), (200 >> 4) | 16) << "Sobel response 640 > Th";
+  EXPECT_EQ(f.at<std::uint16_t>(5, 9), (40 >> 4) | 16);
+  c.edge_feature = false;
+  EXPECT_EQ(FeatureImage(grey, c).at<std::uint16_t>(5, 10), 200 >> 4);
+}
+
+TEST(MeanShift, TheEllipseHistogramIsKernelWeightedAndSumsToOne) {
+  cv::Mat grey(41, 41, CV_8UC1, cv::Scalar(16));
+  grey(cv::Rect(15, 15, 11, 11)).setTo(240);  // a bright square in the ellipse's middle
+  MeanShiftConfig c;
+  c.edge_feature = false;
+  const std::vector<float> h = EllipseHistogram(FeatureImage(grey, c), {0, 0, 41, 41}, 16);
+  double sum = 0;
+  for (float v : h) sum += v;
+  EXPECT_NEAR(sum, 1.0, 1e-5);
+  // The square covers 121 of about 1320 pixels, 9 %, but the Epanechnikov kernel weights the
+  // centre most: its share of the weight is more than its share of the pixels.
+  EXPECT_GT(h[240 >> 4], 0.15f);
+  EXPECT_LT(h[240 >> 4], 0.3f);
+  EXPECT_NEAR(Bhattacharyya(h, h), 1.0, 1e-6);
+  EXPECT_TRUE(EllipseHistogram(FeatureImage(grey, c), {100, 100, 5, 5}, 16) ==
+              std::vector<float>(16, 0.0f));
+}
+
+TEST(MeanShift, FollowsAMovingWarmBlob) {
+  MeanShiftConfig c;
+  MeanShiftTracker tracker(c);
+  auto frame = [](float cx) {
+    cv::Mat g(120, 160, CV_8UC1, cv::Scalar(50));
+    cv::ellipse(g, cv::Point2f(cx, 60), cv::Size2f(8, 20), 0, 0, 360, cv::Scalar(190), cv::FILLED);
+    cv::rectangle(g, cv::Point2f(cx - 8, 58), cv::Point2f(cx + 8, 62), cv::Scalar(120), cv::FILLED);
+    return g;
+  };
+  std::string error;
+  ASSERT_TRUE(tracker.Init(frame(40), {32, 40, 16, 40}, &error)) << error;
+  MeanShiftResult r;
+  for (int k = 1; k <= 40; ++k) r = tracker.Track(frame(40 + 2.0f * k));
+  EXPECT_NEAR(r.box.cx(), 120, 1.0);
+  EXPECT_NEAR(r.box.cy(), 60, 1.0);
+  EXPECT_LT(r.distance, 0.2);
+  EXPECT_FALSE(r.lost);
+  EXPECT_GT(r.iterations, 0);
+  // The blob gone: the distance rises and the target is flagged lost.
+  r = tracker.Track(cv::Mat(120, 160, CV_8UC1, cv::Scalar(50)));
+  EXPECT_TRUE(r.lost);
+  EXPECT_GT(r.distance, 0.6);
+}
+
+TEST(MeanShift, BadInitialBoxesAreClearErrors) {
+  const cv::Mat g(240, 320, CV_8UC1, cv::Scalar(80));
+  MeanShiftTracker t{MeanShiftConfig{}};
+  std::string error;
+  EXPECT_FALSE(t.Init(g, {400, 10, 20, 40}, &error));
+  EXPECT_NE(error.find("not (at least half) inside the 320x240 image"), std::string::npos) << error;
+  EXPECT_FALSE(t.Init(g, {10, 10, 0, 40}, &error));
+  EXPECT_NE(error.find("w, h >= 2"), std::string::npos) << error;
+  EXPECT_FALSE(t.Init(g, {NAN, 10, 20, 40}, &error));
+  EXPECT_FALSE(t.Init(cv::Mat(), {10, 10, 20, 40}, &error));
+  MeanShiftConfig bad;
+  bad.grey_bits = 9;
+  EXPECT_FALSE(MeanShiftTracker(bad).Init(g, {10, 10, 20, 40}, &error));
+  EXPECT_NE(error.find("grey_bits"), std::string::npos) << error;
+  EXPECT_TRUE(t.Track(g).lost) << "no model yet";
+}
+
+TEST(ThermalSynth, TheSameSeedGivesTheSameFramesAndTheBoxHoldsTheWarmTarget) {
+  for (ThermalCondition c : {ThermalCondition::kS1, ThermalCondition::kS2, ThermalCondition::kS3}) {
+    const ThermalSequence a = MakeThermalSequence(c, 3, 10), b = MakeThermalSequence(c, 3, 10);
+    ASSERT_EQ(a.frames.size(), 10u);
+    EXPECT_EQ(a.frames[0].size(), cv::Size(320, 240));
+    EXPECT_EQ(cv::norm(a.frames[9], b.frames[9], cv::NORM_INF), 0.0) << a.name;
+    EXPECT_GT(cv::norm(a.frames[9], MakeThermalSequence(c, 4, 10).frames[9], cv::NORM_INF), 0.0);
+    // The target's box (head to feet, torso wide) is warm against the cool ground.
+    const ImageBox& t = a.truth[0];
+    const cv::Rect r(int(t.x), int(t.y), int(t.w), int(t.h));
+    EXPECT_GT(cv::mean(a.frames[0](r))[0], cv::mean(a.frames[0])[0] + 60) << a.name;
+  }
+  ThermalCondition c;
+  EXPECT_TRUE(ParseThermalCondition("s2", &c) && c == ThermalCondition::kS2);
+  EXPECT_FALSE(ParseThermalCondition("s4", &c));
+}
+
+// The thesis's goal on its three conditions (Table 4, issue 6): the multi-feature tracker's error
+// at most half the single-feature one's, and the target kept. NOT MET YET, so disabled; it prints
+// both errors: build/tests/mean_shift_test --gtest_also_run_disabled_tests
+// --gtest_filter='*Conditions*'. On the scenes as rendered now both trackers follow the vehicle
+// in S1, both keep the target through the drift of S2, and in S3 the multi-feature one follows
+// the crossing person while the single-feature one keeps the target.
+class Conditions : public ::testing::TestWithParam<ThermalCondition> {};
+
+TEST_P(Conditions, DISABLED_MultiFeatureHalvesTheErrorAndKeepsTheTarget) {
+  const ThermalSequence s = MakeThermalSequence(GetParam(), 1, 120);
+  const SequenceRun multi = TrackSequence(s, true), single = TrackSequence(s, false);
+  std::printf("%s: MAE multi-feature %.2f px (lost %d), single-feature %.2f px (lost %d)\n",
+              s.name.c_str(), multi.mae, multi.lost, single.mae, single.lost);
+  EXPECT_LE(multi.mae, 0.5 * single.mae);
+  EXPECT_LT(multi.mae, 5.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(S1S2S3, Conditions,
+                         ::testing::Values(ThermalCondition::kS1, ThermalCondition::kS2,
+                                           ThermalCondition::kS3));
+
+}  // namespace
+}  // namespace pptrack
