@@ -35,6 +35,8 @@ struct RgbImage {
 /// @brief An axis-aligned image box [px]; x, y is the top-left corner.
 struct ImageBox {
   float x = 0, y = 0, width = 0, height = 0;
+  float cx() const { return x + width / 2; }  ///< centre [px]
+  float cy() const { return y + height / 2; }
 };
 
 }  // namespace pptrack

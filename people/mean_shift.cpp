@@ -54,7 +54,7 @@ namespace {
 // Epanechnikov profile at its normalised distance r from the centre.
 template <class Fn>
 void ForEachInEllipse(const cv::Mat& features, const ImageBox& box, Fn fn) {
-  const float a = box.w / 2, b = box.h / 2, cx = box.cx(), cy = box.cy();
+  const float a = box.width / 2, b = box.height / 2, cx = box.cx(), cy = box.cy();
   if (!(a > 0 && b > 0)) return;
   const int v0 = std::max(0, int(std::ceil(cy - b))), v1 = std::min(features.rows - 1, int(cy + b));
   const float inv_a2 = 1 / (a * a), inv_b2 = 1 / (b * b);
@@ -73,7 +73,7 @@ void ForEachInEllipse(const cv::Mat& features, const ImageBox& box, Fn fn) {
 }
 
 ImageBox Centred(const ImageBox& b, float cx, float cy) {
-  return {cx - b.w / 2, cy - b.h / 2, b.w, b.h};
+  return {cx - b.width / 2, cy - b.height / 2, b.width, b.height};
 }
 
 }  // namespace
@@ -102,20 +102,20 @@ bool MeanShiftTracker::Init(const cv::Mat& grey, const ImageBox& box, std::strin
     *error = "the first image is empty or not 8-bit grey";
     return false;
   }
-  if (!std::isfinite(box.x) || !std::isfinite(box.y) || !(box.w >= 2) || !(box.h >= 2) ||
-      !std::isfinite(box.w) || !std::isfinite(box.h)) {
+  if (!std::isfinite(box.x) || !std::isfinite(box.y) || !(box.width >= 2) || !(box.height >= 2) ||
+      !std::isfinite(box.width) || !std::isfinite(box.height)) {
     *error = "the initial box needs finite x, y and w, h >= 2 px";
     return false;
   }
   const float ix =
-      std::max(0.0f, std::min(box.x + box.w, float(grey.cols)) - std::max(box.x, 0.0f));
+      std::max(0.0f, std::min(box.x + box.width, float(grey.cols)) - std::max(box.x, 0.0f));
   const float iy =
-      std::max(0.0f, std::min(box.y + box.h, float(grey.rows)) - std::max(box.y, 0.0f));
-  if (ix * iy < 0.5f * box.w * box.h) {
+      std::max(0.0f, std::min(box.y + box.height, float(grey.rows)) - std::max(box.y, 0.0f));
+  if (ix * iy < 0.5f * box.width * box.height) {
     char text[200];
     std::snprintf(text, sizeof(text),
                   "the initial box %g,%g,%g,%g is not (at least half) inside the %dx%d image",
-                  box.x, box.y, box.w, box.h, grey.cols, grey.rows);
+                  box.x, box.y, box.width, box.height, grey.cols, grey.rows);
     *error = text;
     return false;
   }
@@ -179,12 +179,14 @@ MeanShiftResult MeanShiftTracker::Track(const cv::Mat& grey) {
   const float px = box_.cx() + (config_.predict_motion ? vx_ : 0);
   const float py = box_.cy() + (config_.predict_motion ? vy_ : 0);
   for (float s : config_.scales) {  // ±10 % sizes around the last one; the best ρ kept
-    const ImageBox start{px - box_.w * s / 2, py - box_.h * s / 2, box_.w * s, box_.h * s};
+    const ImageBox start{px - box_.width * s / 2, py - box_.height * s / 2, box_.width * s,
+                         box_.height * s};
     const MeanShiftResult r = Search(features, start);
     if (r.rho > best.rho) best = r;
   }
   const float g = config_.scale_gamma;
-  const float w = g * best.box.w + (1 - g) * box_.w, h = g * best.box.h + (1 - g) * box_.h;
+  const float w = g * best.box.width + (1 - g) * box_.width,
+              h = g * best.box.height + (1 - g) * box_.height;
   vx_ = best.box.cx() - box_.cx(), vy_ = best.box.cy() - box_.cy();
   box_ = {best.box.cx() - w / 2, best.box.cy() - h / 2, w, h};
   best.box = box_;

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "people/camera.hpp"
+
 namespace pptrack {
 
 /// @brief Settings of the multi-feature histogram and the mean-shift search.
@@ -28,13 +30,6 @@ struct MeanShiftConfig {
   /// person is otherwise trailed by 2–5 px; false: the thesis's tracker as it is.
   bool predict_motion = true;
   bool IsValid(std::string* error) const;
-};
-
-/// @brief An axis-aligned box in pixels: top-left corner and size (a benchmark's `x,y,w,h`).
-struct ImageBox {
-  float x = 0, y = 0, w = 0, h = 0;
-  float cx() const { return x + w / 2; }
-  float cy() const { return y + h / 2; }
 };
 
 /// @brief One frame of tracking.

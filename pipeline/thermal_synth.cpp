@@ -81,14 +81,14 @@ ThermalSequence MakeThermalSequence(ThermalCondition condition, std::uint64_t se
     ImageBox other;
     switch (condition) {
       case ThermalCondition::kS1: {  // a vehicle drives behind the target: its hot bonnet, body
-        cx = 110 + 70 * f;             // and tyres of the target's head, torso and legs' greys
+        cx = 110 + 70 * f;           // and tyres of the target's head, torso and legs' greys
         const float vx = 300 - 260 * f;
         cv::rectangle(img, cv::Point2f(vx - 40, 122), cv::Point2f(vx + 40, 134), cv::Scalar(t + 18),
                       cv::FILLED);
         cv::rectangle(img, cv::Point2f(vx - 40, 134), cv::Point2f(vx + 40, 160), cv::Scalar(t),
                       cv::FILLED);
-        cv::rectangle(img, cv::Point2f(vx - 40, 160), cv::Point2f(vx + 40, 172),
-                      cv::Scalar(t - 12), cv::FILLED);
+        cv::rectangle(img, cv::Point2f(vx - 40, 160), cv::Point2f(vx + 40, 172), cv::Scalar(t - 12),
+                      cv::FILLED);
         other = {vx - 40, 122, 80, 50};
         DrawPerson(&img, cx, top, h, t, true, 0.3f * k);
         break;

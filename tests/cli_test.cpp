@@ -686,6 +686,65 @@ TEST_F(CliTest, TheMapOnItsOwnThreadGivesTheSameRunAsOneCore) {
   EXPECT_EQ(Pptrack(run + Path("bad") + " --threads 0").code, 2);
 }
 
+TEST_F(CliTest, ThermalSynthTrackAndEvalAndTheirBadInputs) {
+  RunResult r = Pptrack("thermal synth s2 --out " + Path("s2"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_TRUE(fs::exists(dir_ / "s2" / "img" / "00000120.png"));
+  r = Pptrack("thermal track " + Path("s2") + " --out " + Path("t"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("120 frames, multi-feature tracker, lost in 0"), std::string::npos) << r.out;
+  EXPECT_EQ(CountLines(FileText(Path("t/boxes.csv")), ","), 121);
+  EXPECT_EQ(cv::imread(Path("t/strip.png")).cols, 8 * 320);
+  r = Pptrack("thermal eval " + Path("s2"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("MAE"), std::string::npos) << r.out;
+  // The tracker follows the walking person through the drift: in the last frame the centre of
+  // its box lies in the truth's box
+  const std::string boxes = FileText(Path("t/boxes.csv"));
+  const std::string last = boxes.substr(boxes.rfind("\n120,") + 1);
+  float x = 0, y = 0, w = 0, h = 0;
+  ASSERT_EQ(std::sscanf(last.c_str(), "120,%f,%f,%f,%f", &x, &y, &w, &h), 4) << last;
+  const std::string gt = FileText(Path("s2/groundtruth_rect.txt"));
+  float gx = 0, gy = 0, gw = 0, gh = 0;
+  ASSERT_EQ(std::sscanf(gt.c_str() + gt.rfind('\n', gt.size() - 2) + 1, "%f,%f,%f,%f", &gx, &gy,
+                        &gw, &gh),
+            4);
+  // (it keeps the person, though it has drifted to the upper body and shrunk as the greys moved)
+  EXPECT_GT(x + w / 2, gx);
+  EXPECT_LT(x + w / 2, gx + gw);
+  EXPECT_GT(y + h / 2, gy);
+  EXPECT_LT(y + h / 2, gy + gh);
+
+  // Bad inputs: each a clear line and a non-zero exit, nothing crashes.
+  auto fails = [&](const std::string& cmd, const std::string& message, int code) {
+    const RunResult b = Pptrack(cmd);
+    EXPECT_EQ(b.code, code) << cmd << "\n" << b.out;
+    EXPECT_NE(b.out.find(message), std::string::npos) << cmd << "\n" << b.out;
+  };
+  fails("thermal track " + Path("s2") + " --init 900,10,20,40 --out " + Path("x"),
+        "not (at least half) inside the 320x240 image", 1);
+  fails("thermal track " + Path("s2") + " --init 1,2,3 --out " + Path("x"), "--init takes x,y,w,h",
+        2);
+  fs::copy(dir_ / "s2", dir_ / "short", fs::copy_options::recursive);
+  { std::ofstream(dir_ / "short" / "groundtruth_rect.txt") << "1,2,3,4\n5,6,7\n"; }
+  fails("thermal track " + Path("short") + " --out " + Path("x"),
+        "groundtruth_rect.txt:2: expected x,y,w,h", 1);
+  { std::ofstream(dir_ / "short" / "groundtruth_rect.txt") << "1,2,3,4\n"; }
+  fails("thermal eval " + Path("short"), "1 boxes for 120 frames", 1);
+  fs::remove(dir_ / "short" / "groundtruth_rect.txt");
+  fails("thermal track " + Path("short") + " --out " + Path("x"), "give the target's first box", 2);
+  fails("thermal eval " + Path("short"), "no groundtruth_rect.txt", 1);
+  cv::imwrite((dir_ / "short" / "img" / "00000010.png").string(), cv::Mat(100, 100, CV_8UC1));
+  fails("thermal track " + Path("short") + " --init 50,100,14,60 --out " + Path("x"),
+        "00000010.png: 100x100, but the sequence's first frame is 320x240", 1);
+  { std::ofstream(dir_ / "short" / "img" / "00000010.png") << "not a png"; }
+  fails("thermal track " + Path("short") + " --init 50,100,14,60 --out " + Path("x"),
+        "00000010.png: cannot read the image", 1);
+  fails("thermal track " + Path("nothing") + " --out " + Path("x"), "not a directory", 1);
+  fails("thermal synth s9 --out " + Path("x"), "s1, s2 or s3", 2);
+  fails("thermal track " + Path("s2") + " --grey-bits 12 --out " + Path("x"), "grey_bits", 2);
+}
+
 TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {
   RunResult d = Pptrack("config dump");
   ASSERT_EQ(d.code, 0) << d.out;

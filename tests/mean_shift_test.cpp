@@ -2,10 +2,9 @@
 // sequences S1–S3 it is judged on (thermal-tracking.txt §3.3–§4.3).
 #include "people/mean_shift.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
+#include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/thermal_synth.hpp"
@@ -15,7 +14,7 @@ namespace {
 
 double Error(const ImageBox& t, const ImageBox& e) {  // Eq. (31), centres and sizes
   return std::sqrt(std::pow(t.cx() - e.cx(), 2) + std::pow(t.cy() - e.cy(), 2) +
-                   std::pow(t.h - e.h, 2) + std::pow(t.w - e.w, 2));
+                   std::pow(t.height - e.height, 2) + std::pow(t.width - e.width, 2));
 }
 
 struct SequenceRun {
@@ -120,7 +119,7 @@ TEST(ThermalSynth, TheSameSeedGivesTheSameFramesAndTheBoxHoldsTheWarmTarget) {
     EXPECT_GT(cv::norm(a.frames[9], MakeThermalSequence(c, 4, 10).frames[9], cv::NORM_INF), 0.0);
     // The target's box (head to feet, torso wide) is warm against the cool ground.
     const ImageBox& t = a.truth[0];
-    const cv::Rect r(int(t.x), int(t.y), int(t.w), int(t.h));
+    const cv::Rect r(int(t.x), int(t.y), int(t.width), int(t.height));
     EXPECT_GT(cv::mean(a.frames[0](r))[0], cv::mean(a.frames[0])[0] + 60) << a.name;
   }
   ThermalCondition c;

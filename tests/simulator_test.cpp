@@ -78,10 +78,11 @@ TEST(SimRender, NoReturnBeyondRangeOrAtGrazingAngles) {
     const float incidence = std::atan2(z, 1.0f) * 180.0f / float(M_PI);
     const bool expect_return =
         z <= sensor.max_range_m && incidence < sensor.max_incidence_deg - 0.5f;
-    if (z > sensor.max_range_m || incidence > sensor.max_incidence_deg + 0.5f)
+    if (z > sensor.max_range_m || incidence > sensor.max_incidence_deg + 0.5f) {
       EXPECT_FALSE(std::isfinite(r.cloud(int(K.cx), v).z)) << "row " << v;
-    else if (expect_return)
+    } else if (expect_return) {
       EXPECT_TRUE(std::isfinite(r.cloud(int(K.cx), v).z)) << "row " << v;
+    }
   }
   // Colour is there even where depth is not (as a Kinect's RGB camera).
   EXPECT_GT(int(r.cloud(int(K.cx), int(K.cy) + 2).r), 0);
@@ -123,7 +124,9 @@ TEST(Simulator, GroundTruthBoxesEncloseEachPersonsPixels) {
     for (std::size_t i = 0; i < w.people.size(); ++i) {
       EXPECT_EQ(counted[i], r.people[i].visible);
       EXPECT_LE(r.people[i].visible, r.people[i].total);
-      if (r.people[i].visible == 0) EXPECT_LT(r.people[i].u1, r.people[i].u0);  // no box
+      if (r.people[i].visible == 0) {
+        EXPECT_LT(r.people[i].u1, r.people[i].u0);  // no box
+      }
     }
   }
 }

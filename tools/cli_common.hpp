@@ -79,6 +79,7 @@ void AddEvalCommand(CLI::App* app, int* exit_code);
 void AddPlanCommand(CLI::App* app, int* exit_code);
 void AddConfigCommand(CLI::App* app, int* exit_code);
 void AddReportCommand(CLI::App* app, int* exit_code);
+void AddThermalCommand(CLI::App* app, int* exit_code);
 void AddMapBench(CLI::App* bench, int* exit_code);
 void AddFollowBench(CLI::App* bench, int* exit_code);
 void AddSoakBench(CLI::App* bench, int* exit_code);

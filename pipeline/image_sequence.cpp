@@ -1,0 +1,121 @@
+#include "pipeline/image_sequence.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace pptrack {
+
+bool ReadGroundTruthRects(const std::string& path, std::vector<ImageBox>* boxes,
+                          std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot open";
+    return false;
+  }
+  boxes->clear();
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ss(line);
+    double v[4];
+    std::string rest;
+    if (!(ss >> v[0] >> v[1] >> v[2] >> v[3]) || (ss >> rest) ||
+        !std::all_of(v, v + 4, [](double x) { return std::isfinite(x) && std::fabs(x) < 1e6; })) {
+      *error = path + ":" + std::to_string(line_no) + ": expected x,y,w,h (4 numbers)";
+      return false;
+    }
+    boxes->push_back({float(v[0]), float(v[1]), float(v[2]), float(v[3])});
+  }
+  return true;
+}
+
+bool WriteGroundTruthRects(const std::string& path, const std::vector<ImageBox>& boxes,
+                           std::string* error) {
+  std::ofstream out(path);
+  for (const ImageBox& b : boxes)
+    out << b.x << ',' << b.y << ',' << b.width << ',' << b.height << '\n';
+  if (!out) *error = path + ": cannot write";
+  return bool(out);
+}
+
+std::unique_ptr<ImageSequence> ImageSequence::Open(const std::string& dir,
+                                                   const GreyScaling& scaling, std::string* error) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    *error = dir + ": not a directory";
+    return nullptr;
+  }
+  const fs::path images =
+      fs::is_directory(fs::path(dir) / "img", ec) ? fs::path(dir) / "img" : fs::path(dir);
+  auto s = std::unique_ptr<ImageSequence>(new ImageSequence);
+  s->scaling_ = scaling;
+  for (const auto& e : fs::directory_iterator(images, ec)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp"))
+      s->files_.push_back(e.path().string());
+  }
+  std::sort(s->files_.begin(), s->files_.end());
+  if (s->files_.empty()) {
+    *error = images.string() + ": no PNG, JPEG or BMP images";
+    return nullptr;
+  }
+  const fs::path gt = fs::path(dir) / "groundtruth_rect.txt";
+  if (fs::exists(gt, ec)) {
+    if (!ReadGroundTruthRects(gt.string(), &s->truth_, error)) return nullptr;
+    if (s->truth_.size() != s->files_.size()) {
+      *error = gt.string() + ": " + std::to_string(s->truth_.size()) + " boxes for " +
+               std::to_string(s->files_.size()) + " frames";
+      return nullptr;
+    }
+  }
+  return s;
+}
+
+bool ImageSequence::Read(std::size_t i, cv::Mat* grey, std::string* error) {
+  const std::string& f = files_.at(i);
+  const cv::Mat raw = cv::imread(f, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  if (raw.empty()) {
+    *error = f + ": cannot read the image (missing, empty or not an image)";
+    return false;
+  }
+  cv::Mat one;
+  if (raw.channels() == 3)
+    cv::cvtColor(raw, one, cv::COLOR_BGR2GRAY);
+  else if (raw.channels() == 4)
+    cv::cvtColor(raw, one, cv::COLOR_BGRA2GRAY);
+  else
+    one = raw;
+  if (one.depth() == CV_16U) {  // radiometric: a fixed range, or the first frame's own
+    if (!scaling_.low || !scaling_.high) {
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(one, &lo, &hi);
+      scaling_.low = lo, scaling_.high = std::max(hi, lo + 1);
+    }
+    const double scale = 255.0 / (*scaling_.high - *scaling_.low);
+    one.convertTo(*grey, CV_8U, scale, -*scaling_.low * scale);
+  } else if (one.depth() == CV_8U) {
+    *grey = one;
+  } else {
+    *error = f + ": neither 8- nor 16-bit";
+    return false;
+  }
+  if (size_.empty()) size_ = grey->size();
+  if (grey->size() != size_) {
+    *error = f + ": " + std::to_string(grey->cols) + "x" + std::to_string(grey->rows) +
+             ", but the sequence's first frame is " + std::to_string(size_.width) + "x" +
+             std::to_string(size_.height);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace pptrack

@@ -1,0 +1,54 @@
+#pragma once
+/// @file Image sequences for the image-space branches (thermal): a directory of PNG / JPEG / BMP
+/// frames in name order — or its `img/` folder, the tracking benchmarks' layout — with
+/// `groundtruth_rect.txt` (one `x,y,w,h` line per frame, comma- or whitespace-separated) when
+/// there is one.
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "people/mean_shift.hpp"
+
+namespace pptrack {
+
+/// @brief How 16-bit (radiometric) frames become 8-bit grey.
+struct GreyScaling {
+  /// The raw range mapped to 0–255: fixed when both are set, else each sequence's own minimum
+  /// and maximum over its first frame (then kept for the whole sequence).
+  std::optional<double> low, high;
+};
+
+/// @brief Reads `groundtruth_rect.txt`: one box a line, 4 numbers, commas or white space; false
+/// + *error naming the line otherwise.
+bool ReadGroundTruthRects(const std::string& path, std::vector<ImageBox>* boxes,
+                          std::string* error);
+
+/// @brief Writes boxes in the same format (`x,y,w,h` lines).
+bool WriteGroundTruthRects(const std::string& path, const std::vector<ImageBox>& boxes,
+                           std::string* error);
+
+/// @brief A sequence's frame files and ground truth; frames are read one at a time.
+class ImageSequence {
+ public:
+  /// @brief nullptr + *error when `dir` holds no image, or its ground truth does not have one
+  /// box of 4 numbers per frame.
+  static std::unique_ptr<ImageSequence> Open(const std::string& dir, const GreyScaling& scaling,
+                                             std::string* error);
+  std::size_t size() const { return files_.size(); }
+  const std::string& file(std::size_t i) const { return files_[i]; }
+  /// @brief The ground truth, empty when the sequence has none.
+  const std::vector<ImageBox>& truth() const { return truth_; }
+  /// @brief Frame i as 8-bit grey (colour converted, 16-bit scaled). False + *error naming the
+  /// file when it cannot be read, is empty, or differs in size from the first frame.
+  bool Read(std::size_t i, cv::Mat* grey, std::string* error);
+
+ private:
+  std::vector<std::string> files_;
+  std::vector<ImageBox> truth_;
+  GreyScaling scaling_;
+  cv::Size size_;
+};
+
+}  // namespace pptrack

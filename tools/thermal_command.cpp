@@ -1,0 +1,264 @@
+// `pptrack thermal synth | track | eval`: the thermal branch on image sequences
+// (thermal-tracking.txt §3.3–§4.3).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "people/mean_shift.hpp"
+#include "pipeline/image_sequence.hpp"
+#include "pipeline/thermal_synth.hpp"
+#include "tools/cli_common.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pptrack::cli {
+namespace {
+
+struct ThermalArgs {
+  std::string seq, out = "out/thermal", init, range, condition;
+  bool single_feature = false;
+  MeanShiftConfig tracker;
+  std::uint64_t seed = 1;
+  int frames = 120;
+};
+
+double BoxError(const ImageBox& t, const ImageBox& e) {  // Eq. (31): centres, heights, widths
+  return std::sqrt(std::pow(t.cx() - e.cx(), 2) + std::pow(t.cy() - e.cy(), 2) +
+                   std::pow(t.height - e.height, 2) + std::pow(t.width - e.width, 2));
+}
+
+struct Tracked {
+  std::vector<MeanShiftResult> frames;  // frame 0: the initial box, distance 0
+  double ms_per_frame = 0;
+};
+
+// Opens the sequence with the user's grey range.
+std::unique_ptr<ImageSequence> OpenSequence(const ThermalArgs& a, std::string* error) {
+  GreyScaling scaling;
+  if (!a.range.empty()) {
+    const auto r = ParseNumberList(a.range, 2);
+    if (!r || !((*r)[1] > (*r)[0])) {
+      *error = "--range takes low,high with high > low";
+      return nullptr;
+    }
+    scaling.low = (*r)[0], scaling.high = (*r)[1];
+  }
+  return ImageSequence::Open(a.seq, scaling, error);
+}
+
+bool TrackAll(ImageSequence* seq, const MeanShiftConfig& config, const ImageBox& init, Tracked* out,
+              std::string* error) {
+  MeanShiftTracker tracker(config);
+  cv::Mat grey;
+  if (!seq->Read(0, &grey, error)) return false;
+  if (!tracker.Init(grey, init, error)) return false;
+  MeanShiftResult first;
+  first.box = init, first.rho = 1, first.distance = 0;
+  out->frames = {first};
+  double ms = 0;
+  for (std::size_t i = 1; i < seq->size(); ++i) {
+    if (!seq->Read(i, &grey, error)) return false;
+    const auto t0 = std::chrono::steady_clock::now();
+    out->frames.push_back(tracker.Track(grey));
+    ms += MsSince(t0);
+  }
+  out->ms_per_frame = seq->size() > 1 ? ms / double(seq->size() - 1) : 0;
+  return true;
+}
+
+bool InitialBox(const ThermalArgs& a, const ImageSequence& seq, ImageBox* box, std::string* error) {
+  if (!a.init.empty()) {
+    const auto v = ParseNumberList(a.init, 4);
+    if (!v) {
+      *error = "--init takes x,y,w,h";
+      return false;
+    }
+    *box = {(*v)[0], (*v)[1], (*v)[2], (*v)[3]};
+    return true;
+  }
+  if (seq.truth().empty()) {
+    *error =
+        a.seq + " has no groundtruth_rect.txt: give the target's first box with --init x,y,w,h";
+    return false;
+  }
+  *box = seq.truth()[0];
+  return true;
+}
+
+// Up to 8 frames evenly spread, the tracker's box in green (red once lost), the truth in white.
+bool WriteStrip(ImageSequence* seq, const Tracked& t, const std::string& path, std::string* error) {
+  const std::size_t n = std::min<std::size_t>(8, seq->size());
+  std::vector<cv::Mat> tiles;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = n == 1 ? 0 : k * (seq->size() - 1) / (n - 1);
+    cv::Mat grey, tile;
+    if (!seq->Read(i, &grey, error)) return false;
+    cv::cvtColor(grey, tile, cv::COLOR_GRAY2BGR);
+    auto rect = [](const ImageBox& b) { return cv::Rect2f(b.x, b.y, b.width, b.height); };
+    if (!seq->truth().empty()) cv::rectangle(tile, rect(seq->truth()[i]), {255, 255, 255}, 1);
+    const MeanShiftResult& r = t.frames[i];
+    cv::rectangle(tile, rect(r.box), r.lost ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 220, 0), 2);
+    char label[64];
+    std::snprintf(label, sizeof(label), "#%zu d=%.2f", i, r.distance);
+    cv::putText(tile, label, {4, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 220, 255}, 1);
+    if (!tiles.empty() && tile.size() != tiles[0].size()) cv::resize(tile, tile, tiles[0].size());
+    tiles.push_back(tile);
+  }
+  cv::Mat strip;
+  cv::hconcat(tiles, strip);
+  if (!cv::imwrite(path, strip)) {
+    *error = path + ": cannot write";
+    return false;
+  }
+  return true;
+}
+
+int RunSynth(const ThermalArgs& a) {
+  ThermalCondition c;
+  if (!ParseThermalCondition(a.condition, &c) || a.frames < 2) {
+    std::cerr << "pptrack thermal synth: the condition is s1, s2 or s3, --frames >= 2\n";
+    return 2;
+  }
+  const ThermalSequence s = MakeThermalSequence(c, a.seed, a.frames);
+  std::error_code ec;
+  fs::create_directories(fs::path(a.out) / "img", ec);
+  std::string error;
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%08zu.png", i + 1);
+    if (!cv::imwrite((fs::path(a.out) / "img" / name).string(), s.frames[i])) {
+      std::cerr << "pptrack thermal synth: " << a.out << ": cannot write there\n";
+      return 1;
+    }
+  }
+  if (!WriteGroundTruthRects((fs::path(a.out) / "groundtruth_rect.txt").string(), s.truth,
+                             &error)) {
+    std::cerr << "pptrack thermal synth: " << error << "\n";
+    return 1;
+  }
+  std::printf("thermal synth: %s, %zu frames of 320x240 in %s (img/, groundtruth_rect.txt)\n",
+              s.name.c_str(), s.frames.size(), a.out.c_str());
+  return 0;
+}
+
+int RunTrack(const ThermalArgs& a) {
+  std::string error;
+  MeanShiftConfig config = a.tracker;
+  config.edge_feature = !a.single_feature;
+  auto seq = OpenSequence(a, &error);
+  ImageBox init;
+  Tracked t;
+  if (!seq || !config.IsValid(&error) || !InitialBox(a, *seq, &init, &error) ||
+      !TrackAll(seq.get(), config, init, &t, &error)) {
+    std::cerr << "pptrack thermal track: " << error << "\n";
+    return error.find("Violated") != std::string::npos || error.find("--") != std::string::npos ? 2
+                                                                                                : 1;
+  }
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  std::ofstream csv(fs::path(a.out) / "boxes.csv");
+  csv << "frame,x,y,w,h,distance,lost\n";
+  int lost = 0;
+  for (std::size_t i = 0; i < t.frames.size(); ++i) {
+    const MeanShiftResult& r = t.frames[i];
+    csv << i + 1 << ',' << r.box.x << ',' << r.box.y << ',' << r.box.width << ',' << r.box.height
+        << ',' << r.distance << ',' << int(r.lost) << '\n';
+    lost += r.lost;
+  }
+  if (!csv || !WriteStrip(seq.get(), t, (fs::path(a.out) / "strip.png").string(), &error)) {
+    std::cerr << "pptrack thermal track: " << (error.empty() ? a.out + ": cannot write" : error)
+              << "\n";
+    return 1;
+  }
+  std::printf(
+      "thermal track: %zu frames, %s tracker, lost in %d, %.3f ms per frame (one core); %s: "
+      "boxes.csv (frame,x,y,w,h,d(y),lost), strip.png\n",
+      t.frames.size(), a.single_feature ? "single-feature" : "multi-feature", lost, t.ms_per_frame,
+      a.out.c_str());
+  return 0;
+}
+
+int RunEval(const ThermalArgs& a) {
+  std::string error;
+  auto seq = OpenSequence(a, &error);
+  if (seq && seq->truth().empty()) error = a.seq + ": no groundtruth_rect.txt to evaluate against";
+  if (!seq || seq->truth().empty()) {
+    std::cerr << "pptrack thermal eval: " << error << "\n";
+    return 1;
+  }
+  Tracked multi, single;
+  MeanShiftConfig m = a.tracker, s = a.tracker;
+  m.edge_feature = true, s.edge_feature = false;
+  if (!m.IsValid(&error) || !TrackAll(seq.get(), m, seq->truth()[0], &multi, &error) ||
+      !TrackAll(seq.get(), s, seq->truth()[0], &single, &error)) {
+    std::cerr << "pptrack thermal eval: " << error << "\n";
+    return 1;
+  }
+  std::printf("thermal eval: %s, %zu frames; error of Eq. (31) [px] against the ground truth\n",
+              a.seq.c_str(), seq->size());
+  std::printf("%7s %14s %15s\n", "frame", "multi-feature", "single-feature");
+  double mae_m = 0, mae_s = 0;
+  const std::size_t step = std::max<std::size_t>(1, seq->size() / 20);
+  for (std::size_t i = 1; i < seq->size(); ++i) {
+    const double em = BoxError(seq->truth()[i], multi.frames[i].box);
+    const double es = BoxError(seq->truth()[i], single.frames[i].box);
+    mae_m += em, mae_s += es;
+    if (i % step == 0) std::printf("%7zu %14.2f %15.2f\n", i + 1, em, es);
+  }
+  const double n = double(std::max<std::size_t>(1, seq->size() - 1));
+  std::printf("%7s %14.2f %15.2f   (mean absolute error; ms per frame %.3f / %.3f)\n", "MAE",
+              mae_m / n, mae_s / n, multi.ms_per_frame, single.ms_per_frame);
+  return 0;
+}
+
+}  // namespace
+
+void AddThermalCommand(CLI::App* app, int* exit_code) {
+  CLI::App* thermal = app->add_subcommand(
+      "thermal", "The thermal branch: multi-feature mean-shift tracking on image sequences");
+  thermal->require_subcommand(1);
+  auto args = std::make_shared<ThermalArgs>();
+  auto tracker_options = [args](CLI::App* cmd) {
+    MeanShiftConfig& c = args->tracker;
+    cmd->add_option("--grey-bits", c.grey_bits, "M: 2^M grey bins")->capture_default_str();
+    cmd->add_option("--edge-threshold", c.edge_threshold, "Th on the Sobel magnitude")
+        ->capture_default_str();
+    cmd->add_option("--lost-distance", c.lost_distance, "d(y) above this: lost")
+        ->capture_default_str();
+    cmd->add_option("--range", args->range,
+                    "16-bit frames: raw low,high mapped to 0-255 "
+                    "(default: the first frame's min, max)");
+  };
+  CLI::App* synth =
+      thermal->add_subcommand("synth", "Write a synthetic sequence (S1, S2, S3) with ground truth");
+  synth->add_option("condition", args->condition, "s1, s2 or s3")->required();
+  synth->add_option("--out", args->out, "directory (img/, groundtruth_rect.txt)")->required();
+  synth->add_option("--seed", args->seed)->capture_default_str();
+  synth->add_option("--frames", args->frames)->capture_default_str();
+  synth->callback([args, exit_code] { *exit_code = RunSynth(*args); });
+
+  CLI::App* track = thermal->add_subcommand("track", "Track one person through a sequence");
+  track->add_option("seq", args->seq, "directory of frames (or with img/ and ground truth)")
+      ->required();
+  track->add_option("--init", args->init,
+                    "x,y,w,h of the target in the first frame "
+                    "(default: the ground truth's first box)");
+  track->add_flag("--single-feature", args->single_feature, "grey only (the traditional tracker)");
+  track->add_option("--out", args->out, "output directory")->capture_default_str();
+  tracker_options(track);
+  track->callback([args, exit_code] { *exit_code = RunTrack(*args); });
+
+  CLI::App* eval = thermal->add_subcommand(
+      "eval", "Per-frame error (Eq. 31) and MAE of the multi- and single-feature trackers");
+  eval->add_option("seq", args->seq, "directory with groundtruth_rect.txt")->required();
+  tracker_options(eval);
+  eval->callback([args, exit_code] { *exit_code = RunEval(*args); });
+}
+
+}  // namespace pptrack::cli
