@@ -90,6 +90,11 @@ std::vector<float> EllipseHistogram(const cv::Mat& features, const ImageBox& box
   return hist;
 }
 
+double BoxError(const ImageBox& t, const ImageBox& e) {
+  return std::sqrt(std::pow(t.cx() - e.cx(), 2) + std::pow(t.cy() - e.cy(), 2) +
+                   std::pow(t.height - e.height, 2) + std::pow(t.width - e.width, 2));
+}
+
 double Bhattacharyya(const std::vector<float>& p, const std::vector<float>& q) {
   double rho = 0;
   for (std::size_t u = 0; u < p.size() && u < q.size(); ++u) rho += std::sqrt(double(p[u]) * q[u]);

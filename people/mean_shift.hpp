@@ -50,6 +50,10 @@ cv::Mat FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config);
 /// pixel of the image.
 std::vector<float> EllipseHistogram(const cv::Mat& features, const ImageBox& box, int bins);
 
+/// @brief The tracking error of Eq. (31): the distance between (centre x, centre y, height,
+/// width) of the truth and of the estimate [px].
+double BoxError(const ImageBox& truth, const ImageBox& estimate);
+
 /// @brief Bhattacharyya coefficient of two histograms of one size, Eq. (29).
 double Bhattacharyya(const std::vector<float>& p, const std::vector<float>& q);
 

@@ -2,20 +2,16 @@
 // sequences S1–S3 it is judged on (thermal-tracking.txt §3.3–§4.3).
 #include "people/mean_shift.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
-#include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/thermal_synth.hpp"
 
 namespace pptrack {
 namespace {
-
-double Error(const ImageBox& t, const ImageBox& e) {  // Eq. (31), centres and sizes
-  return std::sqrt(std::pow(t.cx() - e.cx(), 2) + std::pow(t.cy() - e.cy(), 2) +
-                   std::pow(t.height - e.height, 2) + std::pow(t.width - e.width, 2));
-}
 
 struct SequenceRun {
   double mae = 0;
@@ -31,7 +27,7 @@ SequenceRun TrackSequence(const ThermalSequence& s, bool edges) {
   SequenceRun r;
   for (std::size_t k = 1; k < s.frames.size(); ++k) {
     const MeanShiftResult m = tracker.Track(s.frames[k]);
-    r.mae += Error(s.truth[k], m.box);
+    r.mae += BoxError(s.truth[k], m.box);
     r.lost += m.lost;
   }
   r.mae /= double(s.frames.size() - 1);

@@ -28,11 +28,6 @@ struct ThermalArgs {
   int frames = 120;
 };
 
-double BoxError(const ImageBox& t, const ImageBox& e) {  // Eq. (31): centres, heights, widths
-  return std::sqrt(std::pow(t.cx() - e.cx(), 2) + std::pow(t.cy() - e.cy(), 2) +
-                   std::pow(t.height - e.height, 2) + std::pow(t.width - e.width, 2));
-}
-
 struct Tracked {
   std::vector<MeanShiftResult> frames;  // frame 0: the initial box, distance 0
   double ms_per_frame = 0;
