@@ -9,6 +9,7 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "people/mean_shift.hpp"
 #include "pipeline/image_sequence.hpp"
@@ -33,56 +34,50 @@ struct Tracked {
   double ms_per_frame = 0;
 };
 
-// Opens the sequence with the user's grey range.
-std::unique_ptr<ImageSequence> OpenSequence(const ThermalArgs& a, std::string* error) {
-  GreyScaling scaling;
+// The user's settings: the grey range and the first box (empty when not given). False + *error
+// for a bad value (a usage error, exit 2).
+bool ParseSettings(const ThermalArgs& a, GreyScaling* scaling, std::optional<ImageBox>* init,
+                   std::string* error) {
   if (!a.range.empty()) {
     const auto r = ParseNumberList(a.range, 2);
     if (!r || !((*r)[1] > (*r)[0])) {
       *error = "--range takes low,high with high > low";
-      return nullptr;
+      return false;
     }
-    scaling.low = (*r)[0], scaling.high = (*r)[1];
+    scaling->low = (*r)[0], scaling->high = (*r)[1];
   }
-  return ImageSequence::Open(a.seq, scaling, error);
-}
-
-bool TrackAll(ImageSequence* seq, const MeanShiftConfig& config, const ImageBox& init, Tracked* out,
-              std::string* error) {
-  MeanShiftTracker tracker(config);
-  cv::Mat grey;
-  if (!seq->Read(0, &grey, error)) return false;
-  if (!tracker.Init(grey, init, error)) return false;
-  MeanShiftResult first;
-  first.box = init, first.rho = 1, first.distance = 0;
-  out->frames = {first};
-  double ms = 0;
-  for (std::size_t i = 1; i < seq->size(); ++i) {
-    if (!seq->Read(i, &grey, error)) return false;
-    const auto t0 = std::chrono::steady_clock::now();
-    out->frames.push_back(tracker.Track(grey));
-    ms += MsSince(t0);
-  }
-  out->ms_per_frame = seq->size() > 1 ? ms / double(seq->size() - 1) : 0;
-  return true;
-}
-
-bool InitialBox(const ThermalArgs& a, const ImageSequence& seq, ImageBox* box, std::string* error) {
   if (!a.init.empty()) {
     const auto v = ParseNumberList(a.init, 4);
     if (!v) {
       *error = "--init takes x,y,w,h";
       return false;
     }
-    *box = {(*v)[0], (*v)[1], (*v)[2], (*v)[3]};
-    return true;
+    *init = ImageBox{(*v)[0], (*v)[1], (*v)[2], (*v)[3]};
   }
-  if (seq.truth().empty()) {
-    *error =
-        a.seq + " has no groundtruth_rect.txt: give the target's first box with --init x,y,w,h";
-    return false;
+  return a.tracker.IsValid(error);
+}
+
+// Runs one tracker per config over the sequence, reading each frame once.
+bool TrackAll(ImageSequence* seq, const std::vector<MeanShiftConfig>& configs, const ImageBox& init,
+              std::vector<Tracked>* out, std::string* error) {
+  std::vector<MeanShiftTracker> trackers(configs.begin(), configs.end());
+  out->assign(configs.size(), Tracked{});
+  cv::Mat grey;
+  if (!seq->Read(0, &grey, error)) return false;
+  MeanShiftResult first;
+  first.box = init, first.rho = 1, first.distance = 0;
+  for (std::size_t k = 0; k < trackers.size(); ++k) {
+    if (!trackers[k].Init(grey, init, error)) return false;
+    (*out)[k].frames = {first};
   }
-  *box = seq.truth()[0];
+  for (std::size_t i = 1; i < seq->size(); ++i) {
+    if (!seq->Read(i, &grey, error)) return false;
+    for (std::size_t k = 0; k < trackers.size(); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      (*out)[k].frames.push_back(trackers[k].Track(grey));
+      (*out)[k].ms_per_frame += MsSince(t0) / double(seq->size() - 1);
+    }
+  }
   return true;
 }
 
@@ -144,17 +139,26 @@ int RunSynth(const ThermalArgs& a) {
 
 int RunTrack(const ThermalArgs& a) {
   std::string error;
+  GreyScaling scaling;
+  std::optional<ImageBox> init;
+  if (!ParseSettings(a, &scaling, &init, &error)) {
+    std::cerr << "pptrack thermal track: " << error << "\n";
+    return 2;
+  }
+  auto seq = ImageSequence::Open(a.seq, scaling, &error);
+  if (seq && !init && seq->truth().empty()) {
+    std::cerr << "pptrack thermal track: " << a.seq
+              << " has no groundtruth_rect.txt: give the target's first box with --init x,y,w,h\n";
+    return 2;
+  }
   MeanShiftConfig config = a.tracker;
   config.edge_feature = !a.single_feature;
-  auto seq = OpenSequence(a, &error);
-  ImageBox init;
-  Tracked t;
-  if (!seq || !config.IsValid(&error) || !InitialBox(a, *seq, &init, &error) ||
-      !TrackAll(seq.get(), config, init, &t, &error)) {
+  std::vector<Tracked> runs;
+  if (!seq || !TrackAll(seq.get(), {config}, init ? *init : seq->truth()[0], &runs, &error)) {
     std::cerr << "pptrack thermal track: " << error << "\n";
-    return error.find("Violated") != std::string::npos || error.find("--") != std::string::npos ? 2
-                                                                                                : 1;
+    return 1;
   }
+  const Tracked& t = runs[0];
   std::error_code ec;
   fs::create_directories(a.out, ec);
   std::ofstream csv(fs::path(a.out) / "boxes.csv");
@@ -181,20 +185,23 @@ int RunTrack(const ThermalArgs& a) {
 
 int RunEval(const ThermalArgs& a) {
   std::string error;
-  auto seq = OpenSequence(a, &error);
-  if (seq && seq->truth().empty()) error = a.seq + ": no groundtruth_rect.txt to evaluate against";
-  if (!seq || seq->truth().empty()) {
+  GreyScaling scaling;
+  std::optional<ImageBox> init;
+  if (!ParseSettings(a, &scaling, &init, &error)) {
     std::cerr << "pptrack thermal eval: " << error << "\n";
-    return 1;
+    return 2;
   }
-  Tracked multi, single;
+  auto seq = ImageSequence::Open(a.seq, scaling, &error);
+  if (seq && seq->truth().empty()) error = a.seq + ": no groundtruth_rect.txt to evaluate against";
   MeanShiftConfig m = a.tracker, s = a.tracker;
   m.edge_feature = true, s.edge_feature = false;
-  if (!m.IsValid(&error) || !TrackAll(seq.get(), m, seq->truth()[0], &multi, &error) ||
-      !TrackAll(seq.get(), s, seq->truth()[0], &single, &error)) {
+  std::vector<Tracked> runs;
+  if (!seq || seq->truth().empty() ||
+      !TrackAll(seq.get(), {m, s}, seq->truth()[0], &runs, &error)) {
     std::cerr << "pptrack thermal eval: " << error << "\n";
     return 1;
   }
+  const Tracked &multi = runs[0], &single = runs[1];
   std::printf("thermal eval: %s, %zu frames; error of Eq. (31) [px] against the ground truth\n",
               a.seq.c_str(), seq->size());
   std::printf("%7s %14s %15s\n", "frame", "multi-feature", "single-feature");
