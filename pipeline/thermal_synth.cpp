@@ -10,27 +10,34 @@ namespace {
 
 constexpr int kWidth = 320, kHeight = 240;
 
-// A walking person of height h [px] whose head top is at (cx, top), at temperature t (grey of
-// the torso). `structured`: a cooler belt band and a gap between the legs that opens and closes
-// with the step (more inner edges); plain: one warm silhouette, legs together.
-void DrawPerson(cv::Mat* img, float cx, float top, float h, float t, bool structured, float phase) {
+// A walking person of height h [px] whose head top is at (cx, top); t is the grey of its
+// clothing's middle. The thesis's Fig. 12: two people of one body temperature, so one grey-level
+// histogram, but a different distribution of edges. `textured`: a jacket of horizontal bands
+// t + 22 / t - 22, 3 px each, and legs apart with a gap that opens and closes with the step;
+// plain: the same two greys as an upper and a lower block, legs together. Either way about
+// half the torso is at each grey, so the grey histograms match and only the edges differ.
+void DrawPerson(cv::Mat* img, float cx, float top, float h, float t, bool textured, float phase) {
   auto rect = [&](float x0, float y0, float x1, float y1, float value) {
     cv::rectangle(*img, cv::Point2f(x0, y0), cv::Point2f(x1, y1), cv::Scalar(value), cv::FILLED);
   };
-  const float torso = 0.12f * h;
+  const float torso = 0.12f * h, t0 = top + 0.14f * h, t1 = top + 0.55f * h;
   cv::ellipse(*img, cv::Point2f(cx, top + 0.07f * h), cv::Size2f(0.06f * h, 0.07f * h), 0, 0, 360,
-              cv::Scalar(t + 18), cv::FILLED);                        // head
-  rect(cx - torso, top + 0.14f * h, cx + torso, top + 0.55f * h, t);  // torso
+              cv::Scalar(t + 30), cv::FILLED);  // head: bare skin, the warmest
   // Sleeved arms, cooler than the torso (clothing insulates them).
-  rect(cx - torso - 0.05f * h, top + 0.16f * h, cx - torso, top + 0.48f * h, t - 28);
-  rect(cx + torso, top + 0.16f * h, cx + torso + 0.05f * h, top + 0.48f * h, t - 28);
-  if (structured) {
-    rect(cx - torso, top + 0.33f * h, cx + torso, top + 0.40f * h, t - 45);  // belt
+  rect(cx - torso - 0.05f * h, top + 0.16f * h, cx - torso, top + 0.48f * h, t - 30);
+  rect(cx + torso, top + 0.16f * h, cx + torso + 0.05f * h, top + 0.48f * h, t - 30);
+  if (textured) {
+    int band = 0;
+    for (float y = t0; y < t1; y += 3, ++band)
+      rect(cx - torso, y, cx + torso, std::min(y + 3, t1), band % 2 ? t - 22 : t + 22);
     const float gap = 0.015f * h + 0.03f * h * (0.5f + 0.5f * std::sin(phase));
-    rect(cx - torso + 0.01f * h, top + 0.55f * h, cx - gap, top + h, t - 12);  // legs apart
-    rect(cx + gap, top + 0.55f * h, cx + torso - 0.01f * h, top + h, t - 12);
+    rect(cx - torso + 0.01f * h, t1, cx - gap, top + h, t - 12);  // legs apart
+    rect(cx + gap, t1, cx + torso - 0.01f * h, top + h, t - 12);
   } else {
-    rect(cx - torso + 0.01f * h, top + 0.55f * h, cx + torso - 0.01f * h, top + h, t - 12);
+    const float mid = 0.5f * (t0 + t1);
+    rect(cx - torso, t0, cx + torso, mid, t + 22);
+    rect(cx - torso, mid, cx + torso, t1, t - 22);
+    rect(cx - torso + 0.01f * h, t1, cx + torso - 0.01f * h, top + h, t - 12);
   }
 }
 
@@ -73,21 +80,21 @@ ThermalSequence MakeThermalSequence(ThermalCondition condition, std::uint64_t se
   s.name = condition == ThermalCondition::kS1   ? "S1"
            : condition == ThermalCondition::kS2 ? "S2"
                                                 : "S3";
-  const float h = 60, t = 185;  // the target: 60 px tall, torso grey 185 (head 203, legs 173)
+  const float h = 90, t = 185;  // the target: 60 px tall, jacket 207 / 163, head 215, legs 173
   for (int k = 0; k < frames; ++k) {
     const float f = float(k) / std::max(1, frames - 1);  // 0 … 1 over the sequence
     cv::Mat img = bg.clone();
-    float cx = 0, top = 118;
+    float cx = 0, top = 110;
     ImageBox other;
     switch (condition) {
-      case ThermalCondition::kS1: {  // a vehicle drives behind the target: its hot bonnet, body
-        cx = 110 + 70 * f;           // and tyres of the target's head, torso and legs' greys
+      case ThermalCondition::kS1: {  // a vehicle drives behind the target: bonnet, doors and
+        cx = 110 + 70 * f;           // tyres in the greys of the target's jacket and legs
         const float vx = 300 - 260 * f;
-        cv::rectangle(img, cv::Point2f(vx - 40, 122), cv::Point2f(vx + 40, 134), cv::Scalar(t + 18),
+        cv::rectangle(img, cv::Point2f(vx - 40, 122), cv::Point2f(vx + 40, 138), cv::Scalar(t + 22),
                       cv::FILLED);
-        cv::rectangle(img, cv::Point2f(vx - 40, 134), cv::Point2f(vx + 40, 160), cv::Scalar(t),
+        cv::rectangle(img, cv::Point2f(vx - 40, 138), cv::Point2f(vx + 40, 154), cv::Scalar(t - 22),
                       cv::FILLED);
-        cv::rectangle(img, cv::Point2f(vx - 40, 160), cv::Point2f(vx + 40, 172), cv::Scalar(t - 12),
+        cv::rectangle(img, cv::Point2f(vx - 40, 154), cv::Point2f(vx + 40, 172), cv::Scalar(t - 12),
                       cv::FILLED);
         other = {vx - 40, 122, 80, 50};
         DrawPerson(&img, cx, top, h, t, true, 0.3f * k);
@@ -102,9 +109,9 @@ ThermalSequence MakeThermalSequence(ThermalCondition condition, std::uint64_t se
       }
       case ThermalCondition::kS3: {  // a second person, plain, crossing in front
         cx = 90 + 140 * f;
-        const float ox = 240 - 150 * f, otop = 138, oh = 62;  // nearer: lower, hides the legs
+        const float ox = 240 - 150 * f, otop = 145, oh = 92;  // nearer: lower, hides the legs
         DrawPerson(&img, cx, top, h, t, true, 0.3f * k);
-        DrawPerson(&img, ox, otop, oh, t + 2, false, 0.3f * k);
+        DrawPerson(&img, ox, otop, oh, t, false, 0.3f * k);
         other = PersonBox(ox, otop, oh);
         break;
       }
