@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "people/mean_shift.hpp"
+#include "people/thermal_detect.hpp"
 #include "pipeline/image_sequence.hpp"
 #include "pipeline/thermal_synth.hpp"
 #include "tools/cli_common.hpp"
@@ -27,6 +28,9 @@ struct ThermalArgs {
   MeanShiftConfig tracker;
   std::uint64_t seed = 1;
   int frames = 120;
+  // thermal detect
+  std::string detector = "both", cascade;
+  WarmRegionConfig warm;
 };
 
 struct Tracked {
@@ -219,6 +223,114 @@ int RunEval(const ThermalArgs& a) {
   return 0;
 }
 
+// `thermal detect DIR`: both detectors of §3.1 on every frame of DIR (its `ir/` folder when it
+// has one, the LLVIP layout), scored at IoU >= 0.5 against DIR/annotations/<frame>.xml (Pascal
+// VOC) when that folder exists.
+int RunDetect(const ThermalArgs& a) {
+  std::string error;
+  const bool use_warm = a.detector == "warm" || a.detector == "both";
+  const bool use_cascade = a.detector == "cascade" || a.detector == "both";
+  if (!use_warm && !use_cascade) {
+    std::cerr << "pptrack thermal detect: --detector is warm, cascade or both\n";
+    return 2;
+  }
+  if (!a.warm.IsValid(&error)) {
+    std::cerr << "pptrack thermal detect: " << error << "\n";
+    return 2;
+  }
+  std::unique_ptr<CascadePeopleDetector> cascade;
+  if (use_cascade) {
+    cascade = CascadePeopleDetector::Load(a.cascade.empty() ? DefaultFullBodyCascade() : a.cascade,
+                                          &error);
+    if (!cascade) {
+      std::cerr << "pptrack thermal detect: " << error << "\n";
+      return 1;
+    }
+  }
+  const fs::path root(a.seq);
+  const fs::path frames = fs::is_directory(root / "ir") ? root / "ir" : root;
+  const fs::path notes = root / "annotations";
+  const bool scored = fs::is_directory(notes);
+  auto seq = ImageSequence::Open(frames.string(), GreyScaling{}, &error);
+  if (!seq) {
+    std::cerr << "pptrack thermal detect: " << error << "\n";
+    return 1;
+  }
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  std::ofstream csv(fs::path(a.out) / "detections.csv");
+  csv << "frame,detector,x,y,w,h\n";
+  DetectionScore warm_score, cascade_score;
+  double warm_ms = 0, cascade_ms = 0;
+  int truths = 0;
+  std::vector<cv::Mat> tiles;
+  for (std::size_t i = 0; i < seq->size(); ++i) {
+    cv::Mat grey;
+    if (!seq->Read(i, &grey, &error)) {
+      std::cerr << "pptrack thermal detect: " << error << "\n";
+      return 1;
+    }
+    const std::string stem = fs::path(seq->file(i)).stem().string();
+    std::vector<ImageBox> truth, warm, cas;
+    if (scored && !ReadVocBoxes((notes / (stem + ".xml")).string(), "person", &truth, &error)) {
+      std::cerr << "pptrack thermal detect: " << error << "\n";
+      return 1;
+    }
+    truths += int(truth.size());
+    if (use_warm) {
+      const auto t0 = std::chrono::steady_clock::now();
+      warm = DetectWarmRegions(grey, a.warm);
+      warm_ms += MsSince(t0);
+      warm_score += ScoreDetections(truth, warm);
+    }
+    if (use_cascade) {
+      const auto t0 = std::chrono::steady_clock::now();
+      cas = cascade->Detect(grey);
+      cascade_ms += MsSince(t0);
+      cascade_score += ScoreDetections(truth, cas);
+    }
+    for (const auto* set : {&warm, &cas})
+      for (const ImageBox& b : *set)
+        csv << stem << ',' << (set == &warm ? "warm" : "cascade") << ',' << b.x << ',' << b.y << ','
+            << b.width << ',' << b.height << '\n';
+    if (tiles.size() < 6) {  // the first frames: truth white, warm green, cascade orange
+      cv::Mat tile;
+      cv::cvtColor(grey, tile, cv::COLOR_GRAY2BGR);
+      auto rect = [](const ImageBox& b) { return cv::Rect2f(b.x, b.y, b.width, b.height); };
+      for (const ImageBox& b : truth) cv::rectangle(tile, rect(b), {255, 255, 255}, 2);
+      for (const ImageBox& b : warm) cv::rectangle(tile, rect(b), {0, 220, 0}, 3);
+      for (const ImageBox& b : cas) cv::rectangle(tile, rect(b), {0, 140, 255}, 3);
+      cv::resize(tile, tile, cv::Size(480, tile.rows * 480 / std::max(1, tile.cols)));
+      if (!tiles.empty() && tile.size() != tiles[0].size()) cv::resize(tile, tile, tiles[0].size());
+      tiles.push_back(tile);
+    }
+  }
+  cv::Mat strip;
+  cv::hconcat(tiles, strip);
+  if (!csv || !cv::imwrite((fs::path(a.out) / "strip.png").string(), strip)) {
+    std::cerr << "pptrack thermal detect: " << a.out << ": cannot write\n";
+    return 1;
+  }
+  const double n = double(seq->size());
+  std::printf("thermal detect: %zu frames of %s%s\n", seq->size(), frames.string().c_str(),
+              scored ? (", " + std::to_string(truths) + " people in the annotations").c_str()
+                     : " (no annotations/: not scored)");
+  std::printf("%-9s %9s %7s %5s %5s %5s %10s\n", "detector", "precision", "recall", "TP", "FP",
+              "FN", "ms/frame");
+  auto row = [&](const char* name, const DetectionScore& s, double ms) {
+    if (scored)
+      std::printf("%-9s %9.3f %7.3f %5d %5d %5d %10.1f\n", name, s.precision(), s.recall(),
+                  s.true_positives, s.false_positives, s.false_negatives, ms / n);
+    else
+      std::printf("%-9s %9s %7s %5s %5d %5s %10.1f\n", name, "-", "-", "-", s.false_positives, "-",
+                  ms / n);
+  };
+  if (use_warm) row("warm", warm_score, warm_ms);
+  if (use_cascade) row("cascade", cascade_score, cascade_ms);
+  std::printf("(IoU >= 0.5, one core); %s: detections.csv, strip.png\n", a.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 void AddThermalCommand(CLI::App* app, int* exit_code) {
@@ -261,6 +373,18 @@ void AddThermalCommand(CLI::App* app, int* exit_code) {
   eval->add_option("seq", args->seq, "directory with groundtruth_rect.txt")->required();
   tracker_options(eval);
   eval->callback([args, exit_code] { *exit_code = RunEval(*args); });
+
+  CLI::App* detect = thermal->add_subcommand(
+      "detect", "People in thermal frames: warm regions and a Haar cascade, P/R when annotated");
+  detect->add_option("dir", args->seq, "frames (or ir/ + annotations/ of Pascal VOC boxes)")
+      ->required();
+  detect->add_option("--detector", args->detector, "warm, cascade or both")->capture_default_str();
+  detect->add_option("--cascade", args->cascade,
+                     "cascade XML (default: opencv-data's haarcascade_fullbody.xml)");
+  detect->add_option("--sigmas", args->warm.sigmas, "warm above mean + this many std. dev.")
+      ->capture_default_str();
+  detect->add_option("--out", args->out, "output directory")->capture_default_str();
+  detect->callback([args, exit_code] { *exit_code = RunDetect(*args); });
 }
 
 }  // namespace pptrack::cli
