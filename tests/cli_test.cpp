@@ -745,6 +745,63 @@ TEST_F(CliTest, ThermalSynthTrackAndEvalAndTheirBadInputs) {
   fails("thermal track " + Path("s2") + " --grey-bits 12 --out " + Path("x"), "grey_bits", 2);
 }
 
+TEST_F(CliTest, ThermalPosesAndDetectionAndTheirBadInputs) {
+  RunResult r = Pptrack("thermal synth-poses --out " + Path("train"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "train" / "T"), fs::directory_iterator()),
+            25);
+  ASSERT_EQ(Pptrack("thermal synth-poses --arms-down --seed 2 --out " + Path("test")).code, 0);
+  r = Pptrack("thermal train-poses " + Path("train") + " --test " + Path("test") + " --out " +
+              Path("poses.yml"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("3 classes from 75 silhouettes"), std::string::npos) << r.out;
+  // Each test row: its own pose named in at least 23 of 25; arms down mostly rejected.
+  for (const char* pose : {"T ", "Y ", "left_arm_raised ", "arms_down "}) {
+    const std::size_t at = r.out.find(std::string("\n") + pose);
+    ASSERT_NE(at, std::string::npos) << pose << r.out;
+    std::istringstream row(r.out.substr(at + 1 + std::string(pose).size()));
+    double d[3];
+    int n = 0, named = 0, rejected = 0;
+    row >> d[0] >> d[1] >> d[2] >> n >> named >> rejected;
+    EXPECT_EQ(n, 25) << pose;
+    if (std::string(pose) == "arms_down ") {
+      EXPECT_GE(rejected, 20) << r.out;
+    } else {
+      EXPECT_GE(named, 23) << pose << r.out;
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "poses.yml"));
+
+  ASSERT_EQ(Pptrack("thermal synth s3 --frames 3 --out " + Path("s3")).code, 0);
+  r = Pptrack("thermal detect " + Path("s3") + "/img --detector warm --out " + Path("det"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("not scored"), std::string::npos) << r.out;
+  // Two people apart in frames 1 and 3; in frame 2 they cross (one region or two).
+  EXPECT_GE(CountLines(FileText(Path("det/detections.csv")), ",warm,"), 5);
+
+  auto fails = [&](const std::string& cmd, const std::string& message, int code) {
+    const RunResult b = Pptrack(cmd);
+    EXPECT_EQ(b.code, code) << cmd << "\n" << b.out;
+    EXPECT_NE(b.out.find(message), std::string::npos) << cmd << "\n" << b.out;
+  };
+  fails("thermal train-poses " + Path("none"), "not a directory", 1);
+  fs::create_directories(dir_ / "few" / "T");
+  for (int i = 0; i < 3; ++i)
+    fs::copy_file(dir_ / "train" / "T" / ("person1_rep0" + std::to_string(i + 1) + ".png"),
+                  dir_ / "few" / "T" / (std::to_string(i) + ".png"));
+  fails("thermal train-poses " + Path("few") + " --out " + Path("p.yml"), "at least 8", 1);
+  { std::ofstream(dir_ / "few" / "T" / "9.png") << "not a png"; }
+  fails("thermal train-poses " + Path("few") + " --out " + Path("p.yml"),
+        "9.png: not a readable image", 1);
+  fails("thermal train-poses " + Path("train") + " --reject 0", "--reject must be > 0", 2);
+  fails("thermal detect " + Path("s3") + " --cascade /nonexistent.xml --out " + Path("x"),
+        "not found", 1);
+  fails("thermal detect " + Path("s3") + " --detector haar --out " + Path("x"),
+        "warm, cascade or both", 2);
+  fails("thermal detect " + Path("none") + " --detector warm --out " + Path("x"), "not a directory",
+        1);
+}
+
 TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {
   RunResult d = Pptrack("config dump");
   ASSERT_EQ(d.code, 0) << d.out;

@@ -385,6 +385,7 @@ void AddThermalCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   detect->add_option("--out", args->out, "output directory")->capture_default_str();
   detect->callback([args, exit_code] { *exit_code = RunDetect(*args); });
+  AddThermalPoseCommands(thermal, exit_code);
 }
 
 }  // namespace pptrack::cli
