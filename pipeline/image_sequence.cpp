@@ -6,6 +6,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -46,11 +47,15 @@ bool WriteGroundTruthRects(const std::string& path, const std::vector<ImageBox>&
   return bool(out);
 }
 
+ImageSequence::ImageSequence() = default;
+ImageSequence::~ImageSequence() = default;
+
 std::unique_ptr<ImageSequence> ImageSequence::Open(const std::string& dir,
                                                    const GreyScaling& scaling, std::string* error) {
   std::error_code ec;
+  if (fs::is_regular_file(dir, ec)) return OpenVideo(dir, scaling, error);
   if (!fs::is_directory(dir, ec)) {
-    *error = dir + ": not a directory";
+    *error = dir + ": neither a directory of images nor a video file";
     return nullptr;
   }
   const fs::path images =
@@ -80,9 +85,57 @@ std::unique_ptr<ImageSequence> ImageSequence::Open(const std::string& dir,
   return s;
 }
 
+std::unique_ptr<ImageSequence> ImageSequence::OpenVideo(const std::string& path,
+                                                        const GreyScaling& scaling,
+                                                        std::string* error) {
+  auto s = std::unique_ptr<ImageSequence>(new ImageSequence);
+  s->scaling_ = scaling;
+  s->video_path_ = path;
+  s->video_ = std::make_unique<cv::VideoCapture>();
+  bool opened = false;
+  try {
+    opened = s->video_->open(path);
+  } catch (const cv::Exception&) {
+    opened = false;
+  }
+  if (!opened) {
+    *error = path + ": not a video OpenCV can open (and not a directory of images)";
+    return nullptr;
+  }
+  // Count the frames by grabbing them (a container's own count can be wrong), then rewind.
+  std::size_t n = 0;
+  while (s->video_->grab()) ++n;
+  if (n == 0) {
+    *error = path + ": a video without a single frame";
+    return nullptr;
+  }
+  s->video_->open(path);
+  for (std::size_t i = 0; i < n; ++i) {
+    char name[64];
+    std::snprintf(name, sizeof(name), "%s#%zu", path.c_str(), i + 1);
+    s->files_.push_back(name);
+  }
+  return s;
+}
+
 bool ImageSequence::Read(std::size_t i, cv::Mat* grey, std::string* error) {
   const std::string& f = files_.at(i);
-  const cv::Mat raw = cv::imread(f, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  cv::Mat raw;
+  if (video_) {  // frames in order; going back reopens the file and skips ahead
+    if (i < next_frame_) {
+      video_->open(video_path_);
+      next_frame_ = 0;
+    }
+    for (; next_frame_ < i; ++next_frame_) video_->grab();
+    if (!video_->read(raw)) raw.release();
+    ++next_frame_;
+    if (raw.empty()) {
+      *error = f + ": cannot decode this frame of the video";
+      return false;
+    }
+  } else {
+    raw = cv::imread(f, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  }
   if (raw.empty()) {
     *error = f + ": cannot read the image (missing, empty or not an image)";
     return false;

@@ -2,7 +2,7 @@
 /// @file Image sequences for the image-space branches (thermal): a directory of PNG / JPEG / BMP
 /// frames in name order — or its `img/` folder, the tracking benchmarks' layout — with
 /// `groundtruth_rect.txt` (one `x,y,w,h` line per frame, comma- or whitespace-separated) when
-/// there is one.
+/// there is one; or a video file (anything cv::VideoCapture decodes).
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -10,6 +10,10 @@
 #include <vector>
 
 #include "people/mean_shift.hpp"
+
+namespace cv {
+class VideoCapture;
+}
 
 namespace pptrack {
 
@@ -33,18 +37,27 @@ bool WriteGroundTruthRects(const std::string& path, const std::vector<ImageBox>&
 class ImageSequence {
  public:
   /// @brief nullptr + *error when `dir` holds no image, or its ground truth does not have one
-  /// box of 4 numbers per frame.
+  /// box of 4 numbers per frame. A regular file is opened as a video (no ground truth); its
+  /// frames are named `FILE#N`.
   static std::unique_ptr<ImageSequence> Open(const std::string& dir, const GreyScaling& scaling,
                                              std::string* error);
+  ~ImageSequence();
   std::size_t size() const { return files_.size(); }
   const std::string& file(std::size_t i) const { return files_[i]; }
   /// @brief The ground truth, empty when the sequence has none.
   const std::vector<ImageBox>& truth() const { return truth_; }
   /// @brief Frame i as 8-bit grey (colour converted, 16-bit scaled). False + *error naming the
-  /// file when it cannot be read, is empty, or differs in size from the first frame.
+  /// file when it cannot be read, is empty, or differs in size from the first frame. A video is
+  /// fastest read in order (going back reopens it).
   bool Read(std::size_t i, cv::Mat* grey, std::string* error);
 
  private:
+  ImageSequence();
+  static std::unique_ptr<ImageSequence> OpenVideo(const std::string& path,
+                                                  const GreyScaling& scaling, std::string* error);
+  std::unique_ptr<cv::VideoCapture> video_;  // set for a video file
+  std::string video_path_;
+  std::size_t next_frame_ = 0;
   std::vector<std::string> files_;
   std::vector<ImageBox> truth_;
   GreyScaling scaling_;

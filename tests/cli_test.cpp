@@ -692,7 +692,10 @@ TEST_F(CliTest, ThermalSynthTrackAndEvalAndTheirBadInputs) {
   ASSERT_TRUE(fs::exists(dir_ / "s2" / "img" / "00000120.png"));
   r = Pptrack("thermal track " + Path("s2") + " --out " + Path("t"));
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("120 frames, multi-feature tracker, lost in 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("120 frames, multi-feature tracker, locked on at frame 1 (1 lock-ons), "
+                       "tracked in 120, lost in 0"),
+            std::string::npos)
+      << r.out;
   EXPECT_EQ(CountLines(FileText(Path("t/boxes.csv")), ","), 121);
   EXPECT_EQ(cv::imread(Path("t/strip.png")).cols, 8 * 320);
   r = Pptrack("thermal eval " + Path("s2"));
@@ -740,9 +743,36 @@ TEST_F(CliTest, ThermalSynthTrackAndEvalAndTheirBadInputs) {
   { std::ofstream(dir_ / "short" / "img" / "00000010.png") << "not a png"; }
   fails("thermal track " + Path("short") + " --init 50,100,14,60 --out " + Path("x"),
         "00000010.png: cannot read the image", 1);
-  fails("thermal track " + Path("nothing") + " --out " + Path("x"), "not a directory", 1);
-  fails("thermal synth s9 --out " + Path("x"), "s1, s2 or s3", 2);
+  fails("thermal track " + Path("nothing") + " --out " + Path("x"),
+        "neither a directory of images nor a video file", 1);
+  fails("thermal synth s9 --out " + Path("x"), "s1, s2, s3 or lockon", 2);
   fails("thermal track " + Path("s2") + " --grey-bits 12 --out " + Path("x"), "grey_bits", 2);
+  fails("thermal track " + Path("s2") + " --lock-on pose --out " + Path("x"), "needs --poses", 2);
+  fails("thermal track " + Path("s2") + " --lock-on best --out " + Path("x"), "first or pose", 2);
+  fails("thermal track " + Path("s2") + " --lock-on first --init 1,2,3,4 --out " + Path("x"),
+        "exclude each other", 2);
+
+  // A video file: the same frames through cv::VideoCapture (MJPEG in AVI, lossy but close).
+  {
+    cv::VideoWriter video(Path("s2.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                          cv::Size(320, 240), false);
+    ASSERT_TRUE(video.isOpened());
+    for (int i = 1; i <= 30; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%08d.png", i);
+      video << cv::imread((dir_ / "s2" / "img" / name).string(), cv::IMREAD_GRAYSCALE);
+    }
+  }
+  const std::string gt_first = gt.substr(0, gt.find('\n'));
+  r = Pptrack("thermal track " + Path("s2.avi") + " --init " + gt_first + " --out " + Path("v"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("30 frames, multi-feature tracker, locked on at frame 1 (1 lock-ons), "
+                       "tracked in 30, lost in 0"),
+            std::string::npos)
+      << r.out;
+  { std::ofstream(Path("bad.avi")) << "not a video"; }
+  fails("thermal track " + Path("bad.avi") + " --init 1,2,30,40 --out " + Path("x"),
+        "not a video OpenCV can open", 1);
 }
 
 TEST_F(CliTest, ThermalPosesAndDetectionAndTheirBadInputs) {
@@ -772,6 +802,20 @@ TEST_F(CliTest, ThermalPosesAndDetectionAndTheirBadInputs) {
   }
   EXPECT_TRUE(fs::exists(dir_ / "poses.yml"));
 
+  // Fig. 3's flow: the person showing "T" is locked on to and tracked.
+  ASSERT_EQ(Pptrack("thermal synth lockon --frames 30 --out " + Path("lk")).code, 0);
+  r = Pptrack("thermal track " + Path("lk") + " --lock-on pose --poses " + Path("poses.yml") +
+              " --pose T --out " + Path("lkt"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("locked on at frame 1 (1 lock-ons), tracked in 30, lost in 0"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("IoU >= 0.5 in 30 of 30"), std::string::npos) << r.out;
+  r = Pptrack("thermal track " + Path("lk") + " --lock-on pose --poses " + Path("poses.yml") +
+              " --pose X --out " + Path("lkt"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("has no pose 'X'"), std::string::npos) << r.out;
+
   ASSERT_EQ(Pptrack("thermal synth s3 --frames 3 --out " + Path("s3")).code, 0);
   r = Pptrack("thermal detect " + Path("s3") + "/img --detector warm --out " + Path("det"));
   ASSERT_EQ(r.code, 0) << r.out;
@@ -798,8 +842,8 @@ TEST_F(CliTest, ThermalPosesAndDetectionAndTheirBadInputs) {
         "not found", 1);
   fails("thermal detect " + Path("s3") + " --detector haar --out " + Path("x"),
         "warm, cascade or both", 2);
-  fails("thermal detect " + Path("none") + " --detector warm --out " + Path("x"), "not a directory",
-        1);
+  fails("thermal detect " + Path("none") + " --detector warm --out " + Path("x"),
+        "neither a directory of images nor a video file", 1);
 }
 
 TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {

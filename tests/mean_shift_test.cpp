@@ -137,6 +137,7 @@ struct Goal {
   ThermalCondition condition;
   double ratio;  // multi-feature MAE <= ratio × single-feature MAE
 };
+void PrintTo(const Goal& g, std::ostream* os) { *os << "ratio " << g.ratio; }
 
 class Conditions : public ::testing::TestWithParam<Goal> {};
 
@@ -157,7 +158,10 @@ TEST_P(Conditions, MultiFeatureKeepsTheTargetWithAFractionOfTheError) {
 INSTANTIATE_TEST_SUITE_P(S1S2S3, Conditions,
                          ::testing::Values(Goal{ThermalCondition::kS1, 1.0},
                                            Goal{ThermalCondition::kS2, 0.6},
-                                           Goal{ThermalCondition::kS3, 0.5}));
+                                           Goal{ThermalCondition::kS3, 0.5}),
+                         [](const ::testing::TestParamInfo<Goal>& info) {
+                           return MakeThermalSequence(info.param.condition, 1, 1).name;
+                         });
 
 }  // namespace
 }  // namespace pptrack

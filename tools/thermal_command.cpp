@@ -14,6 +14,8 @@
 #include "people/mean_shift.hpp"
 #include "people/thermal_detect.hpp"
 #include "pipeline/image_sequence.hpp"
+#include "pipeline/pose_synth.hpp"
+#include "pipeline/thermal_plugin.hpp"
 #include "pipeline/thermal_synth.hpp"
 #include "tools/cli_common.hpp"
 
@@ -28,6 +30,8 @@ struct ThermalArgs {
   MeanShiftConfig tracker;
   std::uint64_t seed = 1;
   int frames = 120;
+  // thermal track: how the target is chosen
+  std::string lock_on, pose, poses;
   // thermal detect
   std::string detector = "both", cascade;
   WarmRegionConfig warm;
@@ -85,8 +89,10 @@ bool TrackAll(ImageSequence* seq, const std::vector<MeanShiftConfig>& configs, c
   return true;
 }
 
-// Up to 8 frames evenly spread, the tracker's box in green (red once lost), the truth in white.
-bool WriteStrip(ImageSequence* seq, const Tracked& t, const std::string& path, std::string* error) {
+// Up to 8 frames evenly spread: the track's box in green (red once lost), the truth in white,
+// while searching the people found in yellow with their pose's name.
+bool WriteStrip(ImageSequence* seq, const std::vector<ImageResult>& results,
+                const std::string& path, std::string* error) {
   const std::size_t n = std::min<std::size_t>(8, seq->size());
   std::vector<cv::Mat> tiles;
   for (std::size_t k = 0; k < n; ++k) {
@@ -96,10 +102,18 @@ bool WriteStrip(ImageSequence* seq, const Tracked& t, const std::string& path, s
     cv::cvtColor(grey, tile, cv::COLOR_GRAY2BGR);
     auto rect = [](const ImageBox& b) { return cv::Rect2f(b.x, b.y, b.width, b.height); };
     if (!seq->truth().empty()) cv::rectangle(tile, rect(seq->truth()[i]), {255, 255, 255}, 1);
-    const MeanShiftResult& r = t.frames[i];
-    cv::rectangle(tile, rect(r.box), r.lost ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 220, 0), 2);
+    const ImageResult& r = results[i];
+    for (const ImageDetection& d : r.detections) {
+      cv::rectangle(tile, rect(d.box), {0, 230, 230}, 1);
+      cv::putText(tile, d.label, {int(d.box.x), int(d.box.y) - 3}, cv::FONT_HERSHEY_SIMPLEX, 0.35,
+                  {0, 230, 230}, 1);
+    }
     char label[64];
-    std::snprintf(label, sizeof(label), "#%zu d=%.2f", i, r.distance);
+    std::snprintf(label, sizeof(label), "#%zu %s", i + 1, r.state.c_str());
+    for (const ImageTrack& t : r.tracks) {
+      cv::rectangle(tile, rect(t.box), t.lost ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 220, 0), 2);
+      std::snprintf(label, sizeof(label), "#%zu d=%.2f", i + 1, t.distance);
+    }
     cv::putText(tile, label, {4, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 220, 255}, 1);
     if (!tiles.empty() && tile.size() != tiles[0].size()) cv::resize(tile, tile, tiles[0].size());
     tiles.push_back(tile);
@@ -115,11 +129,13 @@ bool WriteStrip(ImageSequence* seq, const Tracked& t, const std::string& path, s
 
 int RunSynth(const ThermalArgs& a) {
   ThermalCondition c;
-  if (!ParseThermalCondition(a.condition, &c) || a.frames < 2) {
-    std::cerr << "pptrack thermal synth: the condition is s1, s2 or s3, --frames >= 2\n";
+  const bool lock_on = a.condition == "lockon";
+  if ((!lock_on && !ParseThermalCondition(a.condition, &c)) || a.frames < 2) {
+    std::cerr << "pptrack thermal synth: the condition is s1, s2, s3 or lockon, --frames >= 2\n";
     return 2;
   }
-  const ThermalSequence s = MakeThermalSequence(c, a.seed, a.frames);
+  const ThermalSequence s =
+      lock_on ? MakeLockOnSequence(a.seed, a.frames) : MakeThermalSequence(c, a.seed, a.frames);
   std::error_code ec;
   fs::create_directories(fs::path(a.out) / "img", ec);
   std::string error;
@@ -141,6 +157,8 @@ int RunSynth(const ThermalArgs& a) {
   return 0;
 }
 
+// `thermal track`: the plugin's flow (Fig. 3) over the sequence: lock on (a given box, the
+// first person found, or the person showing a pose), then mean-shift tracking.
 int RunTrack(const ThermalArgs& a) {
   std::string error;
   GreyScaling scaling;
@@ -149,41 +167,116 @@ int RunTrack(const ThermalArgs& a) {
     std::cerr << "pptrack thermal track: " << error << "\n";
     return 2;
   }
-  auto seq = ImageSequence::Open(a.seq, scaling, &error);
-  if (seq && !init && seq->truth().empty()) {
-    std::cerr << "pptrack thermal track: " << a.seq
-              << " has no groundtruth_rect.txt: give the target's first box with --init x,y,w,h\n";
+  ThermalPluginConfig pc;
+  pc.tracker = a.tracker;
+  pc.tracker.edge_feature = !a.single_feature;
+  PoseModel poses;
+  if (a.lock_on == "pose") {
+    pc.lock_on = LockOn::kPose;
+    pc.pose = a.pose;
+    if (a.poses.empty() || a.pose.empty() || init) {
+      std::cerr << "pptrack thermal track: --lock-on pose needs --poses MODEL (thermal "
+                   "train-poses) and --pose NAME, and no --init\n";
+      return 2;
+    }
+    if (!poses.Load(a.poses, &error)) {
+      std::cerr << "pptrack thermal track: " << error << "\n";
+      return 1;
+    }
+    const auto& cl = poses.classes();
+    if (std::none_of(cl.begin(), cl.end(), [&](const PoseClass& c) { return c.name == a.pose; })) {
+      std::cerr << "pptrack thermal track: " << a.poses << " has no pose '" << a.pose << "'\n";
+      return 2;
+    }
+  } else if (a.lock_on == "first") {
+    if (init) {
+      std::cerr << "pptrack thermal track: --lock-on first and --init exclude each other\n";
+      return 2;
+    }
+    pc.lock_on = LockOn::kFirstDetection;
+  } else if (!a.lock_on.empty()) {
+    std::cerr << "pptrack thermal track: --lock-on is first or pose\n";
     return 2;
   }
-  MeanShiftConfig config = a.tracker;
-  config.edge_feature = !a.single_feature;
-  std::vector<Tracked> runs;
-  if (!seq || !TrackAll(seq.get(), {config}, init ? *init : seq->truth()[0], &runs, &error)) {
+  auto seq = ImageSequence::Open(a.seq, scaling, &error);
+  if (!seq) {
     std::cerr << "pptrack thermal track: " << error << "\n";
     return 1;
   }
-  const Tracked& t = runs[0];
+  if (a.lock_on.empty()) {
+    if (!init && seq->truth().empty()) {
+      std::cerr << "pptrack thermal track: " << a.seq
+                << " has no groundtruth_rect.txt: give the target's first box with --init "
+                   "x,y,w,h, or --lock-on first | pose\n";
+      return 2;
+    }
+    pc.lock_on = LockOn::kGivenBox;
+    pc.box = init ? *init : seq->truth()[0];
+  }
+  if (!pc.IsValid(&error)) {
+    std::cerr << "pptrack thermal track: " << error << "\n";
+    return 2;
+  }
+  ThermalPlugin plugin(pc, &poses);
+  std::vector<ImageResult> results;
+  double ms = 0;
+  for (std::size_t i = 0; i < seq->size(); ++i) {
+    ImageFrame frame;
+    frame.stamp = double(i);
+    if (!seq->Read(i, &frame.image, &error)) {
+      std::cerr << "pptrack thermal track: " << error << " (frames before it are not written)\n";
+      return 1;
+    }
+    ImageResult r;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!plugin.Process(frame, &r, &error)) {
+      std::cerr << "pptrack thermal track: frame " << i + 1 << ": " << error << "\n";
+      return 1;
+    }
+    ms += MsSince(t0);
+    results.push_back(r);
+  }
   std::error_code ec;
   fs::create_directories(a.out, ec);
   std::ofstream csv(fs::path(a.out) / "boxes.csv");
-  csv << "frame,x,y,w,h,distance,lost\n";
-  int lost = 0;
-  for (std::size_t i = 0; i < t.frames.size(); ++i) {
-    const MeanShiftResult& r = t.frames[i];
-    csv << i + 1 << ',' << r.box.x << ',' << r.box.y << ',' << r.box.width << ',' << r.box.height
-        << ',' << r.distance << ',' << int(r.lost) << '\n';
-    lost += r.lost;
+  csv << "frame,x,y,w,h,distance,lost,state\n";
+  int lost = 0, tracked = 0, first_lock = -1, hits = 0;
+  double mae = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const ImageResult& r = results[i];
+    csv << i + 1 << ',';
+    if (r.tracks.empty()) {
+      csv << ",,,,,," << r.state << '\n';
+      continue;
+    }
+    const ImageTrack& t = r.tracks[0];
+    csv << t.box.x << ',' << t.box.y << ',' << t.box.width << ',' << t.box.height << ','
+        << t.distance << ',' << int(t.lost) << ',' << r.state << '\n';
+    lost += t.lost;
+    ++tracked;
+    if (first_lock < 0) first_lock = int(i);
+    if (!seq->truth().empty()) {
+      mae += BoxError(seq->truth()[i], t.box);
+      hits += IntersectionOverUnion(seq->truth()[i], t.box) >= 0.5;
+    }
   }
-  if (!csv || !WriteStrip(seq.get(), t, (fs::path(a.out) / "strip.png").string(), &error)) {
+  if (!csv || !WriteStrip(seq.get(), results, (fs::path(a.out) / "strip.png").string(), &error)) {
     std::cerr << "pptrack thermal track: " << (error.empty() ? a.out + ": cannot write" : error)
               << "\n";
     return 1;
   }
   std::printf(
-      "thermal track: %zu frames, %s tracker, lost in %d, %.3f ms per frame (one core); %s: "
-      "boxes.csv (frame,x,y,w,h,d(y),lost), strip.png\n",
-      t.frames.size(), a.single_feature ? "single-feature" : "multi-feature", lost, t.ms_per_frame,
+      "thermal track: %zu frames, %s tracker, locked on at frame %d (%d lock-ons), tracked in %d, "
+      "lost in %d, %.3f ms per frame (one core); %s: boxes.csv (frame,x,y,w,h,d(y),lost,state), "
+      "strip.png\n",
+      results.size(), a.single_feature ? "single-feature" : "multi-feature", first_lock + 1,
+      plugin.lock_count(), tracked, lost, ms / double(std::max<std::size_t>(1, results.size())),
       a.out.c_str());
+  if (!seq->truth().empty() && tracked > 0)
+    std::printf(
+        "against the ground truth, over the tracked frames: MAE %.2f px (Eq. 31), IoU >= "
+        "0.5 in %d of %d\n",
+        mae / tracked, hits, tracked);
   return 0;
 }
 
@@ -351,7 +444,10 @@ void AddThermalCommand(CLI::App* app, int* exit_code) {
   };
   CLI::App* synth =
       thermal->add_subcommand("synth", "Write a synthetic sequence (S1, S2, S3) with ground truth");
-  synth->add_option("condition", args->condition, "s1, s2 or s3")->required();
+  synth
+      ->add_option("condition", args->condition,
+                   "s1, s2, s3 (Table 3's conditions) or lockon (three people, two poses)")
+      ->required();
   synth->add_option("--out", args->out, "directory (img/, groundtruth_rect.txt)")->required();
   synth->add_option("--seed", args->seed)->capture_default_str();
   synth->add_option("--frames", args->frames)->capture_default_str();
@@ -364,6 +460,10 @@ void AddThermalCommand(CLI::App* app, int* exit_code) {
                     "x,y,w,h of the target in the first frame "
                     "(default: the ground truth's first box)");
   track->add_flag("--single-feature", args->single_feature, "grey only (the traditional tracker)");
+  track->add_option("--lock-on", args->lock_on,
+                    "first: the first person found; pose: the one showing --pose (Fig. 3)");
+  track->add_option("--poses", args->poses, "pose model of thermal train-poses (--lock-on pose)");
+  track->add_option("--pose", args->pose, "the pose to lock on to, e.g. T (--lock-on pose)");
   track->add_option("--out", args->out, "output directory")->capture_default_str();
   tracker_options(track);
   track->callback([args, exit_code] { *exit_code = RunTrack(*args); });
