@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "filters/validate.hpp"
 
@@ -199,6 +200,58 @@ MeanShiftResult MeanShiftTracker::Track(const cv::Mat& grey) {
   best.distance = std::sqrt(std::max(0.0, 1 - best.rho));  // Eq. (30)
   best.lost = best.distance > config_.lost_distance;
   return best;
+}
+
+bool OpenCvHistogramTracker::Init(const cv::Mat& grey, const ImageBox& box, std::string* error) {
+  if (!config_.IsValid(error)) return false;
+  const cv::Rect r = cv::Rect(int(std::round(box.x)), int(std::round(box.y)),
+                              int(std::round(box.width)), int(std::round(box.height))) &
+                     cv::Rect(0, 0, grey.cols, grey.rows);
+  if (grey.empty() || grey.type() != CV_8UC1 || r.width < 2 || r.height < 2) {
+    *error = "OpenCV tracker: an 8-bit grey image and a box inside it are needed";
+    return false;
+  }
+  const cv::Mat f = FeatureImage(grey, config_);
+  const int bins = (config_.edge_feature ? 2 : 1) << config_.grey_bits;
+  const float range[] = {0, float(bins)};
+  const float* ranges[] = {range};
+  const int channels[] = {0};
+  cv::Mat roi = f(r);
+  cv::calcHist(&roi, 1, channels, cv::Mat(), hist_, 1, &bins, ranges);
+  cv::normalize(hist_, hist_, 0, 255, cv::NORM_MINMAX);
+  window_ = r;
+  return true;
+}
+
+ImageBox OpenCvHistogramTracker::Track(const cv::Mat& grey) {
+  const cv::Mat f = FeatureImage(grey, config_);
+  const int bins = (config_.edge_feature ? 2 : 1) << config_.grey_bits;
+  const float range[] = {0, float(bins)};
+  const float* ranges[] = {range};
+  const int channels[] = {0};
+  cv::Mat back;
+  cv::calcBackProject(&f, 1, channels, hist_, back, ranges);
+  // OpenCV's camshift sample masks the back projection to plausible pixels (saturation and value
+  // ranges); the thermal counterpart: warm pixels, above the frame's mean + 1 s.d. Without it
+  // the ground's bins at the box's rim let CamShift's window grow over the whole frame.
+  cv::Scalar mean, sd;
+  cv::meanStdDev(grey, mean, sd);
+  cv::Mat warm;
+  cv::threshold(grey, warm, mean[0] + sd[0], 255, cv::THRESH_BINARY);
+  back.convertTo(back, CV_8U);  // the input's depth (16-bit bins) out; the hist is 0–255
+  back &= warm;
+  const cv::TermCriteria stop(cv::TermCriteria::EPS | cv::TermCriteria::COUNT,
+                              config_.max_iterations, config_.min_shift_px);
+  if (method_ == Method::kMeanShift) {
+    cv::meanShift(back, window_, stop);
+  } else {
+    const cv::RotatedRect rr = cv::CamShift(back, window_, stop);
+    // CamShift's own window is the next search's start; the reported box is the upright box of
+    // the ellipse it fitted.
+    const cv::Rect b = rr.boundingRect() & cv::Rect(0, 0, grey.cols, grey.rows);
+    if (b.area() > 0) return {float(b.x), float(b.y), float(b.width), float(b.height)};
+  }
+  return {float(window_.x), float(window_.y), float(window_.width), float(window_.height)};
 }
 
 }  // namespace pptrack

@@ -84,4 +84,25 @@ class MeanShiftTracker {
   cv::Size size_;
 };
 
+/// @brief OpenCV's trackers on the same feature bins, for comparison: the model is the plain
+/// histogram of the first box (cv::calcHist, scaled to 0–255, as OpenCV's camshift sample does),
+/// each frame is back-projected (cv::calcBackProject), masked to warm pixels (above the
+/// frame's mean + 1 s.d., as the sample masks by colour range), and cv::meanShift (fixed window) or
+/// cv::CamShift (window adapted to the blob's moments) run on it with the same stop rule
+/// (0.5 px or 20 iterations).
+class OpenCvHistogramTracker {
+ public:
+  enum class Method { kMeanShift, kCamShift };
+  OpenCvHistogramTracker(const MeanShiftConfig& config, Method method)
+      : config_(config), method_(method) {}
+  bool Init(const cv::Mat& grey, const ImageBox& box, std::string* error);
+  ImageBox Track(const cv::Mat& grey);
+
+ private:
+  MeanShiftConfig config_;
+  Method method_;
+  cv::Mat hist_;
+  cv::Rect window_;
+};
+
 }  // namespace pptrack

@@ -846,6 +846,16 @@ TEST_F(CliTest, ThermalPosesAndDetectionAndTheirBadInputs) {
         "neither a directory of images nor a video file", 1);
 }
 
+TEST_F(CliTest, BenchThermalPrintsEveryTrackerOnEveryCondition) {
+  const RunResult r = Pptrack("bench thermal --seeds 1 --frames 12 --repeats 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* s : {"S1 ", "S2 ", "S3 "})
+    for (const char* t : {"pptrack mean shift, multi-feature", "cv::meanShift, single-feature",
+                          "cv::CamShift, multi-feature"})
+      EXPECT_NE(r.out.find(std::string(s) + "  " + t), std::string::npos) << s << t << r.out;
+  EXPECT_EQ(Pptrack("bench thermal --frames 1").code, 2);
+}
+
 TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {
   RunResult d = Pptrack("config dump");
   ASSERT_EQ(d.code, 0) << d.out;

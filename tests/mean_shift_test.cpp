@@ -163,5 +163,37 @@ INSTANTIATE_TEST_SUITE_P(S1S2S3, Conditions,
                            return MakeThermalSequence(info.param.condition, 1, 1).name;
                          });
 
+// Against OpenCV's trackers on the same feature bins (cv::calcBackProject, masked to warm
+// pixels, then cv::meanShift with the same stop rule; `pptrack bench thermal` prints all six
+// trackers). Measured, seed 1: S1 ours 9.2 px vs cv 4.0, S2 8.2 vs 4.3 (its fixed window suits
+// people who keep their size; ours adapts the scale and wanders a few pixels vertically),
+// S3 ours 9.4 while cv::meanShift follows the crossing person (error over 30 px).
+TEST(MeanShiftVsOpenCv, KeepsTheTargetWhereCvMeanShiftLosesItAndStaysNearItElsewhere) {
+  for (ThermalCondition c : {ThermalCondition::kS1, ThermalCondition::kS2, ThermalCondition::kS3}) {
+    const ThermalSequence s = MakeThermalSequence(c, 1, 120);
+    const SequenceRun ours = TrackSequence(s, true);
+    MeanShiftConfig config;
+    OpenCvHistogramTracker cv_tracker(config, OpenCvHistogramTracker::Method::kMeanShift);
+    std::string error;
+    ASSERT_TRUE(cv_tracker.Init(s.frames[0], s.truth[0], &error)) << error;
+    SequenceRun theirs;
+    for (std::size_t k = 1; k < s.frames.size(); ++k) {
+      const double e = BoxError(s.truth[k], cv_tracker.Track(s.frames[k]));
+      theirs.mae += e / double(s.frames.size() - 1);
+      theirs.worst = std::max(theirs.worst, e);
+    }
+    std::printf("%s: MAE pptrack %.2f px (worst %.1f), cv::meanShift %.2f px (worst %.1f)\n",
+                s.name.c_str(), ours.mae, ours.worst, theirs.mae, theirs.worst);
+    EXPECT_LT(ours.worst, 30.0) << s.name;
+    if (c == ThermalCondition::kS3) {
+      EXPECT_GT(theirs.worst, 30.0) << "cv::meanShift is drawn to the crossing person";
+      EXPECT_LT(2 * ours.mae, theirs.mae);
+    } else {
+      EXPECT_LT(theirs.worst, 30.0) << s.name;
+      EXPECT_LT(ours.mae, 2.5 * theirs.mae) << s.name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pptrack

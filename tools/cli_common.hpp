@@ -85,5 +85,6 @@ void AddMapBench(CLI::App* bench, int* exit_code);
 void AddFollowBench(CLI::App* bench, int* exit_code);
 void AddSoakBench(CLI::App* bench, int* exit_code);
 void AddClusteringBench(CLI::App* bench, int* exit_code);
+void AddThermalBench(CLI::App* bench, int* exit_code);
 
 }  // namespace pptrack::cli
