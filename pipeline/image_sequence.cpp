@@ -118,56 +118,77 @@ std::unique_ptr<ImageSequence> ImageSequence::OpenVideo(const std::string& path,
   return s;
 }
 
-bool ImageSequence::Read(std::size_t i, cv::Mat* grey, std::string* error) {
+bool ImageSequence::ReadRaw(std::size_t i, cv::Mat* raw, std::string* error) {
   const std::string& f = files_.at(i);
-  cv::Mat raw;
   if (video_) {  // frames in order; going back reopens the file and skips ahead
     if (i < next_frame_) {
       video_->open(video_path_);
       next_frame_ = 0;
     }
     for (; next_frame_ < i; ++next_frame_) video_->grab();
-    if (!video_->read(raw)) raw.release();
+    if (!video_->read(*raw)) raw->release();
     ++next_frame_;
-    if (raw.empty()) {
+    if (raw->empty()) {
       *error = f + ": cannot decode this frame of the video";
       return false;
     }
   } else {
-    raw = cv::imread(f, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    *raw = cv::imread(f, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
   }
-  if (raw.empty()) {
+  if (raw->empty()) {
     *error = f + ": cannot read the image (missing, empty or not an image)";
     return false;
   }
-  cv::Mat one;
+  if (size_.empty()) size_ = raw->size();
+  if (raw->size() != size_) {
+    *error = f + ": " + std::to_string(raw->cols) + "x" + std::to_string(raw->rows) +
+             ", but the sequence's first frame is " + std::to_string(size_.width) + "x" +
+             std::to_string(size_.height);
+    return false;
+  }
+  return true;
+}
+
+bool ImageSequence::To8Bit(const std::string& f, cv::Mat image, cv::Mat* out, std::string* error) {
+  if (image.depth() == CV_16U) {  // radiometric: a fixed range, or the first frame's own
+    if (!scaling_.low || !scaling_.high) {
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(image.reshape(1), &lo, &hi);
+      scaling_.low = lo, scaling_.high = std::max(hi, lo + 1);
+    }
+    const double scale = 255.0 / (*scaling_.high - *scaling_.low);
+    image.convertTo(*out, CV_8U, scale, -*scaling_.low * scale);
+    return true;
+  }
+  if (image.depth() == CV_8U) {
+    *out = image;
+    return true;
+  }
+  *error = f + ": neither 8- nor 16-bit";
+  return false;
+}
+
+bool ImageSequence::Read(std::size_t i, cv::Mat* grey, std::string* error) {
+  cv::Mat raw, one;
+  if (!ReadRaw(i, &raw, error)) return false;
   if (raw.channels() == 3)
     cv::cvtColor(raw, one, cv::COLOR_BGR2GRAY);
   else if (raw.channels() == 4)
     cv::cvtColor(raw, one, cv::COLOR_BGRA2GRAY);
   else
     one = raw;
-  if (one.depth() == CV_16U) {  // radiometric: a fixed range, or the first frame's own
-    if (!scaling_.low || !scaling_.high) {
-      double lo = 0, hi = 0;
-      cv::minMaxLoc(one, &lo, &hi);
-      scaling_.low = lo, scaling_.high = std::max(hi, lo + 1);
-    }
-    const double scale = 255.0 / (*scaling_.high - *scaling_.low);
-    one.convertTo(*grey, CV_8U, scale, -*scaling_.low * scale);
-  } else if (one.depth() == CV_8U) {
-    *grey = one;
-  } else {
-    *error = f + ": neither 8- nor 16-bit";
-    return false;
-  }
-  if (size_.empty()) size_ = grey->size();
-  if (grey->size() != size_) {
-    *error = f + ": " + std::to_string(grey->cols) + "x" + std::to_string(grey->rows) +
-             ", but the sequence's first frame is " + std::to_string(size_.width) + "x" +
-             std::to_string(size_.height);
-    return false;
-  }
+  return To8Bit(files_[i], one, grey, error);
+}
+
+bool ImageSequence::ReadColour(std::size_t i, cv::Mat* bgr, std::string* error) {
+  cv::Mat raw, eight;
+  if (!ReadRaw(i, &raw, error) || !To8Bit(files_[i], raw, &eight, error)) return false;
+  if (eight.channels() == 1)
+    cv::cvtColor(eight, *bgr, cv::COLOR_GRAY2BGR);
+  else if (eight.channels() == 4)
+    cv::cvtColor(eight, *bgr, cv::COLOR_BGRA2BGR);
+  else
+    *bgr = eight;
   return true;
 }
 

@@ -50,11 +50,15 @@ class ImageSequence {
   /// file when it cannot be read, is empty, or differs in size from the first frame. A video is
   /// fastest read in order (going back reopens it).
   bool Read(std::size_t i, cv::Mat* grey, std::string* error);
+  /// @brief Frame i as 8-bit BGR (grey frames repeated in the three channels), the same checks.
+  bool ReadColour(std::size_t i, cv::Mat* bgr, std::string* error);
 
  private:
   ImageSequence();
   static std::unique_ptr<ImageSequence> OpenVideo(const std::string& path,
                                                   const GreyScaling& scaling, std::string* error);
+  bool ReadRaw(std::size_t i, cv::Mat* raw, std::string* error);
+  bool To8Bit(const std::string& f, cv::Mat image, cv::Mat* out, std::string* error);
   std::unique_ptr<cv::VideoCapture> video_;  // set for a video file
   std::string video_path_;
   std::size_t next_frame_ = 0;

@@ -27,7 +27,7 @@ pptrack_test(hog_classifier_test pptrack_pipeline ${PCL_PEOPLE_LIBRARIES})
 pptrack_test(pcd_source_test pptrack_pipeline ${PCL_IO_LIBRARIES})
 pptrack_test(people_detector_test pptrack_pipeline pptrack_pcl_reference)
 pptrack_test(cli_test pptrack_pipeline ${PCL_IO_LIBRARIES} nlohmann_json::nlohmann_json
-  opencv_core opencv_videoio opencv_imgcodecs)
+  opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs)
 add_dependencies(cli_test pptrack)
 pptrack_test(simulator_test pptrack_pipeline)
 pptrack_test(tracking_test pptrack_people opencv_core opencv_imgproc)
@@ -41,3 +41,4 @@ pptrack_test(mean_shift_test pptrack_pipeline opencv_core opencv_imgproc opencv_
 pptrack_test(thermal_detect_test pptrack_pipeline opencv_core opencv_imgcodecs)
 pptrack_test(pose_test pptrack_pipeline opencv_core opencv_imgproc)
 pptrack_test(thermal_plugin_test pptrack_pipeline opencv_core opencv_imgproc)
+pptrack_test(fixed_camera_test pptrack_pipeline opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)

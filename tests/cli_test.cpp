@@ -13,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <sstream>
 #include <thread>
@@ -854,6 +855,66 @@ TEST_F(CliTest, BenchThermalPrintsEveryTrackerOnEveryCondition) {
                           "cv::CamShift, multi-feature"})
       EXPECT_NE(r.out.find(std::string(s) + "  " + t), std::string::npos) << s << t << r.out;
   EXPECT_EQ(Pptrack("bench thermal --frames 1").code, 2);
+}
+
+TEST_F(CliTest, FixedCamFindsBlobsWithMapPositionsAndRefusesBadCalibrations) {
+  // A short video: a static textured scene, empty for 20 frames, then one person walking in.
+  {
+    cv::VideoWriter video(Path("cam.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                          cv::Size(320, 240), true);
+    ASSERT_TRUE(video.isOpened());
+    for (int k = 0; k < 40; ++k) {
+      cv::Mat img(240, 320, CV_8UC3);
+      for (int v = 0; v < img.rows; ++v)
+        for (int u = 0; u < img.cols; ++u)
+          img.at<cv::Vec3b>(v, u) = cv::Vec3b(uchar(90 + (u * 7 + v * 3) % 40), 120, 100);
+      if (k >= 20) cv::rectangle(img, cv::Rect(20 + 4 * (k - 20), 80, 20, 60), {40, 40, 200}, -1);
+      video << img;
+    }
+  }
+  std::ofstream(Path("calib.yaml"))
+      << "cameras:\n  - name: c\n    pairs: [[0,0,0,0], [320,0,3.2,0], "
+         "[320,240,3.2,2.4], [0,240,0,2.4]]\n";
+  RunResult r = Pptrack("fixedcam " + Path("cam.avi") + " --calib " + Path("calib.yaml") +
+                        " --out " + Path("fc"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("40 frames"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("map positions from the calibration"), std::string::npos) << r.out;
+  // The person's rows: its feet at v = 140, so map y = 1.4 m.
+  const std::string csv = FileText(Path("fc/blobs.csv"));
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    double f, x, y, w, h, cu, cv_, mx, my;
+    char c;
+    std::istringstream ss(line);
+    ASSERT_TRUE(ss >> f >> c >> x >> c >> y >> c >> w >> c >> h >> c >> cu >> c >> cv_ >> c >> mx >>
+                c >> my)
+        << line;
+    EXPECT_GE(f, 21) << "nothing before the person enters";
+    EXPECT_NEAR(my, 1.4, 0.1) << line;
+    EXPECT_NEAR(mx, cu / 100, 1e-3) << line;
+    ++rows;
+  }
+  EXPECT_GE(rows, 15);
+  EXPECT_TRUE(fs::exists(dir_ / "fc" / "strip.png"));
+
+  auto fails = [&](const std::string& cmd, const std::string& message, int code) {
+    const RunResult b = Pptrack(cmd);
+    EXPECT_EQ(b.code, code) << cmd << "\n" << b.out;
+    EXPECT_NE(b.out.find(message), std::string::npos) << cmd << "\n" << b.out;
+  };
+  std::ofstream(Path("three.yaml")) << "cameras:\n  - name: c\n    pairs: [[0,0,0,0], [1,0,1,0], "
+                                       "[1,1,1,1]]\n";
+  fails("fixedcam " + Path("cam.avi") + " --calib " + Path("three.yaml"), "at least 4 are needed",
+        1);
+  fails("fixedcam " + Path("cam.avi") + " --calib " + Path("calib.yaml") + " --camera x",
+        "has no camera 'x'", 2);
+  fails("fixedcam " + Path("nothing.avi"), "neither a directory of images nor a video file", 1);
+  fails("fixedcam", "give a video file", 2);
+  fails("fixedcam eval " + Path("nothing"), "cannot read", 1);
 }
 
 TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {

@@ -80,6 +80,7 @@ void AddPlanCommand(CLI::App* app, int* exit_code);
 void AddConfigCommand(CLI::App* app, int* exit_code);
 void AddReportCommand(CLI::App* app, int* exit_code);
 void AddThermalCommand(CLI::App* app, int* exit_code);
+void AddFixedCamCommand(CLI::App* app, int* exit_code);
 void AddThermalPoseCommands(CLI::App* thermal, int* exit_code);  ///< synth-poses, train-poses
 void AddMapBench(CLI::App* bench, int* exit_code);
 void AddFollowBench(CLI::App* bench, int* exit_code);
