@@ -32,8 +32,12 @@ void ColorHistogram::Blend(const ColorHistogram& other, float rate) {
   for (int i = 0; i < kBins; ++i) bins[i] = (1 - rate) * bins[i] + rate * other.bins[i];
 }
 
-ColorHistogram ComputeColorHistogram(const RgbImage& image, const ImageBox& box, const float* depth,
-                                     float person_z_m, float depth_tolerance_m) {
+namespace {
+
+// Eq. (4) of cooperative-surveillance.txt / Comaniciu et al.: each pixel of the ellipse inscribed
+// in `box` for which keep(u, v) holds adds the Epanechnikov profile 1 − r² to its bin.
+template <class Keep>
+ColorHistogram Accumulate(const RgbImage& image, const ImageBox& box, Keep keep) {
   ColorHistogram h;
   if (image.empty() || !(box.width > 1) || !(box.height > 1)) return h;
   const float cx = box.x + box.width / 2, cy = box.y + box.height / 2;
@@ -46,11 +50,7 @@ ColorHistogram ComputeColorHistogram(const RgbImage& image, const ImageBox& box,
     const float dy = (v - cy) / ay;
     for (int u = u0; u <= u1; ++u) {
       const float dx = (u - cx) / ax, r2 = dx * dx + dy * dy;
-      if (r2 >= 1.0f) continue;
-      if (depth) {
-        const float z = depth[std::size_t(v) * image.width + u];
-        if (!(std::fabs(z - person_z_m) <= depth_tolerance_m)) continue;
-      }
+      if (r2 >= 1.0f || !keep(u, v)) continue;
       const std::uint8_t* px = image.At(u, v);
       const float k = 1.0f - r2;  // Epanechnikov profile
       h.bins[ColorHistogram::BinOf(px[0], px[1], px[2])] += k;
@@ -60,6 +60,23 @@ ColorHistogram ComputeColorHistogram(const RgbImage& image, const ImageBox& box,
   if (h.mass > 0)
     for (float& b : h.bins) b /= h.mass;
   return h;
+}
+
+}  // namespace
+
+ColorHistogram ComputeColorHistogram(const RgbImage& image, const ImageBox& box, const float* depth,
+                                     float person_z_m, float depth_tolerance_m) {
+  if (!depth) return Accumulate(image, box, [](int, int) { return true; });
+  return Accumulate(image, box, [&](int u, int v) {
+    const float z = depth[std::size_t(v) * image.width + u];
+    return std::fabs(z - person_z_m) <= depth_tolerance_m;
+  });
+}
+
+ColorHistogram ComputeMaskedColorHistogram(const RgbImage& image, const ImageBox& box,
+                                           const std::uint8_t* mask) {
+  return Accumulate(image, box,
+                    [&](int u, int v) { return mask[std::size_t(v) * image.width + u] != 0; });
 }
 
 float BhattacharyyaCoefficient(const ColorHistogram& p, const ColorHistogram& q) {

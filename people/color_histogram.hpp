@@ -30,6 +30,12 @@ ColorHistogram ComputeColorHistogram(const RgbImage& image, const ImageBox& box,
                                      const float* depth = nullptr, float person_z_m = 0.0f,
                                      float depth_tolerance_m = 0.4f);
 
+/// @brief The same over the pixels whose `mask` (row-major, the image's size) is non-zero: a
+/// segmented person's colour model without the background around it (cooperative-surveillance
+/// Eq. 4, the hand-off's model of a fixed camera's blob).
+ColorHistogram ComputeMaskedColorHistogram(const RgbImage& image, const ImageBox& box,
+                                           const std::uint8_t* mask);
+
 /// @brief Bhattacharyya coefficient ρ = Σ √(p_i q_i) (Eq. 16).
 float BhattacharyyaCoefficient(const ColorHistogram& p, const ColorHistogram& q);
 /// @brief Bhattacharyya distance d = √(1 − ρ) (Eq. 17).
