@@ -234,7 +234,9 @@ TEST(Tracker, CrossingPeopleKeepTheirIdentities) {
     const TrackerFrame f = tracker.Update(t, d, kNever, kAlways);
     const auto ids = TrackIdsOf(f);
     if (k == 10) first = ids;
-    if (k > 10) EXPECT_EQ(ids, first) << "frame " << k;
+    if (k > 10) {
+      EXPECT_EQ(ids, first) << "frame " << k;
+    }
   }
 }
 
@@ -254,7 +256,9 @@ TEST(Tracker, LookAlikesAreKeptApartByMotion) {
     for (const auto& r : f.tracks)
       if (r.detection >= 0) by_side[d[r.detection].position.y() > 0.3f] = r.id;
     if (k == 10) first = by_side;
-    if (k > 10) EXPECT_EQ(by_side, first) << "frame " << k;
+    if (k > 10) {
+      EXPECT_EQ(by_side, first) << "frame " << k;
+    }
   }
 }
 
@@ -321,7 +325,9 @@ TEST(Tracker, OccludedTracksCoastWithoutColour) {
       EXPECT_EQ(f.tracks[0].state, TrackState::kOccluded);
       occluded_seen = true;
     }
-    if (k > 60) EXPECT_EQ(f.tracks[0].state, TrackState::kConfirmed);
+    if (k > 60) {
+      EXPECT_EQ(f.tracks[0].state, TrackState::kConfirmed);
+    }
   }
   EXPECT_TRUE(occluded_seen);
 }
@@ -414,7 +420,9 @@ TEST(Tracker, AnOccludedTrackDoesNotTakeSomeoneInFullViewOfAnotherColour) {
     const TrackerFrame f = tracker.Update(t, d, behind, kAlways);
     if (k == 20) target = f.target_id;
     for (const auto& r : f.tracks)
-      if (r.id == target && hidden) EXPECT_EQ(r.detection, -1) << "frame " << k;
+      if (r.id == target && hidden) {
+        EXPECT_EQ(r.detection, -1) << "frame " << k;
+      }
     if (k > 75) {
       const auto it = std::find_if(f.tracks.begin(), f.tracks.end(),
                                    [&](const TrackReport& r) { return r.id == target; });
@@ -450,14 +458,18 @@ TEST(Tracker, PartialViewsKeepATrackButNeverStartOrRecoverOne) {
     if (target < 0) target = f.target_id;
     for (const auto& r : f.tracks) {
       EXPECT_EQ(r.id, 1) << "frame " << k << ": partial views started a track";
-      if (r.detection >= 0) EXPECT_NE(d[r.detection].color.bins, Solid(30, 200, 30).bins) << k;
+      if (r.detection >= 0) {
+        EXPECT_NE(d[r.detection].color.bins, Solid(30, 200, 30).bins) << k;
+      }
     }
     if (t > 1.0f && t < 5.0f) {
       ASSERT_EQ(f.tracks.size(), 1u) << k;
       EXPECT_EQ(f.tracks[0].state, TrackState::kConfirmed) << "frame " << k;
       EXPECT_LT((f.tracks[0].x.head<2>() - me).norm(), 0.1f) << "frame " << k;
     }
-    if (t > 6.0f) EXPECT_TRUE(f.target_lost) << "frame " << k << ": only a full view recovers";
+    if (t > 6.0f) {
+      EXPECT_TRUE(f.target_lost) << "frame " << k << ": only a full view recovers";
+    }
   }
   EXPECT_EQ(target, 1);
 }
