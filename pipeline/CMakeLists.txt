@@ -3,10 +3,11 @@ add_library(pptrack_pipeline STATIC
   synthetic_scene.cpp sim_render.cpp scenario.cpp simulator.cpp real_people.cpp source.cpp
   people_tracking.cpp mot_eval.cpp mot_io.cpp navigation.cpp tum_source.cpp report.cpp
   openni2_source.cpp thermal_synth.cpp image_sequence.cpp pose_synth.cpp
-  image_plugin.cpp thermal_plugin.cpp fixed_camera.cpp surveillance.cpp)
+  image_plugin.cpp thermal_plugin.cpp fixed_camera.cpp surveillance.cpp
+  mqtt_link.cpp)
 target_link_libraries(pptrack_pipeline PUBLIC pptrack_mapping pptrack_people pptrack_filters
   Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE nlohmann_json::nlohmann_json yaml-cpp PkgConfig::MOSQUITTO opencv_core opencv_imgproc opencv_imgcodecs
           opencv_videoio opencv_calib3d
           ${PCL_IO_LIBRARIES})
 target_include_directories(pptrack_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
