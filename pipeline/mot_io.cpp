@@ -1,5 +1,6 @@
 #include "pipeline/mot_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -80,6 +81,34 @@ bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::st
         return true;
       },
       error);
+}
+
+bool ReadMotChallengeBoxes(const std::string& path, std::map<int, std::vector<ImageBox>>* truth,
+                           std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot read";
+    return false;
+  }
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty()) continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ss(line);
+    double v[9];
+    int got = 0;
+    while (got < 9 && ss >> v[got]) ++got;
+    if (got < 6) {
+      *error =
+          path + ":" + std::to_string(line_no) + ": expected frame,id,x,y,w,h[,conf,class,vis]";
+      return false;
+    }
+    const bool considered = got < 8 || (v[6] == 1 && v[7] == 1);
+    if (considered)  // MOT boxes are 1-based
+      (*truth)[int(v[0])].push_back({float(v[2] - 1), float(v[3] - 1), float(v[4]), float(v[5])});
+  }
+  return true;
 }
 
 }  // namespace pptrack

@@ -1,7 +1,9 @@
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
+#include "people/camera.hpp"
 #include "pipeline/mot_eval.hpp"
 
 namespace pptrack {
@@ -14,5 +16,11 @@ bool ReadGroundTruthCsv(const std::string& path, float min_visible, std::vector<
 
 /// @brief tracks_mot.csv (`frame,id,x,y,is_target`), as `pptrack track` writes it.
 bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::string* error);
+
+/// @brief A MOTChallenge ground truth (`gt/gt.txt`: frame,id,x,y,w,h[,conf,class,visibility],
+/// boxes 1-based): frame → the boxes of the people it counts (conf 1 and class 1, pedestrians;
+/// every box when the file has no class column). False + *error naming a malformed line.
+bool ReadMotChallengeBoxes(const std::string& path, std::map<int, std::vector<ImageBox>>* truth,
+                           std::string* error);
 
 }  // namespace pptrack

@@ -14,6 +14,7 @@
 #include <random>
 
 #include "people/thermal_detect.hpp"
+#include "pipeline/mot_io.hpp"
 #include "test_util.hpp"
 
 namespace pptrack {
@@ -170,15 +171,9 @@ TEST(FixedCameraMot17, HogFindsAThirdOfThePedestriansMostlyRightly) {
   PPTRACK_REQUIRE_DATA(gt, "fixedcam/MOT17-04/gt/gt.txt");
   const std::string dir = gt.substr(0, gt.size() - std::string("/gt/gt.txt").size());
   std::map<int, std::vector<ImageBox>> truth;
-  std::ifstream in(gt);
-  for (std::string line; std::getline(in, line);) {
-    int frame, id, conf, cls;
-    float x, y, w, h;
-    if (std::sscanf(line.c_str(), "%d,%d,%f,%f,%f,%f,%d,%d", &frame, &id, &x, &y, &w, &h, &conf,
-                    &cls) == 8 &&
-        conf == 1 && cls == 1)
-      truth[frame].push_back({x - 1, y - 1, w, h});
-  }
+  std::string error;
+  ASSERT_TRUE(ReadMotChallengeBoxes(gt, &truth, &error)) << error;
+  EXPECT_EQ(truth[1].size(), 42u) << "considered pedestrians of frame 1";
   HogPeopleDetector hog(1.0);
   DetectionScore s;
   for (int frame : {1, 8}) {  // two of the eight frames keep the test short

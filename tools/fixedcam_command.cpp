@@ -16,6 +16,7 @@
 #include "people/thermal_detect.hpp"
 #include "pipeline/fixed_camera.hpp"
 #include "pipeline/image_sequence.hpp"
+#include "pipeline/mot_io.hpp"
 #include "tools/cli_common.hpp"
 
 namespace fs = std::filesystem;
@@ -139,40 +140,11 @@ int RunFixedCam(const FixedCamArgs& a) {
   return 0;
 }
 
-// MOT ground truth: frame → boxes of considered pedestrians (conf 1, class 1).
-bool ReadMotTruth(const std::string& path, std::map<int, std::vector<ImageBox>>* truth,
-                  std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot read";
-    return false;
-  }
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (line.empty()) continue;
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream ss(line);
-    double v[9];
-    int got = 0;
-    while (got < 9 && ss >> v[got]) ++got;
-    if (got < 6) {
-      *error =
-          path + ":" + std::to_string(line_no) + ": expected frame,id,x,y,w,h[,conf,class,vis]";
-      return false;
-    }
-    const bool considered = got < 8 || (v[6] == 1 && v[7] == 1);
-    if (considered)  // MOT boxes are 1-based
-      (*truth)[int(v[0])].push_back({float(v[2] - 1), float(v[3] - 1), float(v[4]), float(v[5])});
-  }
-  return true;
-}
-
 int RunFixedCamEval(const FixedCamArgs& a) {
   std::string error;
   std::map<int, std::vector<ImageBox>> truth;
   const fs::path root(a.source);
-  if (!ReadMotTruth((root / "gt" / "gt.txt").string(), &truth, &error)) {
+  if (!ReadMotChallengeBoxes((root / "gt" / "gt.txt").string(), &truth, &error)) {
     std::cerr << "pptrack fixedcam eval: " << error << "\n";
     return 1;
   }
