@@ -2,7 +2,8 @@
 # - normal build: linked with replay_main.cpp and run by CTest over the target's seed corpus and
 #   the inputs of past findings (corpus/TARGET/), so every finding stays a regression test;
 # - PPTRACK_FUZZ=ON (clang, scripts/fuzz): linked with libFuzzer.
-set(PPTRACK_FUZZ_TARGETS pcd config poses ground_truth tracks octomap spec)
+set(PPTRACK_FUZZ_TARGETS pcd config poses ground_truth tracks octomap spec voc rects calib tags
+    handoff mot_gt)
 set(fuzz_libs_pcd pptrack_pipeline ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES})
 set(fuzz_libs_config pptrack_commands)
 set(fuzz_libs_poses pptrack_pipeline)
@@ -10,6 +11,12 @@ set(fuzz_libs_ground_truth pptrack_pipeline)
 set(fuzz_libs_tracks pptrack_pipeline)
 set(fuzz_libs_octomap pptrack_mapping)
 set(fuzz_libs_spec pptrack_commands)
+set(fuzz_libs_voc pptrack_people)
+set(fuzz_libs_rects pptrack_pipeline)
+set(fuzz_libs_calib pptrack_pipeline)
+set(fuzz_libs_tags pptrack_pipeline)
+set(fuzz_libs_handoff pptrack_pipeline)
+set(fuzz_libs_mot_gt pptrack_pipeline)
 
 foreach(target IN LISTS PPTRACK_FUZZ_TARGETS)
   set(exe fuzz_${target})
@@ -24,5 +31,5 @@ foreach(target IN LISTS PPTRACK_FUZZ_TARGETS)
                          ENVIRONMENT "TMPDIR=${CMAKE_BINARY_DIR}")
   endif()
   target_link_libraries(${exe} PRIVATE ${fuzz_libs_${target}})
-  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
 endforeach()

@@ -1,0 +1,1 @@
+<annotation><object><name>person</name><bndbox><xmin>1</xmin><ymin>2</ymin><xmax>3</xmax><ymax>9</ymax></bndbox></object></annotation>
