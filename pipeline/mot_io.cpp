@@ -104,6 +104,13 @@ bool ReadMotChallengeBoxes(const std::string& path, std::map<int, std::vector<Im
           path + ":" + std::to_string(line_no) + ": expected frame,id,x,y,w,h[,conf,class,vis]";
       return false;
     }
+    if (!(v[0] >= 0 && v[0] <= 1e8 && v[0] == std::floor(v[0])) ||
+        !std::all_of(v + 1, v + got,
+                     [](double x) { return std::isfinite(x) && std::abs(x) < 1e7; })) {
+      *error = path + ":" + std::to_string(line_no) +
+               ": a frame number that is not a whole number in [0, 1e8], or a field out of range";
+      return false;
+    }
     const bool considered = got < 8 || (v[6] == 1 && v[7] == 1);
     if (considered)  // MOT boxes are 1-based
       (*truth)[int(v[0])].push_back({float(v[2] - 1), float(v[3] - 1), float(v[4]), float(v[5])});
