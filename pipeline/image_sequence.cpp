@@ -94,7 +94,9 @@ std::unique_ptr<ImageSequence> ImageSequence::OpenVideo(const std::string& path,
   s->video_ = std::make_unique<cv::VideoCapture>();
   bool opened = false;
   try {
-    opened = s->video_->open(path);
+    // FFmpeg only: letting OpenCV try every backend on a file that is no video also runs
+    // GStreamer and camera probes, which print warnings and leak (LeakSanitizer, libusb).
+    opened = s->video_->open(path, cv::CAP_FFMPEG);
   } catch (const cv::Exception&) {
     opened = false;
   }
@@ -109,7 +111,7 @@ std::unique_ptr<ImageSequence> ImageSequence::OpenVideo(const std::string& path,
     *error = path + ": a video without a single frame";
     return nullptr;
   }
-  s->video_->open(path);
+  s->video_->open(path, cv::CAP_FFMPEG);
   for (std::size_t i = 0; i < n; ++i) {
     char name[64];
     std::snprintf(name, sizeof(name), "%s#%zu", path.c_str(), i + 1);
@@ -122,7 +124,7 @@ bool ImageSequence::ReadRaw(std::size_t i, cv::Mat* raw, std::string* error) {
   const std::string& f = files_.at(i);
   if (video_) {  // frames in order; going back reopens the file and skips ahead
     if (i < next_frame_) {
-      video_->open(video_path_);
+      video_->open(video_path_, cv::CAP_FFMPEG);
       next_frame_ = 0;
     }
     for (; next_frame_ < i; ++next_frame_) video_->grab();
