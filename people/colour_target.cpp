@@ -21,7 +21,8 @@ bool StochasticSearchConfig::IsValid(std::string* error) const {
 SearchResult StochasticTargetSearch(const RgbImage& image, const ColorHistogram& model,
                                     const StochasticSearchConfig& c, std::mt19937* rng) {
   SearchResult r;
-  if (image.empty()) return r;
+  std::string invalid;
+  if (image.empty() || !c.IsValid(&invalid)) return r;  // (fewer than 3 regions: no μ, σ)
   std::uniform_real_distribution<float> U(0, 1);
   std::vector<ImageBox> regions(std::size_t(c.regions));
   std::vector<double> b(regions.size());

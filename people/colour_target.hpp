@@ -32,7 +32,8 @@ struct SearchResult {
 };
 
 /// @brief §3.2: Nr ellipses with random centres and sizes (fixed 3.5 : 1), the Bhattacharyya
-/// distance B_i (Eq. 5) of each one's histogram to `model`, those below μ − 2σ averaged.
+/// distance B_i (Eq. 5) of each one's histogram to `model`, those below μ − 2σ averaged. Not
+/// found for an empty image or an invalid config.
 SearchResult StochasticTargetSearch(const RgbImage& image, const ColorHistogram& model,
                                     const StochasticSearchConfig& config, std::mt19937* rng);
 

@@ -75,7 +75,8 @@ bool ReadCalibration(const std::string& path, std::vector<CameraCalibration>* ca
 
 bool FixedCameraPlugin::DoProcess(const ImageFrame& frame, ImageResult* result,
                                   std::string* error) {
-  if (!config_.IsValid(error)) return false;
+  if (!checked_ && !config_.IsValid(error)) return false;  // once: it does not change
+  checked_ = true;
   for (const ImageBox& b : blobs_.Apply(frame.image)) {
     ImageDetection d;
     d.box = b;

@@ -48,6 +48,7 @@ class FixedCameraPlugin : public ImagePlugin {
   BlobConfig config_;
   std::string camera_;
   BlobDetector blobs_;
+  bool checked_ = false;  // the config was found valid
 };
 
 }  // namespace pptrack

@@ -37,7 +37,7 @@ bool ThermalPlugin::Lock(const cv::Mat& grey, const ImageBox& box, ImageResult* 
 }
 
 bool ThermalPlugin::DoProcess(const ImageFrame& frame, ImageResult* result, std::string* error) {
-  if (!config_.IsValid(error)) return false;
+  if (first_frame_ && !config_.IsValid(error)) return false;  // once: it does not change
   if (config_.lock_on == LockOn::kPose && (!poses_ || poses_->classes().empty())) {
     *error = "thermal: lock-on by pose needs a trained pose model";
     return false;

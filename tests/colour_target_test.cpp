@@ -74,9 +74,11 @@ TEST(StochasticSearch, FindsTheHandedOverPersonAndNotALookAlikeOrAnEmptyView) {
   }
   EXPECT_LE(false_found, 1);
   StochasticSearchConfig bad;
-  bad.regions = 1;
+  bad.regions = 0;
   std::string e;
   EXPECT_FALSE(bad.IsValid(&e));
+  std::mt19937 rng(1);
+  EXPECT_FALSE(StochasticTargetSearch(View(160, 0), model, bad, &rng).found) << "no regions";
 }
 
 // (Where another person passes right behind the target, the background around its head and

@@ -22,7 +22,7 @@ namespace {
 
 // A textured static scene, two people walking across and a shadow-like darker patch moving with
 // one of them; camera noise.
-cv::Mat Scene(int k, std::mt19937* rng, std::vector<ImageBox>* people, bool empty = false) {
+cv::Mat Scene(int k, std::vector<ImageBox>* people, bool empty = false) {
   cv::Mat img(240, 320, CV_8UC3);
   for (int v = 0; v < img.rows; ++v)
     for (int u = 0; u < img.cols; ++u)
@@ -41,20 +41,18 @@ cv::Mat Scene(int k, std::mt19937* rng, std::vector<ImageBox>* people, bool empt
   cv::Mat noise(img.size(), CV_8UC3);
   cv::randn(noise, 0, 2);
   img += noise;
-  (void)rng;
   return img;
 }
 
 TEST(BlobDetector, FindsTheTwoMovingPeopleAndNotTheirShadowOrTheBackground) {
-  std::mt19937 rng(1);
   cv::setRNGSeed(1);
   BlobDetector d(BlobConfig{});
   std::vector<ImageBox> people;
   // The empty scene first, as a camera sees it when it starts.
-  for (int k = 0; k < 30; ++k) d.Apply(Scene(0, &rng, &people, true));
+  for (int k = 0; k < 30; ++k) d.Apply(Scene(0, &people, true));
   int good = 0;
   for (int k = 0; k < 50; ++k) {  // (from frame 56 on they would overlap)
-    const cv::Mat f = Scene(k, &rng, &people);
+    const cv::Mat f = Scene(k, &people);
     const std::vector<ImageBox> blobs = d.Apply(f);
     const DetectionScore s = ScoreDetections(people, blobs, 0.5);
     good += s.true_positives == 2 && s.false_positives == 0;
@@ -118,7 +116,6 @@ TEST(Calibration, ReadsCamerasFitsHomographiesAndNamesEveryProblem) {
 }
 
 TEST(FixedCameraPlugin, GivesEachBlobItsFloorPosition) {
-  std::mt19937 rng(2);
   cv::setRNGSeed(2);
   FixedCameraPlugin plugin(BlobConfig{}, "test");
   plugin.set_calibration(FloorHomography(cv::Matx33d(0.02, 0, 0, 0, 0.05, 0, 0, 0, 1)));
@@ -126,7 +123,7 @@ TEST(FixedCameraPlugin, GivesEachBlobItsFloorPosition) {
   ImageResult r;
   std::string error;
   for (int k = 0; k < 30; ++k)
-    ASSERT_TRUE(plugin.Process({0, Scene(k, &rng, &people)}, &r, &error));
+    ASSERT_TRUE(plugin.Process({0, Scene(k, &people, k < 20)}, &r, &error));
   ASSERT_EQ(r.detections.size(), 2u);
   for (const ImageDetection& d : r.detections) {
     ASSERT_TRUE(d.map.has_value());
