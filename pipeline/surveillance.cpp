@@ -111,6 +111,154 @@ void IdentifyIntruders(std::vector<LocalisedPerson>* people, const std::vector<T
   for (LocalisedPerson& p : *people) p.intruder = p.tag.empty();
 }
 
+namespace {
+
+// A colour model as "model": [bins], which must be a histogram (bins >= 0, sum 1).
+bool ModelFromJson(const nlohmann::json& j, const std::string& what, ColorHistogram* model,
+                   std::string* error) {
+  const auto& m = j.contains("model") ? j["model"] : nlohmann::json();
+  if (!m.is_array() || m.size() != std::size_t(ColorHistogram::kBins)) {
+    *error =
+        what + ": \"model\" is not an array of " + std::to_string(ColorHistogram::kBins) + " bins";
+    return false;
+  }
+  double sum = 0;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    if (!m[i].is_number() || !(m[i].get<double>() >= 0) || !std::isfinite(m[i].get<double>())) {
+      *error = what + ": model bin " + std::to_string(i) + " is not a number >= 0";
+      return false;
+    }
+    model->bins[i] = m[i].get<float>();
+    sum += model->bins[i];
+  }
+  if (std::abs(sum - 1) > 1e-3) {
+    *error = what + ": the model's bins sum to " + std::to_string(sum) + ", not 1";
+    return false;
+  }
+  model->mass = 1;
+  return true;
+}
+
+// The message's object and its version; false + *error otherwise.
+bool VersionedObject(const std::string& text, const std::string& what, int version,
+                     nlohmann::json* j, std::string* error) {
+  *j = nlohmann::json::parse(text, nullptr, false);
+  if (j->is_discarded() || !j->is_object()) {
+    *error = what + ": not a JSON object";
+    return false;
+  }
+  if (!j->contains("version") || !(*j)["version"].is_number_integer()) {
+    *error = what + ": no integer \"version\"";
+    return false;
+  }
+  if ((*j)["version"].get<long long>() != version) {
+    *error = what + ": version " + std::to_string((*j)["version"].get<long long>()) +
+             ", this build reads version " + std::to_string(version);
+    return false;
+  }
+  return true;
+}
+
+bool FiniteNumbers(const nlohmann::json& j, const std::string& what,
+                   std::initializer_list<const char*> keys, std::string* error) {
+  for (const char* k : keys)
+    if (!j.contains(k) || !j[k].is_number() || !std::isfinite(j[k].get<double>())) {
+      *error = what + ": \"" + k + "\" is not a finite number";
+      return false;
+    }
+  return true;
+}
+
+std::vector<float> Bins(const ColorHistogram& h) { return {h.bins.begin(), h.bins.end()}; }
+
+}  // namespace
+
+std::string SightingsToJson(const SightingsMessage& m) {
+  nlohmann::json j;
+  j["version"] = SightingsMessage::kVersion;
+  j["camera"] = m.camera;
+  j["frame"] = m.frame;
+  j["t"] = m.t;
+  j["sightings"] = nlohmann::json::array();
+  for (const auto& s : m.sightings)
+    j["sightings"].push_back({{"box", {s.box.x, s.box.y, s.box.width, s.box.height}},
+                              {"x", s.xy.x()},
+                              {"y", s.xy.y()},
+                              {"model", Bins(s.model)}});
+  return j.dump();
+}
+
+bool SightingsFromJson(const std::string& text, SightingsMessage* m, std::string* error) {
+  nlohmann::json j;
+  const std::string what = "detections";
+  if (!VersionedObject(text, what, SightingsMessage::kVersion, &j, error) ||
+      !FiniteNumbers(j, what, {"t"}, error))
+    return false;
+  if (!j.contains("camera") || !j["camera"].is_string() || !j.contains("frame") ||
+      !j["frame"].is_number_integer() || !j.contains("sightings") || !j["sightings"].is_array()) {
+    *error = what + ": needs \"camera\" (string), \"frame\" (integer), \"sightings\" (array)";
+    return false;
+  }
+  SightingsMessage out;
+  out.camera = j["camera"].get<std::string>();
+  out.frame = j["frame"].get<long long>();
+  out.t = j["t"].get<double>();
+  for (std::size_t i = 0; i < j["sightings"].size(); ++i) {
+    const auto& e = j["sightings"][i];
+    const std::string w = what + " sighting " + std::to_string(i);
+    if (!e.is_object() || !FiniteNumbers(e, w, {"x", "y"}, error)) {
+      if (!e.is_object()) *error = w + ": not an object";
+      return false;
+    }
+    const auto& b = e.contains("box") ? e["box"] : nlohmann::json();
+    if (!b.is_array() || b.size() != 4) {
+      *error = w + ": \"box\" is not [x, y, width, height]";
+      return false;
+    }
+    CameraSighting s;
+    float v[4];
+    for (int k = 0; k < 4; ++k) {
+      if (!b[k].is_number() || !std::isfinite(b[k].get<double>())) {
+        *error = w + ": a box value is not a finite number";
+        return false;
+      }
+      v[k] = b[k].get<float>();
+    }
+    if (!(v[2] > 0) || !(v[3] > 0)) {
+      *error = w + ": the box's width and height must be > 0";
+      return false;
+    }
+    s.box = {v[0], v[1], v[2], v[3]};
+    s.camera = out.camera;
+    s.xy = {e["x"].get<float>(), e["y"].get<float>()};
+    if (!ModelFromJson(e, w, &s.model, error)) return false;
+    out.sightings.push_back(s);
+  }
+  *m = std::move(out);
+  return true;
+}
+
+std::string TagFixToJson(const TagFix& f) {
+  return nlohmann::json{
+      {"version", kTagMessageVersion}, {"t", f.t}, {"tag", f.tag}, {"x", f.xy.x()}, {"y", f.xy.y()}}
+      .dump();
+}
+
+bool TagFixFromJson(const std::string& text, TagFix* f, std::string* error) {
+  nlohmann::json j;
+  if (!VersionedObject(text, "tag", kTagMessageVersion, &j, error) ||
+      !FiniteNumbers(j, "tag", {"t", "x", "y"}, error))
+    return false;
+  if (!j.contains("tag") || !j["tag"].is_string() || j["tag"].get<std::string>().empty()) {
+    *error = "tag: no \"tag\" name";
+    return false;
+  }
+  f->t = j["t"].get<double>();
+  f->tag = j["tag"].get<std::string>();
+  f->xy = {j["x"].get<float>(), j["y"].get<float>()};
+  return true;
+}
+
 std::string HandOffToJson(const HandOff& h) {
   nlohmann::json j;
   j["version"] = HandOff::kVersion;
@@ -118,55 +266,21 @@ std::string HandOffToJson(const HandOff& h) {
   j["x"] = h.xy.x();
   j["y"] = h.xy.y();
   j["camera"] = h.camera;
-  j["model"] = std::vector<float>(h.model.bins.begin(), h.model.bins.end());
+  j["model"] = Bins(h.model);
   return j.dump();
 }
 
 bool HandOffFromJson(const std::string& text, HandOff* h, std::string* error) {
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
-    *error = "hand-off: not a JSON object";
+  nlohmann::json j;
+  if (!VersionedObject(text, "hand-off", HandOff::kVersion, &j, error) ||
+      !FiniteNumbers(j, "hand-off", {"t", "x", "y"}, error))
     return false;
-  }
-  if (!j.contains("version") || !j["version"].is_number_integer()) {
-    *error = "hand-off: no integer \"version\"";
-    return false;
-  }
-  if (j["version"].get<int>() != HandOff::kVersion) {
-    *error = "hand-off: version " + std::to_string(j["version"].get<long long>()) +
-             ", this build reads version " + std::to_string(HandOff::kVersion);
-    return false;
-  }
-  for (const char* k : {"t", "x", "y"})
-    if (!j.contains(k) || !j[k].is_number() || !std::isfinite(j[k].get<double>())) {
-      *error = std::string("hand-off: \"") + k + "\" is not a finite number";
-      return false;
-    }
   if (!j.contains("camera") || !j["camera"].is_string()) {
     *error = "hand-off: no \"camera\" string";
     return false;
   }
-  const auto& m = j.contains("model") ? j["model"] : nlohmann::json();
-  if (!m.is_array() || m.size() != std::size_t(ColorHistogram::kBins)) {
-    *error =
-        "hand-off: \"model\" is not an array of " + std::to_string(ColorHistogram::kBins) + " bins";
-    return false;
-  }
   HandOff out;
-  double sum = 0;
-  for (std::size_t i = 0; i < m.size(); ++i) {
-    if (!m[i].is_number() || !(m[i].get<double>() >= 0) || !std::isfinite(m[i].get<double>())) {
-      *error = "hand-off: model bin " + std::to_string(i) + " is not a number >= 0";
-      return false;
-    }
-    out.model.bins[i] = m[i].get<float>();
-    sum += out.model.bins[i];
-  }
-  if (std::abs(sum - 1) > 1e-3) {
-    *error = "hand-off: the model's bins sum to " + std::to_string(sum) + ", not 1";
-    return false;
-  }
-  out.model.mass = 1;
+  if (!ModelFromJson(j, "hand-off", &out.model, error)) return false;
   out.t = j["t"].get<double>();
   out.xy = {j["x"].get<float>(), j["y"].get<float>()};
   out.camera = j["camera"].get<std::string>();

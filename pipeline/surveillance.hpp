@@ -67,4 +67,22 @@ std::string HandOffToJson(const HandOff& h);
 /// bins, wrong count, sum not 1).
 bool HandOffFromJson(const std::string& text, HandOff* h, std::string* error);
 
+/// @brief One camera's frame of sightings, the `detections` topic's message.
+struct SightingsMessage {
+  static constexpr int kVersion = 1;
+  std::string camera;
+  long long frame = 0;
+  double t = 0;
+  std::vector<CameraSighting> sightings;
+};
+std::string SightingsToJson(const SightingsMessage& m);
+/// @brief False + *error for malformed JSON, another version, a missing, wrong-typed or
+/// non-finite field, a box without positive size, or a model that is not a histogram.
+bool SightingsFromJson(const std::string& text, SightingsMessage* m, std::string* error);
+
+/// @brief One tag fix as the `tags` topic carries it.
+constexpr int kTagMessageVersion = 1;
+std::string TagFixToJson(const TagFix& f);
+bool TagFixFromJson(const std::string& text, TagFix* f, std::string* error);
+
 }  // namespace pptrack

@@ -6,7 +6,7 @@ target_link_libraries(pptrack_pcl_reference PUBLIC pptrack_filters pptrack_peopl
 add_library(pptrack_commands STATIC cli_common.cpp detect_command.cpp bench_command.cpp
   simulate_command.cpp track_command.cpp scenarios_bench.cpp map_command.cpp config_file.cpp
   report_command.cpp clustering_bench.cpp thermal_command.cpp
-  thermal_pose_command.cpp thermal_bench.cpp fixedcam_command.cpp)
+  thermal_pose_command.cpp thermal_bench.cpp fixedcam_command.cpp surveil_command.cpp)
 target_link_libraries(pptrack_commands PUBLIC pptrack_pipeline pptrack_viewer pptrack_pcl_reference CLI11::CLI11
   yaml-cpp PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_video
   ${PCL_IO_LIBRARIES})

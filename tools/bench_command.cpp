@@ -204,6 +204,7 @@ void AddBenchCommand(CLI::App* app, int* exit_code) {
   AddSoakBench(bench, exit_code);
   AddClusteringBench(bench, exit_code);
   AddThermalBench(bench, exit_code);
+  AddSurveilBench(bench, exit_code);
 }
 
 }  // namespace pptrack::cli

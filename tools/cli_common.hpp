@@ -87,5 +87,7 @@ void AddFollowBench(CLI::App* bench, int* exit_code);
 void AddSoakBench(CLI::App* bench, int* exit_code);
 void AddClusteringBench(CLI::App* bench, int* exit_code);
 void AddThermalBench(CLI::App* bench, int* exit_code);
+void AddSurveilCommands(CLI::App* app, int* exit_code);  ///< surveil, centre, robot
+void AddSurveilBench(CLI::App* bench, int* exit_code);
 
 }  // namespace pptrack::cli

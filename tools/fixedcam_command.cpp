@@ -18,6 +18,7 @@
 #include "pipeline/image_sequence.hpp"
 #include "pipeline/mot_io.hpp"
 #include "tools/cli_common.hpp"
+#include "tools/surveil_common.hpp"
 
 namespace fs = std::filesystem;
 
@@ -29,6 +30,8 @@ struct FixedCamArgs {
   int frames = 0;  // 0: all
   double hog_scale = 1.0;
   BlobConfig blobs;
+  std::string mqtt;  // sim:surveil: publish the sightings on this broker
+  double pace = 1.0, start_at = 0;
 };
 
 int RunFixedCam(const FixedCamArgs& a) {
@@ -194,12 +197,19 @@ void AddFixedCamCommand(CLI::App* app, int* exit_code) {
   auto args = std::make_shared<FixedCamArgs>();
   CLI::App* cmd = app->add_subcommand(
       "fixedcam", "A fixed camera: background-subtraction blobs and their floor contact points");
-  cmd->add_option("source", args->source, "video file or directory of frames");
+  cmd->add_option("source", args->source, "video file, directory of frames, or sim:surveil?seed=N");
   cmd->add_option("--calib", args->calib, "calibration YAML (cameras: name, pairs: [u,v,x,y])");
   cmd->add_option("--camera", args->camera, "the calibration's camera (default: its first)");
   cmd->add_option("--frames", args->frames, "process at most this many frames (0: all)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();
+  cmd->add_option("--mqtt", args->mqtt,
+                  "sim:surveil only: publish each frame's sightings on this broker HOST[:PORT]");
+  cmd->add_option("--pace", args->pace,
+                  "sim:surveil only: simulated seconds per second (0: as fast as it can)")
+      ->capture_default_str();
+  cmd->add_option("--start-at", args->start_at,
+                  "sim:surveil only: Unix time [s] at which the simulated clock is 0");
   cmd->add_option("--history", args->blobs.history, "MOG2 history [frames]")->capture_default_str();
   cmd->add_option("--var-threshold", args->blobs.var_threshold, "MOG2 variance threshold")
       ->capture_default_str();
@@ -213,6 +223,17 @@ void AddFixedCamCommand(CLI::App* app, int* exit_code) {
     if (!cmd->get_subcommands().empty()) return;  // `fixedcam eval` ran
     if (args->source.empty()) {
       std::cerr << "pptrack fixedcam: give a video file or a directory of frames\n";
+      *exit_code = 2;
+      return;
+    }
+    if (args->source.rfind("sim:", 0) == 0) {
+      *exit_code =
+          RunFixedCamSim(args->source, args->mqtt, args->pace, args->start_at, args->frames);
+      return;
+    }
+    if (!args->mqtt.empty()) {
+      std::cerr << "pptrack fixedcam: --mqtt is for sim:surveil (a video's blobs go to "
+                   "blobs.csv)\n";
       *exit_code = 2;
       return;
     }

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   pptrack::cli::AddReportCommand(&app, &exit_code);
   pptrack::cli::AddThermalCommand(&app, &exit_code);
   pptrack::cli::AddFixedCamCommand(&app, &exit_code);
+  pptrack::cli::AddSurveilCommands(&app, &exit_code);
   // `track --config FILE`: the file's settings become flags placed before the user's own, so the
   // command line overrides the file.
   std::vector<std::string> args(argv + 1, argv + argc);
