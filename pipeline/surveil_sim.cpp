@@ -13,8 +13,7 @@ namespace pptrack {
 namespace {
 
 constexpr float kRoomX = 10.0f, kRoomY = 8.0f;  // the room [0, 10] × [0, 8] m
-// The partition: the fixed camera in the corner (0.2, 0.2) cannot see behind it (x > 6.2,
-// y ≳ 4.6).
+// The partition: the fixed camera in the corner (0.2, 0.2) cannot see the corner behind it.
 const SimBox kPartition{{6.0f, 4.2f, 0.0f}, {6.2f, kRoomY, 2.5f}, {170, 160, 150}};
 
 float Uniform(std::mt19937* rng, float a, float b) {
@@ -115,11 +114,14 @@ SurveilScene MakeSurveilScene(std::uint32_t seed) {
   intruder.look.trousers = RandomColour(&rng);
   const float speed = Uniform(&rng, 0.6f, 0.8f);
   intruder.track = Walk({Jitter(&rng, {1.6f, 3.2f}, 0.3f), Jitter(&rng, {4.5f, 2.4f}, 0.3f),
-                         Jitter(&rng, {7.2f, 2.6f}, 0.2f), Jitter(&rng, {8.2f, 6.0f}, 0.3f)},
+                         Jitter(&rng, {7.2f, 2.6f}, 0.2f), Jitter(&rng, {8.0f, 6.6f}, 0.2f)},
                         speed, 1.0f);
-  // Behind the partition: a slow loop of the hidden corner, repeated.
-  const Eigen::Vector2f a = Jitter(&rng, {8.8f, 7.0f}, 0.3f), b = Jitter(&rng, {7.3f, 6.6f}, 0.3f),
-                        c = Jitter(&rng, {8.6f, 5.4f}, 0.3f);
+  // Behind the partition: a slow loop of the corner the camera cannot see, repeated. (Hidden:
+  // the ray from the camera at (0.2, 0.2) crosses the partition's x = 6 above its end y = 4.2,
+  // i.e. y > 0.2 + 4 (x − 0.2) / 5.8, here with 0.4 m to spare for the body's width; the head
+  // stays below the partition's 2.5 m top on the ray from 3 m.)
+  const Eigen::Vector2f a = Jitter(&rng, {8.9f, 7.2f}, 0.2f), b = Jitter(&rng, {7.2f, 6.9f}, 0.2f),
+                        c = Jitter(&rng, {8.4f, 6.6f}, 0.2f);
   for (int lap = 0; lap < 4; ++lap)
     for (const auto& p : {a, b, c}) intruder.track.points.push_back({p, 0.35f, 1.5f});
   w.people.push_back(intruder);
@@ -201,11 +203,13 @@ std::vector<TagFix> SceneTagStream(const SurveilScene& scene) {
   return fixes;
 }
 
-cv::Mat RenderFixedCamera(const SurveilScene& scene, double t, bool empty_room) {
+cv::Mat RenderFixedCamera(const SurveilScene& scene, double t, bool empty_room,
+                          PersonPixels* intruder) {
   SimWorld world = scene.world.WorldAt(t);
   if (empty_room) world.people.clear();
   const SimRender r =
       RenderWorld(world, scene.fixed_sensor, scene.T_world_fixed, std::uint64_t(t * 1000.0) + 17u);
+  if (intruder) *intruder = r.people.empty() ? PersonPixels{} : r.people[0];
   return ToBgr(ImageFromCloud(r.cloud, scene.fixed_sensor.intrinsics));
 }
 
@@ -283,9 +287,10 @@ std::optional<HandOff> ControlCentre::Update(double t, const std::vector<CameraS
     if (!p.intruder) continue;
     const float d = have_ ? (p.xy - last_.xy).norm() : 0.0f;
     if (have_) {
-      const float gate =
-          std::min(config_.max_gate_m, config_.gate_m + config_.walk_speed * float(t - last_seen_));
-      if (d > gate) continue;
+      // Unseen for long, the last position says nothing any more (the camera missed frames,
+      // the person crossed a blind spot): then colour alone decides.
+      const float gate = config_.gate_m + config_.walk_speed * float(t - last_seen_);
+      if (gate <= config_.max_gate_m && d > gate) continue;
       float colour = 1;
       for (const auto& c : p.sightings)
         colour = std::min(colour, BhattacharyyaDistance(c.model, last_.model));
@@ -705,13 +710,21 @@ void RobotRun::Receive(const HandOff& h, double t) {
   pending_error_ = e;
 }
 
-RobotStep RobotRun::Frame(double t) {
-  PersonPixels px;
+RobotStep RobotRun::Frame(double t, const PersonPixels* fixed_view) {
+  PersonPixels px, fixed;
+  if (fixed_view)
+    fixed = *fixed_view;
+  else
+    RenderFixedCamera(*scene_, t, false, &fixed);
   image_ = body_.View(t, &px);
   const auto t0 = std::chrono::steady_clock::now();
   const RobotStep step = robot_->Step(t, body_.pose(), image_);
   robot_ms_ += Ms(t0);
   ++frames_;
+  if (trial_.first_handoff_t >= 0 && fixed.VisibleFraction() < 0.05f) {
+    ++trial_.hidden_frames;
+    hidden_in_view_ += IntruderInView(px);
+  }
   if (step.found_now && trial_.found_t < 0) {
     trial_.found_t = t;
     trial_.time_to_find_s = trial_.first_handoff_t >= 0 ? t - trial_.first_handoff_t : -1;
@@ -750,6 +763,8 @@ bool RobotRun::Finish(SurveilTrial* trial, std::string* error) {
     trial_.in_view = double(in_view_) / trial_.frames_after;
     trial_.on_target = double(on_target_) / trial_.frames_after;
   }
+  if (trial_.hidden_frames > 0)
+    trial_.hidden_in_view = double(hidden_in_view_) / trial_.hidden_frames;
   trial_.robot_ms = frames_ ? robot_ms_ / frames_ : 0;
   *trial = trial_;
   if (std::FILE* f = csv_.release(); f && std::fclose(f) != 0) {
@@ -777,7 +792,8 @@ bool RunSurveilTrial(const SurveilScene& scene, const SurveilOptions& options, S
   const int strip_every = scene.frames / 6;
   for (int f = 0; f < scene.frames; ++f) {
     const double t = f / scene.fps;
-    const cv::Mat view = RenderFixedCamera(scene, t);
+    PersonPixels seen;
+    const cv::Mat view = RenderFixedCamera(scene, t, false, &seen);
     const auto t0 = std::chrono::steady_clock::now();
     if (!camera.Process(t, view, &sightings, error)) return false;
     const std::optional<HandOff> h = centre.Update(t, sightings, TagsAt(tags, t, 1.5));
@@ -788,7 +804,7 @@ bool RunSurveilTrial(const SurveilScene& scene, const SurveilOptions& options, S
       if (!HandOffFromJson(HandOffToJson(*h), &received, error)) return false;
       robot->Receive(received, t);
     }
-    const RobotStep step = robot->Frame(t);
+    const RobotStep step = robot->Frame(t, &seen);
     if (!options.strip_path.empty() && strip_every > 0 && f % strip_every == strip_every / 2) {
       cv::Mat a = view.clone(), b = ToBgr(robot->image());
       for (const auto& s : sightings)

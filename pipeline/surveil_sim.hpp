@@ -46,8 +46,10 @@ SurveilScene MakeSurveilScene(std::uint32_t seed);
 /// @brief The tag stream of the scene's authorised people (seeded noise), times ascending.
 std::vector<TagFix> SceneTagStream(const SurveilScene& scene);
 
-/// @brief The fixed camera of the scene: renders its view at time t (8-bit BGR).
-cv::Mat RenderFixedCamera(const SurveilScene& scene, double t, bool empty_room = false);
+/// @brief The fixed camera of the scene: renders its view at time t (8-bit BGR); `intruder`
+/// gets the intruder's pixels in it (the truth of whether the camera can see it).
+cv::Mat RenderFixedCamera(const SurveilScene& scene, double t, bool empty_room = false,
+                          PersonPixels* intruder = nullptr);
 
 /// @brief One fixed camera's branch: MOG2 blobs → contact points on the map (the homography)
 /// and each blob's colour model (Eq. 4: Epanechnikov-weighted over the ellipse of the blob's
@@ -72,7 +74,7 @@ struct CentreConfig {
   int confirm_frames = 5;       ///< an intruder is handed off after this many frames in a row
   float gate_m = 1.0f;          ///< ... each within this of the last
   float walk_speed = 1.5f;      ///< the gate grows by this while the candidate is unseen [m/s]
-  float max_gate_m = 3.0f;
+  float max_gate_m = 3.0f;      ///< beyond this the gate is dropped: colour alone decides
   /// A sighting continues the candidate only when its colour model is this close (B, Eq. 5):
   /// a tagged person whose fix strayed is not taken for the intruder.
   float max_model_distance = 0.5f;
@@ -119,10 +121,10 @@ struct RobotConfig {
   float view_min_m = 2.0f, view_max_m = 3.0f;  ///< a viewing location is this far from the goal
   /// A viewing location must see this much of the disc around the goal (where the person may
   /// have walked since) as the best candidate does.
-  float view_radius_m = 1.5f;
+  float view_radius_m = 2.5f;
   float view_coverage = 0.8f;
   int scan_after_frames = 15;    ///< not found from the viewing location: turn and look around
-  float scan_rate = 0.5f;        ///< [rad/s]; after a whole turn the next viewing location is tried
+  float scan_rate = 1.0f;        ///< [rad/s]; after a whole turn the next viewing location is tried
   int reference_frames = 5;      ///< the target's reference height: the filter's first frames
   float close_fraction = 0.75f;  ///< a target taller than this × the image: never forward
   /// The robot's camera (level, this high): a box whose feet are in the image has a floor
@@ -229,13 +231,18 @@ struct SurveilTrial {
   int handoffs = 0;
   double handoff_error_m = -1;  ///< of the last hand-off before the find: |xy − truth at t|
   double mean_handoff_error_m = -1;
-  double first_handoff_t = -1;        ///< [s]
-  double found_t = -1;                ///< [s], −1: never found
-  double time_to_find_s = -1;         ///< found_t − first_handoff_t
-  bool found_right = false;           ///< the found box was on the intruder
-  int frames_after = 0;               ///< frames from the find to the end
-  double in_view = 0;                 ///< fraction of them with the intruder in the robot's view
-  double on_target = 0;               ///< fraction with the filter's box on the intruder
+  double first_handoff_t = -1;  ///< [s]
+  double found_t = -1;          ///< [s], −1: never found
+  double time_to_find_s = -1;   ///< found_t − first_handoff_t
+  bool found_right = false;     ///< the found box was on the intruder
+  int frames_after = 0;         ///< frames from the find to the end
+  double in_view = 0;           ///< fraction of them with the intruder in the robot's view
+  double on_target = 0;         ///< fraction with the filter's box on the intruder
+  /// Frames after the first hand-off in which the fixed camera cannot see the intruder (< 5 %
+  /// of it visible), and the fraction of them in which the robot has it in view: what the
+  /// hand-off is for.
+  int hidden_frames = 0;
+  double hidden_in_view = 0;
   double fixed_ms = 0, robot_ms = 0;  ///< mean processing per frame (rendering excluded)
 };
 
@@ -249,7 +256,9 @@ class RobotRun {
                                           const std::string& frames_csv, std::string* error);
   /// @brief A hand-off arrived at time t.
   void Receive(const HandOff& h, double t);
-  RobotStep Frame(double t);
+  /// @brief `fixed_view`: the intruder's pixels in the fixed camera now (rendered here when
+  /// not given).
+  RobotStep Frame(double t, const PersonPixels* fixed_view = nullptr);
   const RgbImage& image() const { return image_; }  ///< the last frame's view
   const BasePose& pose() const { return body_.pose(); }
   /// @brief The trial's figures (its camera-side timing left at 0).
@@ -266,7 +275,7 @@ class RobotRun {
   std::string csv_path_;
   std::optional<HandOff> pending_;  // for the CSV row
   double pending_error_ = 0, error_sum_ = 0, robot_ms_ = 0;
-  int frames_ = 0, in_view_ = 0, on_target_ = 0;
+  int frames_ = 0, in_view_ = 0, on_target_ = 0, hidden_in_view_ = 0;
 };
 
 struct SurveilOptions {

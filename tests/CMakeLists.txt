@@ -45,3 +45,5 @@ pptrack_test(fixed_camera_test pptrack_pipeline opencv_core opencv_imgproc openc
 pptrack_test(colour_target_test pptrack_people)
 pptrack_test(surveillance_test pptrack_pipeline)
 pptrack_test(mqtt_test pptrack_pipeline)
+pptrack_test(surveil_sim_test pptrack_pipeline nlohmann_json::nlohmann_json opencv_core)
+add_dependencies(surveil_sim_test pptrack)

@@ -123,20 +123,22 @@ std::string TrialJson(const SurveilTrial& r) {
                 "{\"version\": 1, \"seed\": %u, \"handoffs\": %d, \"handoff_error_m\": %.3f, "
                 "\"mean_handoff_error_m\": %.3f, \"first_handoff_t\": %.2f, \"found_t\": %.2f, "
                 "\"time_to_find_s\": %.2f, \"found_right\": %s, \"frames_after\": %d, "
-                "\"in_view\": %.3f, \"on_target\": %.3f}\n",
+                "\"in_view\": %.3f, \"on_target\": %.3f, \"hidden_frames\": %d, "
+                "\"hidden_in_view\": %.3f}\n",
                 r.seed, r.handoffs, r.handoff_error_m, r.mean_handoff_error_m, r.first_handoff_t,
                 r.found_t, r.time_to_find_s, r.found_right ? "true" : "false", r.frames_after,
-                r.in_view, r.on_target);
+                r.in_view, r.on_target, r.hidden_frames, r.hidden_in_view);
   return buf;
 }
 
 void PrintTrial(const SurveilTrial& r) {
   std::printf(
       "trial %2u: %2d hand-offs, localisation error %.2f m (mean %.2f), found %s at %.1f s, "
-      "time to find %.1f s, in view %.0f %% / on target %.0f %% of %d frames after\n",
+      "time to find %.1f s, in view %.0f %% / on target %.0f %% of %d frames after; hidden from "
+      "the camera %d frames, in the robot's view in %.0f %% of them\n",
       r.seed, r.handoffs, r.handoff_error_m, r.mean_handoff_error_m,
       r.found_t < 0 ? "never" : (r.found_right ? "right" : "WRONG"), r.found_t, r.time_to_find_s,
-      100 * r.in_view, 100 * r.on_target, r.frames_after);
+      100 * r.in_view, 100 * r.on_target, r.frames_after, r.hidden_frames, 100 * r.hidden_in_view);
 }
 
 bool WriteText(const fs::path& path, const std::string& text) {
@@ -185,7 +187,7 @@ int RunSurveilBench(const SurveilArgs& a) {
     std::cerr << "pptrack bench surveil: --trials must be 1..1000\n";
     return 2;
   }
-  std::vector<double> errors, finds, views, fixed, robot;
+  std::vector<double> errors, finds, views, hidden, fixed, robot;
   int right = 0;
   for (int k = 0; k < a.trials; ++k) {
     const SurveilScene scene = MakeSurveilScene(a.seed + std::uint32_t(k));
@@ -198,6 +200,7 @@ int RunSurveilBench(const SurveilArgs& a) {
     PrintTrial(r);
     errors.push_back(r.handoff_error_m);
     fixed.push_back(r.fixed_ms);
+    hidden.push_back(r.hidden_in_view);
     robot.push_back(r.robot_ms);
     if (r.found_t >= 0 && r.found_right) {
       ++right;
@@ -208,10 +211,12 @@ int RunSurveilBench(const SurveilArgs& a) {
   }
   std::printf(
       "bench surveil: %d trials; found the intruder in %d; median hand-off localisation error "
-      "%.2f m; median time to find %.1f s; median fraction in view after the find %.0f %%; per "
-      "frame camera + centre %.2f ms, robot %.2f ms (median)\n",
+      "%.2f m; median time to find %.1f s; median fraction in view after the find %.0f %%; while "
+      "the camera cannot see the intruder the robot has it in view %.0f %% (median); per frame "
+      "camera + centre %.2f ms, robot %.2f ms (median)\n",
       a.trials, right, Median(errors), finds.empty() ? -1.0 : Median(finds),
-      views.empty() ? 0.0 : 100 * Median(views), Median(fixed), Median(robot));
+      views.empty() ? 0.0 : 100 * Median(views), 100 * Median(hidden), Median(fixed),
+      Median(robot));
   return 0;
 }
 
@@ -229,6 +234,9 @@ std::unique_ptr<MqttLink> Connect(const std::string& who, const ProcessArgs& a,
   MqttConfig config;
   if (!ParseBroker(a.mqtt, &config, error)) return nullptr;
   config.client_id = "pptrack-" + who + "-" + std::to_string(::getpid());
+  // A persistent session: while this process is away (the broker restarted, the network
+  // dropped) the broker keeps the QoS 1 messages of its subscriptions for it.
+  config.clean_session = false;
   auto link = MqttLink::Start(
       config, [inbox](const std::string& t, const std::string& p) { inbox->Push(t, p); }, error);
   if (!link) return nullptr;
