@@ -265,8 +265,11 @@ bool CentreConfig::IsValid(std::string* error) const {
     return false;
   }
   if (!(walk_speed >= 0) || !(max_gate_m >= gate_m) ||
-      !(max_model_distance > 0 && max_model_distance <= 1)) {
-    *error = "centre: walk speed >= 0, max gate >= gate, model distance in (0, 1]";
+      !(max_model_distance > 0 && max_model_distance <= 1) ||
+      !(reacquire_model_distance > 0 && reacquire_model_distance <= 1)) {
+    *error =
+        "centre: walk speed and colour-after >= 0, max gate >= gate, model distances in "
+        "(0, 1]";
     return false;
   }
   if (!(model_rate > 0 && model_rate <= 1)) {
@@ -290,11 +293,14 @@ std::optional<HandOff> ControlCentre::Update(double t, const std::vector<CameraS
       // Unseen for long, the last position says nothing any more (the camera missed frames,
       // the person crossed a blind spot): then colour alone decides.
       const float gate = config_.gate_m + config_.walk_speed * float(t - last_seen_);
-      if (gate <= config_.max_gate_m && d > gate) continue;
+      const bool stale = gate > config_.max_gate_m;
+      if (!stale && d > gate) continue;
       float colour = 1;
       for (const auto& c : p.sightings)
-        colour = std::min(colour, BhattacharyyaDistance(c.model, last_.model));
-      if (colour > config_.max_model_distance) continue;
+        colour = std::min({colour, BhattacharyyaDistance(c.model, last_.model),
+                           BhattacharyyaDistance(c.model, last_sighting_)});
+      if (colour > (stale ? config_.reacquire_model_distance : config_.max_model_distance))
+        continue;
     }
     if (d < best_d) best_d = d, best = &p;
   }
@@ -303,6 +309,7 @@ std::optional<HandOff> ControlCentre::Update(double t, const std::vector<CameraS
     const CameraSighting* s = &best->sightings.front();
     for (const auto& c : best->sightings)
       if (c.model.mass > s->model.mass) s = &c;
+    last_sighting_ = s->model;
     const bool single = s->box.height >= config_.min_model_aspect * s->box.width;
     if (!have_) {
       last_.model = s->model;
@@ -598,8 +605,11 @@ RobotStep SurveilRobot::Step(double t, const BasePose& pose, const RgbImage& ima
     out.distance = filter_.distance();
     out.target_xy = FloorOf(pose, box);
     lost_run_ = filter_.distance() > config_.lost_distance ? lost_run_ + 1 : 0;
-    // The centre still sees the intruder, and somewhere else: this is someone else.
-    if (out.target_xy && t - handoff_->t <= config_.fresh_s)
+    // The centre still sees the intruder, and somewhere else: this is someone else — unless the
+    // colours match so well that the robot trusts its own eyes (the centre, too, can take
+    // someone else for the intruder once it has lost it).
+    if (out.target_xy && t - handoff_->t <= config_.fresh_s &&
+        filter_.distance() > config_.trusted_distance)
       mismatch_run_ =
           (*out.target_xy - handoff_->xy).norm() > config_.accept_m + 0.5f ? mismatch_run_ + 1 : 0;
     if (mismatch_run_ >= config_.mismatch_frames) {

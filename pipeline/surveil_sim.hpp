@@ -75,9 +75,13 @@ struct CentreConfig {
   float gate_m = 1.0f;          ///< ... each within this of the last
   float walk_speed = 1.5f;      ///< the gate grows by this while the candidate is unseen [m/s]
   float max_gate_m = 3.0f;      ///< beyond this the gate is dropped: colour alone decides
-  /// A sighting continues the candidate only when its colour model is this close (B, Eq. 5):
-  /// a tagged person whose fix strayed is not taken for the intruder.
+  /// A sighting continues the candidate only when its colour model is this close (B, Eq. 5) to
+  /// the candidate's model or its last sighting's: a tagged person whose fix strayed is not
+  /// taken for the intruder.
   float max_model_distance = 0.5f;
+  /// The same once the position gate is dropped: anyone anywhere might be taken, so the colours
+  /// must agree more closely.
+  float reacquire_model_distance = 0.5f;
   double resend_s = 1.0;    ///< while seen: a fresh hand-off this often
   double lost_s = 0.5;      ///< unseen this long: the last sighting is handed off, once
   float model_rate = 0.3f;  ///< the model blends each new sighting at this rate
@@ -104,6 +108,9 @@ class ControlCentre {
   int run_ = 0;
   double last_seen_ = -1, last_sent_ = -1e9;
   HandOff last_;
+  // The candidate's last sighting's model: the colour gate also accepts a sighting like it, so
+  // that a model begun on people merged in the view does not lock the intruder out.
+  ColorHistogram last_sighting_;
 };
 
 struct RobotConfig {
@@ -137,6 +144,9 @@ struct RobotConfig {
   float walk_speed = 1.0f;  ///< [m/s]
   double fresh_s = 1.5;     ///< a hand-off younger than this shows where the intruder is
   int mismatch_frames = 5;
+  /// A target matching the model better than this (B; the intruder measured 0.17–0.21) is kept
+  /// whatever the hand-offs say.
+  float trusted_distance = 0.25f;
   float lost_distance = 0.35f;  ///< the filter's B above this for `lost_frames`: search again
   int lost_frames = 10;
   float turn_rate = 0.6f;      ///< [rad/s] of a turn decision

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -40,6 +41,7 @@ int RunFixedCam(const FixedCamArgs& a) {
     std::cerr << "pptrack fixedcam: " << (error.empty() ? "--frames >= 0" : error) << "\n";
     return 2;
   }
+  cv::setNumThreads(1);  // the figure printed is one core's
   FixedCameraPlugin plugin(a.blobs, a.camera.empty() ? "camera" : a.camera);
   if (!a.calib.empty()) {
     std::vector<CameraCalibration> cams;

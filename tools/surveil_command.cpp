@@ -5,6 +5,7 @@
 //                                broker (with `pptrack fixedcam sim:surveil --mqtt` as the camera).
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -15,8 +16,11 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <opencv2/core/utility.hpp>
 #include <thread>
 
+#include "people/fixed_camera_detect.hpp"
+#include "pipeline/image_sequence.hpp"
 #include "pipeline/mqtt_link.hpp"
 #include "pipeline/surveil_sim.hpp"
 #include "tools/cli_common.hpp"
@@ -151,7 +155,56 @@ struct SurveilArgs {
   std::uint32_t seed = 1;
   int trials = 10;
   std::string out = "out/surveil";
+  std::string video = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
+  int hog_frames = 40;
 };
+
+// One real camera at its own resolution: the station (MOG2 blobs, contact points, Eq. 4 models)
+// on every frame, and OpenCV's HOG people detector on the first frames, the same frames.
+int CameraSpeed(const SurveilArgs& a) {
+  std::string error;
+  auto seq = ImageSequence::Open(a.video, GreyScaling{}, &error);
+  if (!seq) {
+    std::printf("camera speed: skipped (%s; Debian package opencv-doc has vtest.avi)\n",
+                error.c_str());
+    return 0;
+  }
+  cv::setNumThreads(1);           // one core for both, as the issue asks
+  CameraCalibration calibration;  // the identity homography: the same work as a fitted one
+  calibration.name = "video";
+  CameraStation station(calibration, BlobConfig{});
+  HogPeopleDetector hog;
+  std::vector<double> ours, theirs;
+  std::vector<CameraSighting> sightings;
+  cv::Mat frame;
+  int size_w = 0, size_h = 0;
+  for (std::size_t i = 0; i < seq->size(); ++i) {
+    if (!seq->ReadColour(i, &frame, &error)) {
+      std::cerr << "pptrack bench surveil: " << error << "\n";
+      return 1;
+    }
+    size_w = frame.cols, size_h = frame.rows;
+    auto t0 = std::chrono::steady_clock::now();
+    if (!station.Process(double(i) / 10.0, frame, &sightings, &error)) {
+      std::cerr << "pptrack bench surveil: " << error << "\n";
+      return 1;
+    }
+    ours.push_back(MsSince(t0));
+    if (int(i) < a.hog_frames) {
+      t0 = std::chrono::steady_clock::now();
+      const auto boxes = hog.Detect(frame);
+      theirs.push_back(MsSince(t0));
+    }
+  }
+  std::vector<double> ours_first(ours.begin(), ours.begin() + std::ptrdiff_t(theirs.size()));
+  std::printf(
+      "camera speed on %s (%zu frames %dx%d, one core): station (MOG2 blobs + contact points + "
+      "colour models) %.2f ms per frame median = %.0f frames/s; on the first %zu frames %.2f ms "
+      "vs OpenCV's HOG people detector %.1f ms (ratio %.3f)\n",
+      a.video.c_str(), ours.size(), size_w, size_h, Median(ours), 1000.0 / Median(ours),
+      theirs.size(), Median(ours_first), Median(theirs), Median(ours_first) / Median(theirs));
+  return 0;
+}
 
 int RunSurveil(const SurveilArgs& a) {
   std::error_code ec;
@@ -183,10 +236,11 @@ int RunSurveil(const SurveilArgs& a) {
 }
 
 int RunSurveilBench(const SurveilArgs& a) {
-  if (a.trials < 1 || a.trials > 1000) {
-    std::cerr << "pptrack bench surveil: --trials must be 1..1000\n";
+  if (a.trials < 1 || a.trials > 1000 || a.hog_frames < 1) {
+    std::cerr << "pptrack bench surveil: --trials must be 1..1000, --hog-frames >= 1\n";
     return 2;
   }
+  if (const int status = CameraSpeed(a); status != 0) return status;
   std::vector<double> errors, finds, views, hidden, fixed, robot;
   int right = 0;
   for (int k = 0; k < a.trials; ++k) {
@@ -370,6 +424,7 @@ int RunRobot(const ProcessArgs& a) {
   }
   const Pacer pacer = Pacer::At(a.start_at, a.pace);
   int dropped = 0;
+  std::deque<HandOff> due;
   for (int f = 0; f < scene.frames; ++f) {
     const double t = f / scene.fps;
     pacer.WaitFor(t);
@@ -383,7 +438,15 @@ int RunRobot(const ProcessArgs& a) {
                      e.c_str());
         continue;
       }
-      run->Receive(h, t);
+      due.push_back(h);
+    }
+    // A hand-off from the robot's future (the camera's clock ahead of this one) waits until its
+    // time: the robot acts on what the centre knew by now, as in one process.
+    std::stable_sort(due.begin(), due.end(),
+                     [](const HandOff& x, const HandOff& y) { return x.t < y.t; });
+    while (!due.empty() && due.front().t <= t + 1e-6) {
+      run->Receive(due.front(), t);
+      due.pop_front();
     }
     const RobotStep step = run->Frame(t);
     if (f % 10 == 0) {
@@ -507,6 +570,9 @@ void AddSurveilBench(CLI::App* bench, int* exit_code) {
       "surveil", "Seeded surveillance trials: hand-off error, time to find, fraction in view");
   cmd->add_option("--trials", args->trials, "trials (seeds from --seed on)")->capture_default_str();
   cmd->add_option("--seed", args->seed, "first seed")->capture_default_str();
+  cmd->add_option("--video", args->video, "the camera-speed part's video")->capture_default_str();
+  cmd->add_option("--hog-frames", args->hog_frames, "frames OpenCV's HOG is timed on")
+      ->capture_default_str();
   cmd->callback([args, exit_code] { *exit_code = RunSurveilBench(*args); });
 }
 
