@@ -1,8 +1,10 @@
 // The pptrack command line on good and bad input: exit codes, messages, nothing lost.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <pcl/io/pcd_io.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -915,6 +917,27 @@ TEST_F(CliTest, FixedCamFindsBlobsWithMapPositionsAndRefusesBadCalibrations) {
   fails("fixedcam " + Path("nothing.avi"), "neither a directory of images nor a video file", 1);
   fails("fixedcam", "give a video file", 2);
   fails("fixedcam eval " + Path("nothing"), "cannot read", 1);
+  // The surveillance processes: bad worlds and settings exit 2, no broker exits 1 in time.
+  fails("fixedcam " + Path("cam.avi") + " --mqtt 127.0.0.1:1883", "--mqtt is for sim:surveil", 2);
+  fails("fixedcam 'sim:surveil?seed=0'", "seed must be an integer 1..1000000", 2);
+  fails("robot 'sim:corridor'", "is not sim:surveil", 2);
+  fails("robot sim:surveil --mqtt 127.0.0.1:99999", "the port must be 1..65535", 2);
+  fails("centre --cameras 0", "--cameras >= 1", 2);
+  fails("centre --tags " + Path("nothing.txt") + " --wait 1", "nothing.txt", 1);
+  const int closed = [] {  // a port nobody listens on: the listener is closed again
+    const int s = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(s, reinterpret_cast<sockaddr*>(&a), sizeof(a));
+    socklen_t len = sizeof(a);
+    getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
+    close(s);
+    return int(ntohs(a.sin_port));
+  }();
+  fails("robot sim:surveil --wait 1 --mqtt 127.0.0.1:" + std::to_string(closed) + " --out " +
+            Path("rb"),
+        "no broker at 127.0.0.1:" + std::to_string(closed) + " within 1 s", 1);
 }
 
 TEST_F(CliTest, ConfigFileIsReadFlagsOverrideItAndTheRunRecordsIt) {

@@ -314,8 +314,12 @@ bool Drain(const MqttLink& link, double timeout_s) {
 
 int RunCentre(const ProcessArgs& a) {
   std::string error;
-  if (a.cameras < 1 || !(a.idle_s > 0)) {
-    std::cerr << "pptrack centre: --cameras >= 1 and --idle > 0\n";
+  if (a.cameras < 1 || !(a.idle_s > 0) || !(a.connect_s > 0)) {
+    std::cerr << "pptrack centre: --cameras >= 1, --idle > 0 and --wait > 0\n";
+    return 2;
+  }
+  if (MqttConfig probe; !ParseBroker(a.mqtt, &probe, &error)) {
+    std::cerr << "pptrack centre: " << error << "\n";
     return 2;
   }
   std::vector<TagFix> tags;
@@ -403,8 +407,13 @@ int RunCentre(const ProcessArgs& a) {
 int RunRobot(const ProcessArgs& a) {
   std::string error;
   std::uint32_t seed = 1;
-  if (!ParseSurveilSpec(a.source, &seed, &error) || !(a.pace >= 0)) {
-    std::cerr << "pptrack robot: " << (error.empty() ? "--pace >= 0" : error) << "\n";
+  if (!ParseSurveilSpec(a.source, &seed, &error) || !(a.pace >= 0) || !(a.connect_s > 0)) {
+    std::cerr << "pptrack robot: " << (error.empty() ? "--pace >= 0 and --wait > 0" : error)
+              << "\n";
+    return 2;
+  }
+  if (MqttConfig probe; !ParseBroker(a.mqtt, &probe, &error)) {
+    std::cerr << "pptrack robot: " << error << "\n";
     return 2;
   }
   std::error_code ec;
@@ -548,6 +557,8 @@ void AddSurveilCommands(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   centre->add_option("--idle", pargs->idle_s, "stop this long after the last message [s]")
       ->capture_default_str();
+  centre->add_option("--wait", pargs->connect_s, "give up when no broker answers this long [s]")
+      ->capture_default_str();
   centre->callback([pargs, exit_code] { *exit_code = RunCentre(*pargs); });
 
   auto rargs = std::make_shared<ProcessArgs>();
@@ -561,6 +572,8 @@ void AddSurveilCommands(CLI::App* app, int* exit_code) {
   robot->add_option("--start-at", rargs->start_at,
                     "Unix time [s] at which the simulated clock is 0 (default: now)");
   robot->add_option("--out", rargs->out, "output directory")->capture_default_str();
+  robot->add_option("--wait", rargs->connect_s, "give up when no broker answers this long [s]")
+      ->capture_default_str();
   robot->callback([rargs, exit_code] { *exit_code = RunRobot(*rargs); });
 }
 
