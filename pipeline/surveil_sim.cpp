@@ -339,7 +339,8 @@ std::optional<HandOff> ControlCentre::Update(double t, const std::vector<CameraS
   if (have_ && t - last_seen_ > config_.lost_s) run_ = 0;
   if (have_ && !confirmed_ && t - last_seen_ > config_.lost_s) have_ = false;
   if (confirmed_ && !lost_sent_ && t - last_seen_ >= config_.lost_s) {
-    lost_sent_ = true;  // the last sighting: where it went out of view
+    lost_sent_ = true;  // the last sighting: where it went out of view ...
+    if (last_sent_ == last_seen_) return std::nullopt;  // ... unless that one was just sent
     last_sent_ = t;
     return last_;
   }
@@ -709,7 +710,11 @@ std::unique_ptr<RobotRun> RobotRun::Create(const SurveilScene& scene, const Robo
   return run;
 }
 
-void RobotRun::Receive(const HandOff& h, double t) {
+bool RobotRun::Receive(const HandOff& h, double t) {
+  // QoS 1 delivers at least once: a message resent after a reconnect may arrive twice.
+  for (const double seen : received_)
+    if (seen == h.t) return false;
+  received_.push_back(h.t);
   const double e = (h.xy - IntruderAt(*scene_, h.t)).norm();
   ++trial_.handoffs;
   error_sum_ += e;
@@ -718,6 +723,7 @@ void RobotRun::Receive(const HandOff& h, double t) {
   robot_->Receive(h);
   pending_ = h;
   pending_error_ = e;
+  return true;
 }
 
 RobotStep RobotRun::Frame(double t, const PersonPixels* fixed_view) {

@@ -264,8 +264,9 @@ class RobotRun {
   /// intruder's truth and pixels in view, the robot's box of it and its B, hand-offs.
   static std::unique_ptr<RobotRun> Create(const SurveilScene& scene, const RobotConfig& config,
                                           const std::string& frames_csv, std::string* error);
-  /// @brief A hand-off arrived at time t.
-  void Receive(const HandOff& h, double t);
+  /// @brief A hand-off arrived at time t; false (ignored) for a duplicate of one already taken
+  /// (the same time stamp: QoS 1 may deliver a message twice).
+  bool Receive(const HandOff& h, double t);
   /// @brief `fixed_view`: the intruder's pixels in the fixed camera now (rendered here when
   /// not given).
   RobotStep Frame(double t, const PersonPixels* fixed_view = nullptr);
@@ -284,6 +285,7 @@ class RobotRun {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_{nullptr, &std::fclose};
   std::string csv_path_;
   std::optional<HandOff> pending_;  // for the CSV row
+  std::vector<double> received_;    // the time stamps of the hand-offs taken
   double pending_error_ = 0, error_sum_ = 0, robot_ms_ = 0;
   int frames_ = 0, in_view_ = 0, on_target_ = 0, hidden_in_view_ = 0;
 };

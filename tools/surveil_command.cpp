@@ -432,7 +432,7 @@ int RunRobot(const ProcessArgs& a) {
     return 1;
   }
   const Pacer pacer = Pacer::At(a.start_at, a.pace);
-  int dropped = 0;
+  int dropped = 0, duplicates = 0;
   std::deque<HandOff> due;
   for (int f = 0; f < scene.frames; ++f) {
     const double t = f / scene.fps;
@@ -454,7 +454,11 @@ int RunRobot(const ProcessArgs& a) {
     std::stable_sort(due.begin(), due.end(),
                      [](const HandOff& x, const HandOff& y) { return x.t < y.t; });
     while (!due.empty() && due.front().t <= t + 1e-6) {
-      run->Receive(due.front(), t);
+      if (!run->Receive(due.front(), t)) {
+        ++duplicates;
+        std::fprintf(stderr, "pptrack robot: hand-off t=%.1f s received again, ignored\n",
+                     due.front().t);
+      }
       due.pop_front();
     }
     const RobotStep step = run->Frame(t);
@@ -475,8 +479,10 @@ int RunRobot(const ProcessArgs& a) {
     return 1;
   }
   PrintTrial(r);
-  std::printf("robot: %d messages dropped; %d reconnects; %s: result.json, frames.csv\n", dropped,
-              link->reconnects(), a.out.c_str());
+  std::printf(
+      "robot: %d messages dropped, %d duplicate hand-offs ignored; %d reconnects; %s: "
+      "result.json, frames.csv\n",
+      dropped, duplicates, link->reconnects(), a.out.c_str());
   if (!WriteText(fs::path(a.out) / "result.json", TrialJson(r))) {
     std::cerr << "pptrack robot: cannot write " << a.out << "/result.json\n";
     return 1;
