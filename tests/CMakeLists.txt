@@ -14,7 +14,8 @@ function(pptrack_test name)
     PPTRACK_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     PPTRACK_BIN="$<TARGET_FILE:pptrack>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 300 ENVIRONMENT "TEST_TMPDIR=${PPTRACK_TEST_TMPDIR}")
+    PROPERTIES TIMEOUT 300 ENVIRONMENT "TEST_TMPDIR=${PPTRACK_TEST_TMPDIR}"
+    ${PPTRACK_TEST_PROPERTIES})
 endfunction()
 
 pptrack_test(voxel_grid_test pptrack_pipeline ${PCL_FILTERS_LIBRARIES})
@@ -45,5 +46,8 @@ pptrack_test(fixed_camera_test pptrack_pipeline opencv_core opencv_imgproc openc
 pptrack_test(colour_target_test pptrack_people)
 pptrack_test(surveillance_test pptrack_pipeline)
 pptrack_test(mqtt_test pptrack_pipeline)
+# Its broker tests run three processes each, paced by the wall clock: never two of them at once.
+set(PPTRACK_TEST_PROPERTIES RESOURCE_LOCK surveil_processes)
 pptrack_test(surveil_sim_test pptrack_pipeline nlohmann_json::nlohmann_json opencv_core)
+unset(PPTRACK_TEST_PROPERTIES)
 add_dependencies(surveil_sim_test pptrack)

@@ -225,7 +225,7 @@ void RunProcesses(bool outage) {
   // Simulated time runs `pace` × the wall clock from a start all three agree on.
   const double start =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() +
-      3.0;
+      8.0;  // time to start and subscribe, also under the sanitizers
   char clock[64];
   std::snprintf(clock, sizeof(clock), " --pace %g --start-at %.3f", pace, start);
   const pid_t robot =
@@ -241,7 +241,14 @@ void RunProcesses(bool outage) {
       config, [](const std::string&, const std::string&) {}, &e);
   ASSERT_TRUE(link) << e;
   ASSERT_TRUE(link->WaitConnected(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // both have subscribed
+  // Both have subscribed once they say they are connected (slow to start under the sanitizers).
+  for (int k = 0; k < 1200; ++k) {
+    if (Slurp(dir + "/centre.log").find("connected to") != std::string::npos &&
+        Slurp(dir + "/robot.log").find("connected to") != std::string::npos)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   link->Publish(MqttTopics::kHandOff, "{not json", 1, &e);
   link->Publish(MqttTopics::kHandOff, "{\"version\": 9, \"t\": 0, \"x\": 0, \"y\": 0}", 1, &e);
   link->Publish(MqttTopics::kDetections, "{\"version\": 1, \"t\": \"soon\"}", 1, &e);
@@ -261,8 +268,8 @@ void RunProcesses(bool outage) {
     std::this_thread::sleep_for(std::chrono::seconds(2));
     broker.Start();
   }
-  EXPECT_EQ(WaitExit(camera, 90), 0) << Slurp(dir + "/fixedcam.log");
-  EXPECT_EQ(WaitExit(robot, 90), 0) << Slurp(dir + "/robot.log");
+  EXPECT_EQ(WaitExit(camera, 200), 0) << Slurp(dir + "/fixedcam.log");
+  EXPECT_EQ(WaitExit(robot, 200), 0) << Slurp(dir + "/robot.log");
   EXPECT_EQ(WaitExit(centre, 30), 0) << Slurp(dir + "/centre.log");
   const std::string centre_log = Slurp(dir + "/centre.log"), robot_log = Slurp(dir + "/robot.log");
   std::printf("%s%s", centre_log.c_str(), robot_log.c_str());
