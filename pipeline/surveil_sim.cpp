@@ -56,29 +56,20 @@ SensorModel Sensor(int width, int height) {
   return s;
 }
 
+// RgbImage ↔ OpenCV's BGR, by cv::cvtColor on the image's own bytes (as annotate.cpp does).
 cv::Mat ToBgr(const RgbImage& img) {
-  cv::Mat m(img.height, img.width, CV_8UC3);
-  for (int v = 0; v < img.height; ++v) {
-    auto* row = m.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < img.width; ++u) {
-      const std::uint8_t* p = img.At(u, v);
-      row[u] = cv::Vec3b(p[2], p[1], p[0]);
-    }
-  }
-  return m;
+  const cv::Mat rgb(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
 }
 
 RgbImage FromBgr(const cv::Mat& m) {
   RgbImage img;
   img.width = m.cols, img.height = m.rows;
   img.rgb.resize(std::size_t(m.cols) * m.rows * 3);
-  for (int v = 0; v < m.rows; ++v) {
-    const auto* row = m.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < m.cols; ++u) {
-      std::uint8_t* p = &img.rgb[3 * (std::size_t(v) * m.cols + u)];
-      p[0] = row[u][2], p[1] = row[u][1], p[2] = row[u][0];
-    }
-  }
+  cv::Mat rgb(m.rows, m.cols, CV_8UC3, img.rgb.data());
+  cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB);  // writes into img.rgb (same size and type)
   return img;
 }
 
@@ -391,6 +382,10 @@ bool RobotConfig::IsValid(std::string* error) const {
         "mismatch frames >= 1";
     return false;
   }
+  if (!(frame_s > 0)) {
+    *error = "robot: the frame period must be > 0 s";
+    return false;
+  }
   if (!(turn_rate > 0) || !(forward_speed > 0) || !(back_speed > 0) || !(scan_rate > 0)) {
     *error = "robot: turn, scan, forward and back speeds must be > 0";
     return false;
@@ -526,7 +521,7 @@ bool SurveilRobot::ClearAhead(const BasePose& pose, float distance) const {
 
 RobotStep SurveilRobot::Step(double t, const BasePose& pose, const RgbImage& image) {
   RobotStep out;
-  const double dt = 0.1;
+  const double dt = config_.frame_s;
   if (new_handoff_ && phase_ != RobotPhase::kFollowing) {
     new_handoff_ = false;
     tried_.clear();
@@ -793,7 +788,9 @@ bool RobotRun::Finish(SurveilTrial* trial, std::string* error) {
 bool RunSurveilTrial(const SurveilScene& scene, const SurveilOptions& options, SurveilTrial* trial,
                      std::string* error) {
   if (!options.blobs.IsValid(error) || !options.centre.IsValid(error)) return false;
-  auto robot = RobotRun::Create(scene, options.robot, options.frames_csv, error);
+  RobotConfig robot_config = options.robot;
+  robot_config.frame_s = 1.0 / scene.fps;
+  auto robot = RobotRun::Create(scene, robot_config, options.frames_csv, error);
   if (!robot) return false;
   CameraStation camera(scene.calibration, options.blobs);
   ControlCentre centre(options.centre);

@@ -114,6 +114,7 @@ class ControlCentre {
 };
 
 struct RobotConfig {
+  double frame_s = 0.1;  ///< the robot's frame period (the scene's 10 frames/s) [s]
   TraversabilityConfig traversability;
   ControlConfig control;
   /// Found only below B = 0.35: in the trials the intruder measured 0.17–0.21 and the best

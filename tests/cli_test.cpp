@@ -1,10 +1,8 @@
 // The pptrack command line on good and bad input: exit codes, messages, nothing lost.
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <pcl/io/pcd_io.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,6 +19,7 @@
 #include <thread>
 
 #include "test_util.hpp"
+#include "tests/mqtt_broker.hpp"
 
 namespace fs = std::filesystem;
 
@@ -924,17 +923,7 @@ TEST_F(CliTest, FixedCamFindsBlobsWithMapPositionsAndRefusesBadCalibrations) {
   fails("robot sim:surveil --mqtt 127.0.0.1:99999", "the port must be 1..65535", 2);
   fails("centre --cameras 0", "--cameras >= 1", 2);
   fails("centre --tags " + Path("nothing.txt") + " --wait 1", "nothing.txt", 1);
-  const int closed = [] {  // a port nobody listens on: the listener is closed again
-    const int s = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    bind(s, reinterpret_cast<sockaddr*>(&a), sizeof(a));
-    socklen_t len = sizeof(a);
-    getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
-    close(s);
-    return int(ntohs(a.sin_port));
-  }();
+  const int closed = FreePort();  // nobody listens there: the probe's listener is closed
   fails("robot sim:surveil --wait 1 --mqtt 127.0.0.1:" + std::to_string(closed) + " --out " +
             Path("rb"),
         "no broker at 127.0.0.1:" + std::to_string(closed) + " within 1 s", 1);
