@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -56,6 +57,19 @@ bool ReadCsv(const std::string& path, const std::string& header, std::size_t min
 }
 
 }  // namespace
+
+std::string GroundTruthCsvHeader() { return "frame,t,id,x,y,height,visible,u,v,w,h"; }
+
+std::string GroundTruthCsvRow(const GroundTruth& g) {
+  char row[256];
+  int n = std::snprintf(row, sizeof(row), "%d,%.6f,%d,%.4f,%.4f,%.3f,%.4f", g.frame, g.t, g.id,
+                        g.position.x(), g.position.y(), g.height_m, g.visible_fraction);
+  if (g.has_box)
+    std::snprintf(row + n, sizeof(row) - n, ",%d,%d,%d,%d", g.u, g.v, g.w, g.h);
+  else
+    std::snprintf(row + n, sizeof(row) - n, ",,,,");  // no pixel of this person is visible
+  return row;
+}
 
 bool ReadGroundTruthCsv(const std::string& path, float min_visible, std::vector<MotObject>* out,
                         std::string* error) {

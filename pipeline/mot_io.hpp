@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "people/camera.hpp"
+#include "pipeline/ground_truth.hpp"
 #include "pipeline/mot_eval.hpp"
 
 namespace pptrack {
@@ -13,6 +14,10 @@ namespace pptrack {
 /// naming the line when malformed.
 bool ReadGroundTruthCsv(const std::string& path, float min_visible, std::vector<MotObject>* out,
                         std::string* error);
+
+/// @brief gt.csv: the header, and one row (the box fields empty when nothing is visible).
+std::string GroundTruthCsvHeader();
+std::string GroundTruthCsvRow(const GroundTruth& g);
 
 /// @brief tracks_mot.csv (`frame,id,x,y,is_target`), as `pptrack track` writes it.
 bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::string* error);

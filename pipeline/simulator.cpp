@@ -1,10 +1,12 @@
 #include "pipeline/simulator.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "pipeline/real_people.hpp"
 #include "pipeline/sim_render.hpp"
@@ -185,61 +187,16 @@ bool ParseSimSpec(const std::string& spec, std::string* name, SimOptions* option
   return true;
 }
 
-std::string GroundTruthCsvHeader() { return "frame,t,id,x,y,height,visible,u,v,w,h"; }
+SimulatorSource::SimulatorSource(std::unique_ptr<Simulator> sim, int stall_at)
+    : sim_(std::move(sim)), stall_at_(stall_at) {}
 
-std::string GroundTruthCsvRow(const GroundTruth& g) {
-  char row[256];
-  int n = std::snprintf(row, sizeof(row), "%d,%.6f,%d,%.4f,%.4f,%.3f,%.4f", g.frame, g.t, g.id,
-                        g.position.x(), g.position.y(), g.height_m, g.visible_fraction);
-  if (g.has_box)
-    std::snprintf(row + n, sizeof(row) - n, ",%d,%d,%d,%d", g.u, g.v, g.w, g.h);
-  else
-    std::snprintf(row + n, sizeof(row) - n, ",,,,");  // no pixel of this person is visible
-  return row;
+FrameSource::Status SimulatorSource::Next(Frame* frame, std::string*) {
+  if (next_++ == stall_at_) std::this_thread::sleep_for(std::chrono::seconds(60));
+  return sim_->Next(frame, &truth_) ? Status::kFrame : Status::kEnd;
 }
 
-std::string TumPoseLine(double t, const Eigen::Isometry3f& T) {
-  const Eigen::Quaternionf q(T.linear());
-  const Eigen::Vector3f p = T.translation();
-  char buf[192];
-  std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f %.6f %.7f %.7f %.7f %.7f", t, p.x(), p.y(), p.z(),
-                q.x(), q.y(), q.z(), q.w());
-  return buf;
-}
-
-bool ReadTumPoses(const std::string& path, std::vector<std::pair<double, Eigen::Isometry3f>>* poses,
-                  std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot open";
-    return false;
-  }
-  poses->clear();
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double v[8];
-    for (double& x : v) ss >> x;
-    std::string rest;
-    // Finite, and within float range once stored (found by fuzzing: 1e50 became inf).
-    const bool in_range = std::all_of(v, v + 8, [](double x) { return std::fabs(x) < 1e30; });
-    if (ss.fail() || (ss >> rest) || !in_range) {
-      *error = path + ":" + std::to_string(line_no) +
-               ": expected 't tx ty tz qx qy qz qw' (finite numbers)";
-      return false;
-    }
-    const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
-    if (!std::isfinite(q.norm()) || std::fabs(q.norm() - 1.0) > 1e-3) {
-      *error = path + ":" + std::to_string(line_no) + ": quaternion is not of unit length";
-      return false;
-    }
-    Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
-    T.linear() = q.normalized().toRotationMatrix().cast<float>();
-    T.translation() = Eigen::Vector3f(float(v[1]), float(v[2]), float(v[3]));
-    poses->push_back({v[0], T});
-  }
+bool SimulatorSource::Drive(double v, double w) {
+  sim_->SetVelocity(v, w);
   return true;
 }
 

@@ -5,22 +5,12 @@
 #include <vector>
 
 #include "pipeline/frame.hpp"
+#include "pipeline/ground_truth.hpp"
 #include "pipeline/scenario.hpp"
 #include "pipeline/sim_render.hpp"
+#include "pipeline/source.hpp"
 
 namespace pptrack {
-
-/// @brief Ground truth of one person in one frame.
-struct GroundTruth {
-  int frame = 0;
-  double t = 0;              ///< [s]
-  int id = 0;                ///< 0 = the target
-  Eigen::Vector2f position;  ///< world floor position [m]
-  float height_m = 0;
-  float visible_fraction = 0;      ///< visible pixels / pixels it would cover alone
-  bool has_box = false;            ///< false when no pixel of it is visible
-  int u = 0, v = 0, w = 0, h = 0;  ///< bounding box of its visible pixels [px]
-};
 
 /// @brief Options of a simulated run.
 struct SimOptions {
@@ -66,19 +56,28 @@ class Simulator {
   SimRenderer renderer_;
 };
 
+/// @brief The simulator as a frame source (`sim:` inputs): each frame's ground truth, and
+/// velocity commands driven into the simulated robot (closed loop).
+class SimulatorSource final : public FrameSource {
+ public:
+  /// @brief `stall_at` >= 0: the source stops delivering for 60 s at that frame (fault injection).
+  explicit SimulatorSource(std::unique_ptr<Simulator> sim, int stall_at = -1);
+  Status Next(Frame* frame, std::string* error) override;
+  const std::vector<GroundTruth>* truth() const override { return &truth_; }
+  bool Drive(double v, double w) override;
+  std::optional<std::size_t> size() const override { return std::size_t(sim_->frames()); }
+  std::string NextName() const override { return "sim:" + sim_->scenario().name; }
+  const Simulator& simulator() const { return *sim_; }
+
+ private:
+  std::unique_ptr<Simulator> sim_;
+  std::vector<GroundTruth> truth_;
+  int stall_at_ = -1, next_ = 0;
+};
+
 /// @brief "sim:NAME?seed=N&frames=M&real=PATH&stall=K" → name and options; false + *error
 /// otherwise.
 bool ParseSimSpec(const std::string& spec, std::string* name, SimOptions* options,
-                  std::string* error);
-
-/// @brief gt.csv: the header, and one row (the box fields empty when nothing is visible).
-std::string GroundTruthCsvHeader();
-std::string GroundTruthCsvRow(const GroundTruth& g);
-
-/// @brief TUM trajectory line `t tx ty tz qx qy qz qw`.
-std::string TumPoseLine(double t, const Eigen::Isometry3f& T);
-/// @brief Reads a TUM trajectory file (comments with '#'); false + *error naming the line.
-bool ReadTumPoses(const std::string& path, std::vector<std::pair<double, Eigen::Isometry3f>>* poses,
                   std::string* error);
 
 }  // namespace pptrack

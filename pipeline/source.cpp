@@ -34,28 +34,6 @@ class SequenceFrameSource final : public FrameSource {
   std::size_t next_ = 0;
 };
 
-class SimFrameSource final : public FrameSource {
- public:
-  SimFrameSource(std::unique_ptr<Simulator> sim, int stall_at)
-      : sim_(std::move(sim)), stall_at_(stall_at) {}
-  Status Next(Frame* frame, std::string*) override {
-    if (next_++ == stall_at_) std::this_thread::sleep_for(std::chrono::seconds(60));
-    return sim_->Next(frame, &truth_) ? Status::kFrame : Status::kEnd;
-  }
-  const std::vector<GroundTruth>* truth() const override { return &truth_; }
-  bool Drive(double v, double w) override {
-    sim_->SetVelocity(v, w);
-    return true;
-  }
-  std::optional<std::size_t> size() const override { return std::size_t(sim_->frames()); }
-  std::string NextName() const override { return "sim:" + sim_->scenario().name; }
-
- private:
-  std::unique_ptr<Simulator> sim_;
-  std::vector<GroundTruth> truth_;
-  int stall_at_ = -1, next_ = 0;
-};
-
 class StallGuardSource final : public FrameSource {
  public:
   StallGuardSource(std::unique_ptr<FrameSource> source, double timeout_s)
@@ -232,7 +210,7 @@ std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraInt
       *error = spec + ": " + *error;
       return nullptr;
     }
-    return std::make_unique<SimFrameSource>(std::move(sim), options.stall_at);
+    return std::make_unique<SimulatorSource>(std::move(sim), options.stall_at);
   }
   if (spec == "openni2" || spec.rfind("openni2:", 0) == 0)
     return OpenOpenNI2(spec, intrinsics, error);

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "pipeline/frame.hpp"
-#include "pipeline/simulator.hpp"
+#include "pipeline/ground_truth.hpp"
 
 namespace pptrack {
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -145,6 +146,51 @@ bool TumSource::Read(std::size_t i, Frame* frame, std::string* error) const {
   if (!LoadTumFrame(Name(i), rgb, intrinsics_, kDepthFactor, frame, error)) return false;
   frame->index = int(i);
   frame->stamp_s = depth_[i].t;
+  return true;
+}
+
+std::string TumPoseLine(double t, const Eigen::Isometry3f& T) {
+  const Eigen::Quaternionf q(T.linear());
+  const Eigen::Vector3f p = T.translation();
+  char buf[192];
+  std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f %.6f %.7f %.7f %.7f %.7f", t, p.x(), p.y(), p.z(),
+                q.x(), q.y(), q.z(), q.w());
+  return buf;
+}
+
+bool ReadTumPoses(const std::string& path, std::vector<std::pair<double, Eigen::Isometry3f>>* poses,
+                  std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot open";
+    return false;
+  }
+  poses->clear();
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double v[8];
+    for (double& x : v) ss >> x;
+    std::string rest;
+    // Finite, and within float range once stored (found by fuzzing: 1e50 became inf).
+    const bool in_range = std::all_of(v, v + 8, [](double x) { return std::fabs(x) < 1e30; });
+    if (ss.fail() || (ss >> rest) || !in_range) {
+      *error = path + ":" + std::to_string(line_no) +
+               ": expected 't tx ty tz qx qy qz qw' (finite numbers)";
+      return false;
+    }
+    const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+    if (!std::isfinite(q.norm()) || std::fabs(q.norm() - 1.0) > 1e-3) {
+      *error = path + ":" + std::to_string(line_no) + ": quaternion is not of unit length";
+      return false;
+    }
+    Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
+    T.linear() = q.normalized().toRotationMatrix().cast<float>();
+    T.translation() = Eigen::Vector3f(float(v[1]), float(v[2]), float(v[3]));
+    poses->push_back({v[0], T});
+  }
   return true;
 }
 

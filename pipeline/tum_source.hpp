@@ -48,4 +48,10 @@ class TumSource {
   std::vector<TumImage> rgb_;
 };
 
+/// @brief TUM trajectory line `t tx ty tz qx qy qz qw`.
+std::string TumPoseLine(double t, const Eigen::Isometry3f& T);
+/// @brief Reads a TUM trajectory file (comments with '#'); false + *error naming the line.
+bool ReadTumPoses(const std::string& path, std::vector<std::pair<double, Eigen::Isometry3f>>* poses,
+                  std::string* error);
+
 }  // namespace pptrack

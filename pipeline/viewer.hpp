@@ -4,6 +4,7 @@
 
 #include "pipeline/frame.hpp"
 #include "pipeline/people_tracking.hpp"
+#include "pipeline/run.hpp"
 
 namespace pptrack {
 
@@ -27,6 +28,22 @@ class LiveViewer {
   LiveViewer();
   void Render();
   std::unique_ptr<Impl> impl_;
+};
+
+/// @brief The window as a sink of a run: each frame shown; closing the window ends the run.
+class ViewerSink final : public RunSink {
+ public:
+  explicit ViewerSink(LiveViewer& viewer) : viewer_(viewer) {}
+  bool Add(const RunFrame& f, std::string*) override {
+    closed_ = closed_ || !viewer_.Show(*f.frame, *f.result);
+    return true;
+  }
+  bool StopRequested() const override { return closed_; }
+  bool closed() const { return closed_; }
+
+ private:
+  LiveViewer& viewer_;
+  bool closed_ = false;
 };
 
 }  // namespace pptrack

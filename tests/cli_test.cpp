@@ -353,10 +353,9 @@ TEST_F(CliTest, RealtimePlaysARecordingAtItsRecordedSpeed) {
     EXPECT_EQ(r.code, 0) << r.out;
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
-  EXPECT_GE(timed("--realtime"), 4.0);  // stamps 0, 2, 4 s
-#if !defined(__SANITIZE_ADDRESS__)
-  EXPECT_LT(timed(""), 4.0);
-#endif
+  // Stamps 0, 2, 4 s: at least 4 s. Only a lower bound: a loaded machine may take longer with
+  // or without --realtime (the loop's own pacing is tested in run_test).
+  EXPECT_GE(timed("--realtime"), 4.0);
 }
 
 // A progress line (rate, ETA) on a terminal; none in a log.

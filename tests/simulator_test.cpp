@@ -11,6 +11,7 @@
 #include "pipeline/people_detector.hpp"
 #include "pipeline/real_people.hpp"
 #include "pipeline/sim_render.hpp"
+#include "pipeline/tum_source.hpp"
 #include "test_util.hpp"
 
 namespace pptrack {

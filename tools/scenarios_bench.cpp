@@ -12,6 +12,7 @@
 
 #include "pipeline/mot_eval.hpp"
 #include "pipeline/people_tracking.hpp"
+#include "pipeline/run.hpp"
 #include "pipeline/simulator.hpp"
 #include "tools/cli_common.hpp"
 
@@ -115,37 +116,75 @@ struct TrialResult {
   std::string error;
 };
 
-TrialResult RunTrial(const std::string& name, std::uint32_t seed) {
-  TrialResult out;
-  SimOptions o;
-  o.seed = seed;
-  auto sim = Simulator::Create(name, o, &out.error);
-  if (!sim) return out;
-  TrackingConfig cfg;
-  auto joint = PeopleTracking::Create(cfg, &out.error);
-  if (!joint) return out;
-  TrackerConfig motion_cfg = cfg.tracker;
-  motion_cfg.use_appearance = false;
-  Tracker motion(motion_cfg);
-  CamShiftBaseline camshift;
-  std::array<Timeline, 3> tl;
-  Frame frame;
-  std::vector<GroundTruth> truth;
-  while (sim->Next(&frame, &truth)) {
-    const GroundTruth& target = truth[0];
-    const TrackingResult r = joint->Process(frame, {&motion});
+/// Per frame of a trial: does each method (pptrack, the motion-only filter in `also`, CamShift
+/// on the image) hold the target while it is visible?
+class TrialTally final : public RunSink {
+ public:
+  bool Add(const RunFrame& f, std::string*) override {
+    const GroundTruth& target = (*f.truth)[0];
+    const TrackingResult& r = *f.result;
     const bool visible = target.has_box && target.visible_fraction >= 0.25f;
-    const cv::Rect w = camshift.Step(frame.image, target);
+    const cv::Rect w = camshift_.Step(f.frame->image, target);
     const cv::Point c(w.x + w.width / 2, w.y + w.height / 2);
     const bool cam_held = w.area() > 0 && target.has_box && c.x >= target.u &&
                           c.x < target.u + target.w && c.y >= target.v && c.y < target.v + target.h;
     const bool held[3] = {Holds(r.tracks, target), Holds(r.also[0], target), cam_held};
     for (int m = 0; m < 3; ++m) {
-      tl[m].visible.push_back(visible);
-      tl[m].held.push_back(held[m]);
+      timelines[m].visible.push_back(visible);
+      timelines[m].held.push_back(held[m]);
     }
+    return true;
   }
-  for (int m = 0; m < 3; ++m) out.ok[m] = Succeeded(tl[m], sim->scenario().fps, &out.held[m]);
+  std::array<Timeline, 3> timelines;
+
+ private:
+  CamShiftBaseline camshift_;
+};
+
+/// The ground truth and both trackers' confirmed tracks of a run, for CLEAR MOT / IDF1.
+class MotTally final : public RunSink {
+ public:
+  bool Add(const RunFrame& f, std::string*) override {
+    const int k = f.frame->index;
+    for (const auto& g : *f.truth)
+      if (g.has_box && g.visible_fraction >= 0.25f) gt.push_back({k, g.id, g.position});
+    const TrackerFrame* fs[2] = {&f.result->tracks, &f.result->also[0]};
+    for (int m = 0; m < 2; ++m)
+      for (const auto& t : fs[m]->tracks)
+        if (t.state == TrackState::kConfirmed || t.state == TrackState::kOccluded)
+          hyp[m].push_back({k, t.id, t.x.head<2>()});
+    return true;
+  }
+  std::vector<MotObject> gt, hyp[2];
+};
+
+/// Runs scenario `name` (seed) through pptrack with the motion-only filter beside it.
+bool RunWithBaseline(const std::string& name, std::uint32_t seed, RunSink* tally, double* fps,
+                     std::string* error) {
+  SimOptions o;
+  o.seed = seed;
+  auto sim = Simulator::Create(name, o, error);
+  if (!sim) return false;
+  SimulatorSource source(std::move(sim));
+  TrackingConfig cfg;
+  auto joint = PeopleTracking::Create(cfg, error);
+  if (!joint) return false;
+  TrackerConfig motion_cfg = cfg.tracker;
+  motion_cfg.use_appearance = false;
+  Tracker motion(motion_cfg);
+  RunOptions run;
+  run.also = {&motion};
+  RunTracking(source, *joint, nullptr, {tally}, run);
+  *fps = source.simulator().scenario().fps;
+  return true;
+}
+
+TrialResult RunTrial(const std::string& name, std::uint32_t seed) {
+  TrialResult out;
+  TrialTally tally;
+  double fps = 30;
+  if (!RunWithBaseline(name, seed, &tally, &fps, &out.error)) return out;
+  for (int m = 0; m < 3; ++m) out.ok[m] = Succeeded(tally.timelines[m], fps, &out.held[m]);
   return out;
 }
 
@@ -228,28 +267,15 @@ int Run(const Args& a) {
                     failed[name][m].c_str());
   if (a.crowd) {  // MOTA / IDF1 on the crowd, seed 1
     std::string error;
-    auto sim = Simulator::Create("crowd", SimOptions{}, &error);
-    TrackingConfig cfg;
-    auto joint = PeopleTracking::Create(cfg, &error);
-    TrackerConfig motion_cfg = cfg.tracker;
-    motion_cfg.use_appearance = false;
-    Tracker motion(motion_cfg);
-    std::vector<MotObject> gt, hyp[2];
-    Frame frame;
-    std::vector<GroundTruth> truth;
-    while (sim->Next(&frame, &truth)) {
-      const TrackingResult r = joint->Process(frame, {&motion});
-      for (const auto& g : truth)
-        if (g.has_box && g.visible_fraction >= 0.25f) gt.push_back({frame.index, g.id, g.position});
-      const TrackerFrame* fs[2] = {&r.tracks, &r.also[0]};
-      for (int m = 0; m < 2; ++m)
-        for (const auto& t : fs[m]->tracks)
-          if (t.state == TrackState::kConfirmed || t.state == TrackState::kOccluded)
-            hyp[m].push_back({frame.index, t.id, t.x.head<2>()});
+    MotTally mot;
+    double fps = 30;
+    if (!RunWithBaseline("crowd", 1, &mot, &fps, &error)) {
+      std::cerr << "pptrack bench scenarios: " << error << "\n";
+      return 2;
     }
     for (int m = 0; m < 2; ++m)
       std::printf("crowd, %s: %s\n", methods[m],
-                  EvaluateMot(gt, hyp[m], 0.5f).BriefReport().c_str());
+                  EvaluateMot(mot.gt, mot.hyp[m], 0.5f).BriefReport().c_str());
   }
   std::printf("(%.0f s)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

@@ -15,12 +15,13 @@
 #include <thread>
 
 #include "pipeline/mot_io.hpp"
-#include "pipeline/thinned_series.hpp"
 #include "pipeline/navigation.hpp"
-#include "pipeline/output.hpp"
 #include "pipeline/people_tracking.hpp"
+#include "pipeline/run.hpp"
 #include "pipeline/simulator.hpp"
 #include "pipeline/source.hpp"
+#include "pipeline/track_outputs.hpp"
+#include "pipeline/tum_source.hpp"
 #include "pipeline/viewer.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/config_file.hpp"
@@ -56,65 +57,6 @@ struct TrackArgs {
   NavigationConfig navigation;
 };
 
-nlohmann::json CommandJson(const NavigationStep& s) {
-  return {{"t", s.command.t},
-          {"v", s.command.v},
-          {"w", s.command.w},
-          {"mode", ToString(s.command.mode)},
-          {"reason", s.command.reason},
-          {"robot", {s.robot.position.x(), s.robot.position.y(), s.robot.yaw}},
-          {"plan_steps", s.plan.reachable ? s.plan.steps : -1},
-          {"map_updated", s.map_updated},
-          {"map_ms", s.map_ms},
-          {"grid_ms", s.grid_ms}};
-}
-
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-/// Wall time of one frame's stages [ms]: detection's own (StageTimes), the tracker's (what
-/// PeopleTracking::Process spent beyond detection) and the map's (insertion + floor grid).
-nlohmann::json TimesJson(const StageTimes& d, double process_ms, std::optional<double> map_ms) {
-  nlohmann::json j = {{"voxel", d.voxel_ms},
-                      {"ground", d.ground_ms},
-                      {"cluster", d.cluster_ms},
-                      {"subcluster", d.subcluster_ms},
-                      {"hog", d.hog_ms},
-                      {"detection", d.total_ms},
-                      {"tracking", std::max(0.0, process_ms - d.total_ms)},
-                      {"total", process_ms + map_ms.value_or(0.0)}};
-  if (map_ms) j["map"] = *map_ms;  // a --map run
-  return j;
-}
-
-nlohmann::json FrameJson(int index, const TrackingResult& r) {
-  const TrackerFrame& f = r.tracks;
-  nlohmann::json tracks = nlohmann::json::array();
-  for (const auto& t : f.tracks) {
-    std::vector<double> cov(t.covariance.data(), t.covariance.data() + 16);
-    tracks.push_back({{"id", t.id},
-                      {"state", ToString(t.state)},
-                      {"is_target", t.is_target},
-                      {"x", t.x[0]},
-                      {"y", t.x[1]},
-                      {"vx", t.x[2]},
-                      {"vy", t.x[3]},
-                      {"covariance", cov},
-                      {"detection", t.detection},
-                      {"rho_motion", Num(t.rho_motion)},
-                      {"rho_color", Num(t.rho_color)},
-                      {"rho_hog", Num(t.rho_hog)},
-                      {"joint", Num(t.joint)}});
-  }
-  nlohmann::json search = nlohmann::json::array();
-  for (const auto& p : f.search_points) search.push_back({p.x(), p.y()});
-  nlohmann::json j = {{"frame", index},        {"t", f.t},
-                      {"target", f.target_id}, {"target_lost", f.target_lost},
-                      {"alert", f.alert},      {"search_points", search},
-                      {"tracks", tracks},      {"detections", r.inputs.size()}};
-  if (!r.detection.ok) j["error"] = r.detection.error;
-  return j;
-}
-
 // SIGINT / SIGTERM end a run after the frame in hand; its summary files are still written.
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void OnStopSignal(int sig) { g_stop_signal = sig; }
@@ -137,350 +79,107 @@ class StopSignals {
   void (*term_)(int) = SIG_DFL;
 };
 
-/// A handful of annotated frames spread evenly over a run of any length, for `pptrack report`:
-/// every `every_`-th frame is kept in DIR/frames/; when more than `max` are kept, every second
-/// one is deleted and the spacing doubles.
-class Snapshots {
- public:
-  Snapshots(const fs::path& dir, int max) : dir_(dir / "frames"), max_(max) {
-    std::error_code ec;
-    if (fs::is_directory(dir_, ec))  // a previous run's frames would mix with this run's
-      for (const auto& e : fs::directory_iterator(dir_, ec))
-        if (e.path().filename().string().rfind("frame_", 0) == 0) fs::remove(e.path(), ec);
-    if (max_ > 0) fs::create_directories(dir_, ec);
-  }
-  bool Add(const Frame& frame, const TrackingResult& r, std::string* error) {
-    if (max_ <= 0 || frame.index % every_ != 0) return true;
-    char name[32];
-    std::snprintf(name, sizeof(name), "frame_%06d.jpg", frame.index);
-    if (!WriteTrackingImage((dir_ / name).string(), frame, r, error)) return false;
-    kept_.push_back({frame.index, dir_ / name});
-    if (int(kept_.size()) > max_) {
-      every_ *= 2;
-      std::vector<std::pair<int, fs::path>> left;
-      std::error_code ec;
-      for (auto& k : kept_)
-        if (k.first % every_ == 0)
-          left.push_back(k);
-        else
-          fs::remove(k.second, ec);
-      kept_ = std::move(left);
-    }
-    return true;
-  }
-
- private:
-  fs::path dir_;
-  int max_;
-  int every_ = 15;
-  std::vector<std::pair<int, fs::path>> kept_;
-};
-
-/// Called after each frame of a run, with its result (`bench soak` samples memory from it).
-using FrameHook = std::function<void(const Frame&, const TrackingResult&, const FrameSource&)>;
-
-int RunTrack(const TrackArgs& a, const FrameHook& hook = {}) {
+int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) {
   const StopSignals stop_signals;
+  auto fail = [](int code, const std::string& error) {
+    std::cerr << "pptrack track: " << error << "\n";
+    return code;
+  };
   TrackingConfig cfg;
   std::string error;
-  if (!a.detector.ToConfig(&cfg.detection, &error)) {
-    std::cerr << "pptrack track: " << error << "\n";
-    return 2;
-  }
+  if (!a.detector.ToConfig(&cfg.detection, &error)) return fail(2, error);
   cfg.tracker = a.tracker;
   cfg.body_offset_m = a.body_offset_m;
   cfg.tracker.target_id = a.target;
   cfg.tracker.seed = a.seed;
   cfg.tracker.filter.particles = a.particles;
   auto tracking = PeopleTracking::Create(cfg, &error);
-  if (!tracking) {
-    std::cerr << "pptrack track: " << error << "\n";
-    return 2;
-  }
-  if (!(a.stall_timeout_s >= 0)) {
-    std::cerr << "pptrack track: --stall-timeout must be >= 0 s (0: no timeout)\n";
-    return 2;
-  }
+  if (!tracking) return fail(2, error);
+  if (!(a.stall_timeout_s >= 0)) return fail(2, "--stall-timeout must be >= 0 s (0: no timeout)");
   auto source = OpenSource(a.input, cfg.detection.intrinsics, a.fps, &error);
-  if (!source) {
-    std::cerr << "pptrack track: " << error << "\n";
-    return 1;
-  }
-  if (a.live && a.realtime) {
-    std::cerr << "pptrack track: --live and --realtime exclude each other (--live already plays "
-                 "at the recorded pace)\n";
-    return 2;
-  }
+  if (!source) return fail(1, error);
+  if (a.live && a.realtime)
+    return fail(2,
+                "--live and --realtime exclude each other (--live already plays at the recorded "
+                "pace)");
   if (a.live) source = AsLiveSensor(std::move(source));
   if (a.stall_timeout_s > 0) source = WithStallTimeout(std::move(source), a.stall_timeout_s);
-  std::vector<std::pair<double, Eigen::Isometry3f>> poses;
-  if (!a.poses.empty()) {
-    if (!ReadTumPoses(a.poses, &poses, &error)) {
-      std::cerr << "pptrack track: " << error << "\n";
-      return 2;
-    }
-    for (std::size_t i = 1; i < poses.size(); ++i) {
-      if (!(poses[i].first > poses[i - 1].first)) {
-        std::cerr << "pptrack track: " << a.poses << ": timestamps are not increasing at entry "
-                  << i + 1 << "\n";
-        return 2;
-      }
-    }
-    if (source->size() && poses.size() < *source->size()) {
-      std::cerr << "pptrack track: " << a.poses << " has " << poses.size()
-                << " poses, the input has " << *source->size() << " frames\n";
-      return 2;
-    }
-  }
+  RunOptions run;
+  run.realtime = a.realtime;
+  run.drive = a.drive;
+  if (!a.poses.empty() && (!ReadTumPoses(a.poses, &run.poses, &error) ||
+                           !CheckPoses(run.poses, source->size(), a.poses, &error)))
+    return fail(2, error);
   std::unique_ptr<LiveViewer> viewer;
   if (a.view || !a.view_shot.empty()) {
     viewer = LiveViewer::Create(960, 720, &error);
-    if (!viewer) {
-      std::cerr << "pptrack track: " << error << "\n";
-      return 2;
-    }
+    if (!viewer) return fail(2, error);
   }
-  bool window_closed = false;
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  std::ofstream jsonl(fs::path(a.out) / "tracks.jsonl"), mot(fs::path(a.out) / "tracks_mot.csv");
-  if (ec || !jsonl || !mot) {
-    std::cerr << "pptrack track: " << a.out << ": cannot write there\n";
-    return 2;
-  }
-  if (!WriteAtomically(  // the run can be repeated
-          (fs::path(a.out) / "config.yaml").string(),
-          [&](const std::string& tmp, std::string* e) {
-            std::ofstream out(tmp);
-            if (out << a.config_yaml && out.flush()) return true;
-            *e = tmp + ": cannot write";
-            return false;
-          },
-          &error)) {
-    std::cerr << "pptrack track: " << error << "\n";
-    return 2;
-  }
-  std::ofstream gt, commands;
   std::unique_ptr<Navigator> navigator;
   if (a.map) {
     navigator = Navigator::Create(a.navigation, &error);
-    if (!navigator) {
-      std::cerr << "pptrack track: " << error << "\n";
-      return 2;
-    }
-    commands.open(fs::path(a.out) / "commands.jsonl");
-    if (!commands) {
-      std::cerr << "pptrack track: " << a.out << ": cannot write commands.jsonl there\n";
-      return 2;
-    }
+    if (!navigator) return fail(2, error);
   }
-  std::unique_ptr<TrackVideo> video;
-  if (!a.video.empty()) {
-    video = TrackVideo::Create(a.video, a.fps, &error);
-    if (!video) {
-      std::cerr << "pptrack track: " << error << "\n";
-      return 2;
-    }
+  TrackOutputOptions files;
+  files.dir = a.out;
+  files.config_yaml = a.config_yaml;
+  files.navigation = a.map;
+  files.video = a.video;
+  files.video_fps = a.fps;
+  files.snapshots = a.snapshots;
+  auto outputs = TrackOutputs::Open(files, navigator.get(), &error);
+  if (!outputs) return fail(2, error);
+
+  std::vector<RunSink*> sinks = outputs->sinks();
+  std::unique_ptr<RunSink> progress;
+  if (a.progress && isatty(fileno(stderr))) {  // quiet in logs
+    progress = ProgressSink("pptrack track", source->size(), stderr);
+    sinks.push_back(progress.get());
   }
-  if (a.snapshots < 0) {
-    std::cerr << "pptrack track: --snapshots must be >= 0\n";
-    return 2;
-  }
-  Snapshots snapshots(a.out, a.snapshots);
-  std::vector<Eigen::Vector2f> last_search;
-  mot << "frame,id,x,y,is_target\n";
-  ThinnedSeries<SimilaritySample> similarity;  // bounded over a run of any length
-  int frames = 0, failed = 0, target_frames = 0;
-  ThinnedSeries<double> latencies;  // live sources
-  double max_latency = 0;
-  std::string stalled;
-  const auto wall_start = std::chrono::steady_clock::now();
-  auto last_progress = wall_start;
-  std::optional<double> first_stamp;
-  const bool show_progress = a.progress && isatty(fileno(stderr));  // quiet in logs
-  for (int i = 0;; ++i) {
-    if (g_stop_signal || window_closed) break;
-    Frame frame;
-    const auto status = source->Next(&frame, &error);
-    if (status == FrameSource::Status::kFrame && a.realtime) {
-      // At the recorded speed: frame k waits until its stamp's offset from the first has passed
-      // (a slower pipeline just runs behind; recordings drop nothing).
-      if (!first_stamp) first_stamp = frame.stamp_s;
-      const double due = frame.stamp_s - *first_stamp;
-      std::this_thread::sleep_until(
-          wall_start +
-          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(due)));
-    }
-    if (show_progress) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_progress > std::chrono::milliseconds(500)) {
-        last_progress = now;
-        const double s = std::chrono::duration<double>(now - wall_start).count();
-        const double rate = s > 0 ? frames / s : 0;
-        std::fprintf(stderr, "\rpptrack track: frame %d", frames);
-        if (const auto n = source->size(); n && rate > 0)
-          std::fprintf(stderr, " of %zu, %.1f frames/s, ETA %.0f s   ", *n, rate,
-                       (double(*n) - frames) / rate);
-        else
-          std::fprintf(stderr, ", %.1f frames/s   ", rate);
-        std::fflush(stderr);
-      }
-    }
-    if (status == FrameSource::Status::kEnd) break;
-    if (status == FrameSource::Status::kStalled) {  // the run ends; what it has is written
-      stalled = error;
-      std::cerr << "pptrack track: error: " << error << "\n";
-      jsonl << nlohmann::json{{"frame", i}, {"error", error}}.dump() << std::endl;
-      break;
-    }
-    ++frames;
-    if (status == FrameSource::Status::kError) {
-      std::cerr << "pptrack track: error: " << error << "\n";
-      jsonl << nlohmann::json{{"frame", i}, {"error", error}}.dump() << std::endl;
-      ++failed;
-      continue;
-    }
-    if (!poses.empty()) frame.T_world_camera = poses[std::size_t(frame.index)].second;
-    const auto t0 = std::chrono::steady_clock::now();
-    const TrackingResult r = tracking->Process(frame);
-    const double process_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (!r.detection.ok) ++failed;
-    std::optional<double> map_ms;
-    if (navigator) {
-      const NavigationStep step = navigator->Step(r);
-      map_ms = step.map_ms + step.grid_ms;
-      commands << CommandJson(step).dump() << std::endl;
-      if (a.drive) source->Drive(step.command.v, step.command.w);
-      if (!r.tracks.search_points.empty()) last_search = r.tracks.search_points;
-    }
-    nlohmann::json line = FrameJson(frame.index, r);
-    line["ms"] = TimesJson(r.detection.times, process_ms, map_ms);
-    if (frame.received) {  // a live source: sensor → result
-      const double latency = std::chrono::duration<double, std::milli>(
-                                 std::chrono::steady_clock::now() - *frame.received)
-                                 .count();
-      line["latency_ms"] = latency;
-      line["dropped"] = source->dropped();
-      latencies.Add(latency);
-      max_latency = std::max(max_latency, latency);
-    }
-    jsonl << line.dump() << std::endl;  // a line at a time, flushed
-    if (video && !video->Add(frame, r, &error)) {
-      std::cerr << "pptrack track: " << error << "\n";
-      video.reset();  // the run goes on without it
-      ++failed;
-    }
-    if (!snapshots.Add(frame, r, &error)) {
-      std::cerr << "pptrack track: " << error << "\n";
-      ++failed;
-    }
-    if (viewer && !viewer->Show(frame, r)) window_closed = true;  // the run ends, written
-    for (const auto& t : r.tracks.tracks) {
-      if (t.state != TrackState::kConfirmed && t.state != TrackState::kOccluded) continue;
-      char row[128];
-      std::snprintf(row, sizeof(row), "%d,%d,%.4f,%.4f,%d\n", frame.index, t.id, t.x[0], t.x[1],
-                    int(t.is_target));
-      mot << row;
-      if (t.is_target) {
-        ++target_frames;
-      }
-    }
-    mot.flush();  // a frame at a time: a killed run keeps every completed frame
-    SimilaritySample s;
-    s.t = frame.stamp_s;
-    for (const auto& t : r.tracks.tracks)
-      if (t.is_target && t.detection >= 0)
-        s = {frame.stamp_s, t.joint, t.rho_motion, t.rho_color, t.rho_hog};
-    similarity.Add(s);  // zero while the target took no detection (lost, hidden)
-    if (const auto* truth = source->truth()) {
-      if (!gt.is_open()) {
-        gt.open(fs::path(a.out) / "gt.csv");
-        gt << GroundTruthCsvHeader() << "\n";
-      }
-      for (const auto& g : *truth) gt << GroundTruthCsvRow(g) << "\n";
-      gt.flush();
-    }
-    if (hook) hook(frame, r, *source);
-  }
-  mot.flush();
-  if (show_progress) std::fprintf(stderr, "\n");
-  if (!WriteAtomically((fs::path(a.out) / "similarity.png").string(),
-                       [&](const std::string& tmp, std::string* e) {
-                         return WriteSimilarityPlot(tmp, similarity.items(), e);
-                       },
-                       &error)) {
-    std::cerr << "pptrack track: " << error << "\n";
-    ++failed;
-  }
-  std::string outputs = "config.yaml, tracks.jsonl, tracks_mot.csv, similarity.png";
-  if (a.snapshots > 0) outputs += ", frames/";
-  if (video) {
-    if (video->Close(&error)) {
-      outputs += ", " + fs::path(a.video).filename().string() + " (" +
-                 std::to_string(video->frames()) + " frames)";
-    } else {
-      std::cerr << "pptrack track: " << error << "\n";
-      ++failed;
-    }
-  }
-  if (navigator) {
-    navigator->FinishMap();
-    const fs::path bt = fs::path(a.out) / "map.bt", png = fs::path(a.out) / "map.png";
-    if (!WriteAtomically(
-            bt.string(),
-            [&](const std::string& tmp, std::string* e) { return navigator->map().Save(tmp, e); },
-            &error) ||
-        !WriteAtomically(
-            png.string(),
-            [&](const std::string& tmp, std::string* e) {
-              return WriteMapImage(tmp, navigator->Floor(), navigator->robot_path(),
-                                   navigator->target_path(), navigator->plan(), last_search, 3, e);
-            },
-            &error)) {
-      std::cerr << "pptrack track: " << error << "\n";
-      ++failed;
-    }
-    outputs += ", commands.jsonl, map.bt, map.png";
-  }
+  std::optional<ViewerSink> window;
+  if (viewer) sinks.push_back(&window.emplace(*viewer));
+  sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
+  run.stop_requested = [] { return g_stop_signal != 0; };
+  run.log = [](const std::string& line) { std::cerr << "pptrack track: " << line << "\n"; };
+  const RunSummary s = RunTracking(*source, *tracking, navigator.get(), sinks, run);
+
+  int failed = s.failed;
+  std::string written = outputs->Written();
   if (viewer && !a.view_shot.empty()) {
     if (viewer->SaveScreenshot(a.view_shot, &error))
-      outputs += ", " + a.view_shot;
-    else {
-      std::cerr << "pptrack track: " << error << "\n";
-      ++failed;
-    }
+      written += ", " + a.view_shot;
+    else
+      fail(0, error), ++failed;
   }
-  if (window_closed)
-    std::cerr << "pptrack track: the viewer window was closed after " << frames
+  if (s.sink_stopped)
+    std::cerr << "pptrack track: the viewer window was closed after " << s.frames
               << " frames; the results are complete up to there\n";
-  if (a.target > 0 && !tracking->TrackExisted(a.target)) {
-    std::cerr << "pptrack track: --target " << a.target << ": no track " << a.target
-              << " was ever created\n";
-    return 1;
+  if (a.target > 0 && !tracking->TrackExisted(a.target))
+    return fail(1, "--target " + std::to_string(a.target) + ": no track " +
+                       std::to_string(a.target) + " was ever created");
+  std::cerr << "pptrack track: " << s.frames << " frames, " << failed
+            << " failed, target tracked in " << s.target_frames << "; results in " << a.out << ": "
+            << written << "\n";
+  if (failed && !s.first_errors.empty()) {
+    std::cerr << "pptrack track: first failure(s):";
+    for (const std::string& e : s.first_errors) std::cerr << "\n  " << e;
+    std::cerr << "\n";
   }
-  std::cerr << "pptrack track: " << frames << " frames, " << failed << " failed, target tracked in "
-            << target_frames << "; results in " << a.out << ": " << outputs
-            << (gt.is_open() ? ", gt.csv" : "") << "\n";
-  if (!latencies.empty()) {  // percentiles of an evenly spaced sample on long runs
-    std::vector<double> l = latencies.items();
-    std::sort(l.begin(), l.end());
+  if (s.live)
     std::fprintf(
         stderr,
         "pptrack track: live input: %zu frame(s) dropped (the pipeline was slower than the "
         "sensor; the newest frame wins); latency sensor to result: median %.1f ms, 95th "
         "percentile %.1f ms, max %.1f ms\n",
-        source->dropped(), l[l.size() / 2], l[std::min(l.size() - 1, l.size() * 95 / 100)],
-        max_latency);
-  }
-  if (!stalled.empty()) {
-    std::cerr << "pptrack track: the input stalled after " << frames
+        s.dropped, s.latency_median_ms, s.latency_p95_ms, s.latency_max_ms);
+  if (!s.stalled.empty()) {
+    std::cerr << "pptrack track: the input stalled after " << s.frames
               << " frames; the results above are complete up to there\n";
     return 1;
   }
   if (g_stop_signal) {
     std::cerr << "pptrack track: stopped by " << (g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM")
-              << " after " << frames << " frames; the results above are complete up to there\n";
+              << " after " << s.frames << " frames; the results above are complete up to there\n";
     return 128 + g_stop_signal;
   }
   return failed ? 1 : 0;
@@ -608,44 +307,65 @@ int RunSoak(const SoakArgs& a) {
   // Growth is judged from the end of the first minute (30 fps), or of the first third of a
   // shorter run, when start-up allocations are over.
   const int reference = std::min(30 * 60, a.frames / 3);
-  double peak = 0, at_minute = 0, last_rss = 0, window_ms = 0, total_ms = 0;
-  int max_live = 0, max_excess = -1000, window = 0, frames = 0, present_max = 0;
-  auto last = std::chrono::steady_clock::now();
-  const int code = RunTrack(t, [&](const Frame& f, const TrackingResult& r, const FrameSource& s) {
-    const auto now = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - last).count();
-    last = now;
-    window_ms += ms;
-    total_ms += ms;
-    ++window;
-    ++frames;
-    int confirmed = 0, in_view = 0, present = 0;
-    for (const TrackReport& tr : r.tracks.tracks)
-      confirmed += tr.state == TrackState::kConfirmed || tr.state == TrackState::kOccluded;
-    if (const auto* truth = s.truth()) {
-      present = int(truth->size());
-      for (const GroundTruth& g : *truth) in_view += g.visible_fraction >= 0.25f;
+  /// Samples memory, live tracks and time per frame as the run goes (soak.csv).
+  class Sampler final : public RunSink {
+   public:
+    Sampler(const SoakArgs& a, int reference, std::ofstream& csv)
+        : a_(a), reference_(reference), csv_(csv) {}
+    bool Add(const RunFrame& rf, std::string*) override {
+      const Frame& f = *rf.frame;
+      const TrackingResult& r = *rf.result;
+      const auto now = std::chrono::steady_clock::now();
+      const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+      last_ = now;
+      window_ms_ += ms;
+      total_ms += ms;
+      ++window_;
+      ++frames;
+      int confirmed = 0, in_view = 0, present = 0;
+      for (const TrackReport& tr : r.tracks.tracks)
+        confirmed += tr.state == TrackState::kConfirmed || tr.state == TrackState::kOccluded;
+      if (rf.truth) {
+        present = int(rf.truth->size());
+        for (const GroundTruth& g : *rf.truth) in_view += g.visible_fraction >= 0.25f;
+      }
+      const int live = int(r.tracks.tracks.size());
+      max_live = std::max(max_live, live);
+      max_excess = std::max(max_excess, live - present);
+      present_max = std::max(present_max, present);
+      const double rss = RssMb();
+      peak = std::max(peak, rss);
+      if (f.index + 1 == reference_) at_minute = rss;
+      last_rss = rss;
+      if ((f.index + 1) % a_.every == 0 || f.index + 1 == a_.frames) {
+        std::printf("%8d %8.1f %8.1f %6d %10d %8d %8d %9.1f\n", f.index + 1, f.stamp_s, rss, live,
+                    confirmed, present, in_view, window_ms_ / window_);
+        std::fflush(stdout);
+        char row[160];
+        std::snprintf(row, sizeof(row), "%d,%.3f,%.1f,%d,%d,%d,%d,%.2f\n", f.index + 1, f.stamp_s,
+                      rss, live, confirmed, present, in_view, window_ms_ / window_);
+        csv_ << row << std::flush;
+        window_ = 0;
+        window_ms_ = 0;
+      }
+      return true;
     }
-    const int live = int(r.tracks.tracks.size());
-    max_live = std::max(max_live, live);
-    max_excess = std::max(max_excess, live - present);
-    present_max = std::max(present_max, present);
-    const double rss = RssMb();
-    peak = std::max(peak, rss);
-    if (f.index + 1 == reference) at_minute = rss;
-    last_rss = rss;
-    if ((f.index + 1) % a.every == 0 || f.index + 1 == a.frames) {
-      std::printf("%8d %8.1f %8.1f %6d %10d %8d %8d %9.1f\n", f.index + 1, f.stamp_s, rss, live,
-                  confirmed, present, in_view, window_ms / window);
-      std::fflush(stdout);
-      char row[160];
-      std::snprintf(row, sizeof(row), "%d,%.3f,%.1f,%d,%d,%d,%d,%.2f\n", f.index + 1, f.stamp_s,
-                    rss, live, confirmed, present, in_view, window_ms / window);
-      csv << row << std::flush;
-      window = 0;
-      window_ms = 0;
-    }
-  });
+    double peak = 0, at_minute = 0, last_rss = 0, total_ms = 0;
+    int max_live = 0, max_excess = -1000, frames = 0, present_max = 0;
+
+   private:
+    const SoakArgs& a_;
+    const int reference_;
+    std::ofstream& csv_;
+    double window_ms_ = 0;
+    int window_ = 0;
+    std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  } sampler(a, reference, csv);
+  const int code = RunTrack(t, {&sampler});
+  const double peak = sampler.peak, at_minute = sampler.at_minute, last_rss = sampler.last_rss,
+               total_ms = sampler.total_ms;
+  const int max_live = sampler.max_live, max_excess = sampler.max_excess, frames = sampler.frames,
+            present_max = sampler.present_max;
   std::printf(
       "soak: %d frames, %.1f ms per frame; RSS peak %.1f MB, %.1f MB at frame %d, %.1f MB at "
       "the end (%+.1f MB since frame %d); live tracks at most "
