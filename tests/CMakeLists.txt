@@ -27,9 +27,6 @@ pptrack_test(camera_test pptrack_pipeline)
 pptrack_test(hog_classifier_test pptrack_pipeline ${PCL_PEOPLE_LIBRARIES})
 pptrack_test(pcd_source_test pptrack_pipeline ${PCL_IO_LIBRARIES})
 pptrack_test(people_detector_test pptrack_pipeline pptrack_pcl_reference)
-pptrack_test(cli_test pptrack_pipeline ${PCL_IO_LIBRARIES} nlohmann_json::nlohmann_json
-  opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs)
-add_dependencies(cli_test pptrack)
 pptrack_test(simulator_test pptrack_pipeline)
 pptrack_test(tracking_test pptrack_people opencv_core opencv_imgproc)
 pptrack_test(mot_eval_test pptrack_pipeline)
@@ -47,8 +44,14 @@ pptrack_test(fixed_camera_test pptrack_pipeline opencv_core opencv_imgproc openc
 pptrack_test(colour_target_test pptrack_people)
 pptrack_test(surveillance_test pptrack_pipeline)
 pptrack_test(mqtt_test pptrack_pipeline)
-# Its broker tests run three processes each, paced by the wall clock: never two of them at once.
-set(PPTRACK_TEST_PROPERTIES RESOURCE_LOCK surveil_processes)
-pptrack_test(surveil_sim_test pptrack_pipeline nlohmann_json::nlohmann_json opencv_core)
-unset(PPTRACK_TEST_PROPERTIES)
-add_dependencies(surveil_sim_test pptrack)
+
+if(PPTRACK_PROCESS_TESTS)
+  pptrack_test(cli_test pptrack_pipeline ${PCL_IO_LIBRARIES} nlohmann_json::nlohmann_json
+    opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs)
+  add_dependencies(cli_test pptrack)
+  # Its broker tests run three processes each, paced by the wall clock: never two of them at once.
+  set(PPTRACK_TEST_PROPERTIES RESOURCE_LOCK surveil_processes)
+  pptrack_test(surveil_sim_test pptrack_pipeline nlohmann_json::nlohmann_json opencv_core)
+  unset(PPTRACK_TEST_PROPERTIES)
+  add_dependencies(surveil_sim_test pptrack)
+endif()

@@ -19,7 +19,7 @@ target_link_libraries(pptrack PRIVATE pptrack_commands ${PCL_IO_LIBRARIES})
 
 # Google Benchmark micro-benchmarks of the hot stages beside PCL's (run on demand, not a test).
 find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(benchmark_FOUND AND NOT PPTRACK_SANITIZE)
   add_executable(pptrack_microbench microbench.cpp)
   target_link_libraries(pptrack_microbench PRIVATE pptrack_commands benchmark::benchmark
     ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
