@@ -4,7 +4,7 @@ add_library(pptrack_pipeline STATIC
   people_tracking.cpp mot_eval.cpp mot_io.cpp navigation.cpp tum_source.cpp report.cpp
   openni2_source.cpp thermal_synth.cpp image_sequence.cpp pose_synth.cpp
   image_plugin.cpp thermal_plugin.cpp fixed_camera.cpp surveillance.cpp
-  mqtt_link.cpp surveil_sim.cpp run.cpp track_outputs.cpp)
+  mqtt_link.cpp surveil_sim.cpp run.cpp track_outputs.cpp open_source.cpp)
 target_link_libraries(pptrack_pipeline PUBLIC pptrack_mapping pptrack_people pptrack_filters
   Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json yaml-cpp PkgConfig::MOSQUITTO opencv_core opencv_imgproc opencv_imgcodecs

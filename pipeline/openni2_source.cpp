@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "pipeline/latest_queue.hpp"
-#include "pipeline/source.hpp"
+#include "pipeline/openni2_source.hpp"
 
 namespace pptrack {
 namespace {

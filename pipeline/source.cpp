@@ -8,31 +8,9 @@
 #include <thread>
 
 #include "pipeline/latest_queue.hpp"
-#include "pipeline/pcd_source.hpp"
-#include "pipeline/simulator.hpp"
-#include "pipeline/tum_source.hpp"
 
 namespace pptrack {
 namespace {
-
-/// Frames of a sequence read by index (PcdSource, TumSource: size, Read(i), Name(i)), in order.
-template <typename Sequence>
-class SequenceFrameSource final : public FrameSource {
- public:
-  explicit SequenceFrameSource(std::unique_ptr<Sequence> seq) : seq_(std::move(seq)) {}
-  Status Next(Frame* frame, std::string* error) override {
-    if (next_ >= seq_->size()) return Status::kEnd;
-    return seq_->Read(next_++, frame, error) ? Status::kFrame : Status::kError;
-  }
-  std::optional<std::size_t> size() const override { return seq_->size(); }
-  std::string NextName() const override {
-    return next_ < seq_->size() ? seq_->Name(next_) : std::string();
-  }
-
- private:
-  std::unique_ptr<Sequence> seq_;
-  std::size_t next_ = 0;
-};
 
 class StallGuardSource final : public FrameSource {
  public:
@@ -197,31 +175,6 @@ std::unique_ptr<FrameSource> AsLiveSensor(std::unique_ptr<FrameSource> recording
 std::unique_ptr<FrameSource> WithStallTimeout(std::unique_ptr<FrameSource> source,
                                               double timeout_s) {
   return std::make_unique<StallGuardSource>(std::move(source), timeout_s);
-}
-
-std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraIntrinsics& intrinsics,
-                                        double fps, std::string* error) {
-  if (spec.rfind("sim:", 0) == 0) {
-    std::string name;
-    SimOptions options;
-    if (!ParseSimSpec(spec, &name, &options, error)) return nullptr;
-    auto sim = Simulator::Create(name, options, error);
-    if (!sim) {
-      *error = spec + ": " + *error;
-      return nullptr;
-    }
-    return std::make_unique<SimulatorSource>(std::move(sim), options.stall_at);
-  }
-  if (spec == "openni2" || spec.rfind("openni2:", 0) == 0)
-    return OpenOpenNI2(spec, intrinsics, error);
-  if (IsTumSequence(spec)) {
-    auto tum = TumSource::Open(spec, intrinsics, error);
-    if (!tum) return nullptr;
-    return std::make_unique<SequenceFrameSource<TumSource>>(std::move(tum));
-  }
-  auto pcd = PcdSource::Open(spec, intrinsics, fps, error);
-  if (!pcd) return nullptr;
-  return std::make_unique<SequenceFrameSource<PcdSource>>(std::move(pcd));
 }
 
 }  // namespace pptrack

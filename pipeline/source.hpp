@@ -49,18 +49,4 @@ std::unique_ptr<FrameSource> WithStallTimeout(std::unique_ptr<FrameSource> sourc
 /// read. Ground truth travels with its frame. A recording cannot be driven.
 std::unique_ptr<FrameSource> AsLiveSensor(std::unique_ptr<FrameSource> recording);
 
-/// @brief `openni2` (the first device) or `openni2:URI` (a device URI as OpenNI2 lists it, or an
-/// `.oni` recording): PCL's OpenNI2Grabber delivering organized XYZRGBA clouds into a
-/// newest-wins queue of one (dropped frames counted), each frame's stamp the grabber's and its
-/// `received` the time it arrived. nullptr + *error "no OpenNI2 device found" (with the devices
-/// OpenNI2 does list) when there is none or the URI is not among them.
-std::unique_ptr<FrameSource> OpenOpenNI2(const std::string& spec,
-                                         const CameraIntrinsics& intrinsics, std::string* error);
-
-/// @brief `sim:SCENARIO?seed=N&frames=M&real=PATH`, `openni2[:URI]`, a TUM RGB-D sequence (a
-/// directory with rgb.txt and depth.txt), a PCD file, or a directory of PCD files. nullptr + *error
-/// when the spec names nothing usable.
-std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraIntrinsics& intrinsics,
-                                        double fps, std::string* error);
-
 }  // namespace pptrack

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <thread>
 
+#include "pipeline/open_source.hpp"
 #include "pipeline/latest_queue.hpp"
 #include "pipeline/thinned_series.hpp"
 #include "pipeline/simulator.hpp"

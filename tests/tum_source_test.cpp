@@ -1,5 +1,6 @@
 // The TUM RGB-D layout, written from the simulator's frames (depth × 5000 in 16-bit PNGs, colour
 // PNGs a few ms apart) and read back as pptrack reads public recordings.
+#include "pipeline/open_source.hpp"
 #include "pipeline/tum_source.hpp"
 
 #include <gtest/gtest.h>

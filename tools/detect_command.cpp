@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "pipeline/open_source.hpp"
 #include "pipeline/output.hpp"
 #include "pipeline/people_detector.hpp"
 #include "pipeline/source.hpp"

@@ -14,6 +14,7 @@
 #include <random>
 #include <thread>
 
+#include "pipeline/open_source.hpp"
 #include "pipeline/mot_io.hpp"
 #include "pipeline/navigation.hpp"
 #include "pipeline/people_tracking.hpp"
