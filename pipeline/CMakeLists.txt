@@ -1,19 +1,29 @@
-add_library(pptrack_pipeline STATIC
-  frame.cpp pcd_source.cpp config.cpp people_detector.cpp output.cpp annotate.cpp
-  synthetic_scene.cpp sim_render.cpp scenario.cpp simulator.cpp real_people.cpp source.cpp
-  people_tracking.cpp mot_eval.cpp mot_io.cpp navigation.cpp tum_source.cpp report.cpp
-  openni2_source.cpp thermal_synth.cpp image_sequence.cpp pose_synth.cpp
-  image_plugin.cpp thermal_plugin.cpp fixed_camera.cpp surveillance.cpp
-  mqtt_link.cpp surveil_sim.cpp run.cpp track_outputs.cpp open_source.cpp)
-target_link_libraries(pptrack_pipeline PUBLIC pptrack_mapping pptrack_people pptrack_filters
-  Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json yaml-cpp PkgConfig::MOSQUITTO opencv_core opencv_imgproc opencv_imgcodecs
-          opencv_videoio opencv_calib3d
-          ${PCL_IO_LIBRARIES})
-target_include_directories(pptrack_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The pipeline, one static library per concern (a test links only the one it needs):
+#   pptrack_core     frame, frame-source interface and its wrappers, detection, tracking,
+#                    the image-plugin interface
+#   pptrack_io       recorded and live inputs (PCD, TUM RGB-D, OpenNI2, image sequences)
+#   pptrack_sim      the simulator, its scenarios and renderers, synthetic thermal sequences
+#   pptrack_plugins  the image-space plugins (thermal, fixed camera)
+#   pptrack_surveil  the surveillance roles (camera station, centre, robot) and their MQTT link
+#   pptrack_report   result files (writers beside their readers), evaluation, report, images
+#   pptrack_run      composition: a spec → its source, and the run loop
+add_library(pptrack_core STATIC frame.cpp config.cpp people_detector.cpp people_tracking.cpp
+  source.cpp image_plugin.cpp)
+target_link_libraries(pptrack_core PUBLIC pptrack_people pptrack_filters Threads::Threads
+  opencv_core PRIVATE opencv_calib3d)
+target_include_directories(pptrack_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-# `track --view` (PCLVisualizer, VTK) in a library of its own, so that only the command line
-# links VTK.
-add_library(pptrack_viewer STATIC viewer.cpp)
-target_link_libraries(pptrack_viewer PUBLIC pptrack_pipeline PRIVATE ${PCL_VISUALIZATION_LIBRARIES} X11)
-target_include_directories(pptrack_viewer PRIVATE ${PCL_INCLUDE_DIRS})
+add_subdirectory(io)
+add_subdirectory(sim)
+add_subdirectory(plugins)
+add_subdirectory(surveil)
+add_subdirectory(report)
+
+add_library(pptrack_run STATIC open_source.cpp run.cpp)
+target_link_libraries(pptrack_run PUBLIC pptrack_core pptrack_navigation
+  PRIVATE pptrack_io pptrack_sim)
+
+# All of it, for the command line.
+add_library(pptrack_pipeline INTERFACE)
+target_link_libraries(pptrack_pipeline INTERFACE pptrack_run pptrack_io pptrack_sim
+  pptrack_plugins pptrack_surveil pptrack_report)

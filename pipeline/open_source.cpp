@@ -1,9 +1,9 @@
 #include "pipeline/open_source.hpp"
 
-#include "pipeline/openni2_source.hpp"
-#include "pipeline/pcd_source.hpp"
-#include "pipeline/simulator.hpp"
-#include "pipeline/tum_source.hpp"
+#include "pipeline/io/openni2_source.hpp"
+#include "pipeline/io/pcd_source.hpp"
+#include "pipeline/sim/simulator.hpp"
+#include "pipeline/io/tum_source.hpp"
 
 namespace pptrack {
 namespace {

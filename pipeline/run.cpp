@@ -4,7 +4,7 @@
 #include <chrono>
 #include <thread>
 
-#include "pipeline/navigation.hpp"
+#include "mapping/navigation.hpp"
 #include "pipeline/thinned_series.hpp"
 
 namespace pptrack {

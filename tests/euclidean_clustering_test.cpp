@@ -9,7 +9,7 @@
 
 #include "filters/ground_plane.hpp"
 #include "filters/voxel_grid.hpp"
-#include "pipeline/pcd_source.hpp"
+#include "pipeline/io/pcd_source.hpp"
 #include "test_util.hpp"
 
 namespace pptrack {

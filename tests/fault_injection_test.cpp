@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "pipeline/people_tracking.hpp"
-#include "pipeline/simulator.hpp"
+#include "pipeline/sim/simulator.hpp"
 #include "pipeline/source.hpp"
 
 namespace pptrack {

@@ -1,6 +1,6 @@
 // The fixed-camera branch (cooperative-surveillance.txt §2): MOG2 blobs with shadows removed,
 // calibration files and floor positions; on OpenCV's vtest.avi and the MOT17-04 frames.
-#include "pipeline/fixed_camera.hpp"
+#include "pipeline/plugins/fixed_camera.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include <random>
 
 #include "people/thermal_detect.hpp"
-#include "pipeline/mot_io.hpp"
+#include "pipeline/report/mot_io.hpp"
 #include "test_util.hpp"
 
 namespace pptrack {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "filters/voxel_grid.hpp"
-#include "pipeline/pcd_source.hpp"
+#include "pipeline/io/pcd_source.hpp"
 #include "test_util.hpp"
 
 namespace pptrack {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "pipeline/pcd_source.hpp"
+#include "pipeline/io/pcd_source.hpp"
 #include "test_util.hpp"
 
 namespace pptrack {

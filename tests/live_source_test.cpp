@@ -8,7 +8,7 @@
 #include "pipeline/open_source.hpp"
 #include "pipeline/latest_queue.hpp"
 #include "pipeline/thinned_series.hpp"
-#include "pipeline/simulator.hpp"
+#include "pipeline/sim/simulator.hpp"
 #include "pipeline/source.hpp"
 
 namespace pptrack {

@@ -9,7 +9,7 @@
 #include "mapping/bfs.hpp"
 #include "mapping/controller.hpp"
 #include "mapping/occupancy.hpp"
-#include "pipeline/sim_render.hpp"
+#include "pipeline/sim/sim_render.hpp"
 
 namespace pptrack {
 namespace {

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/thermal_synth.hpp"
+#include "pipeline/sim/thermal_synth.hpp"
 
 namespace pptrack {
 namespace {

@@ -1,10 +1,10 @@
-#include "pipeline/mot_eval.hpp"
+#include "pipeline/report/mot_eval.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "pipeline/mot_io.hpp"
+#include "pipeline/report/mot_io.hpp"
 
 namespace pptrack {
 namespace {

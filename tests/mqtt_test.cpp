@@ -15,7 +15,7 @@
 #include <set>
 #include <thread>
 
-#include "pipeline/mqtt_link.hpp"
+#include "pipeline/surveil/mqtt_link.hpp"
 #include "tests/mqtt_broker.hpp"
 
 extern char** environ;

@@ -1,10 +1,10 @@
 // The navigator: the stop check keeps the robot out of walls and unknown space whatever the
 // follow controller asks for.
-#include "pipeline/navigation.hpp"
+#include "mapping/navigation.hpp"
 
 #include <gtest/gtest.h>
 
-#include "pipeline/sim_render.hpp"
+#include "pipeline/sim/sim_render.hpp"
 
 namespace pptrack {
 namespace {

@@ -1,4 +1,4 @@
-#include "pipeline/pcd_source.hpp"
+#include "pipeline/io/pcd_source.hpp"
 
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 
-#include "pipeline/pcd_source.hpp"
-#include "pipeline/sim_render.hpp"
+#include "pipeline/io/pcd_source.hpp"
+#include "pipeline/sim/sim_render.hpp"
 #include "test_util.hpp"
 #include "tools/pcl_reference.hpp"
 

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/pose_synth.hpp"
+#include "pipeline/sim/pose_synth.hpp"
 
 namespace pptrack {
 namespace {

@@ -8,10 +8,10 @@
 #include <fstream>
 #include <map>
 
-#include "pipeline/mot_io.hpp"
-#include "pipeline/navigation.hpp"
-#include "pipeline/simulator.hpp"
-#include "pipeline/track_outputs.hpp"
+#include "pipeline/report/mot_io.hpp"
+#include "mapping/navigation.hpp"
+#include "pipeline/sim/simulator.hpp"
+#include "pipeline/report/track_outputs.hpp"
 
 namespace pptrack {
 namespace {

@@ -1,4 +1,4 @@
-#include "pipeline/simulator.hpp"
+#include "pipeline/sim/simulator.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,11 +7,11 @@
 #include <fstream>
 #include <iostream>
 
-#include "pipeline/pcd_source.hpp"
+#include "pipeline/io/pcd_source.hpp"
 #include "pipeline/people_detector.hpp"
-#include "pipeline/real_people.hpp"
-#include "pipeline/sim_render.hpp"
-#include "pipeline/tum_source.hpp"
+#include "pipeline/sim/real_people.hpp"
+#include "pipeline/sim/sim_render.hpp"
+#include "pipeline/io/tum_source.hpp"
 #include "test_util.hpp"
 
 namespace pptrack {

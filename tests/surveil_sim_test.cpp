@@ -1,7 +1,7 @@
 // Cooperative surveillance end to end (cooperative-surveillance.txt §2–§3): the simulated room,
 // the control centre's decisions, the robot's viewing location, a whole trial in one process,
 // and the same trial as three processes on a real Mosquitto broker.
-#include "pipeline/surveil_sim.hpp"
+#include "pipeline/surveil/surveil_sim.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "pipeline/mqtt_link.hpp"
+#include "pipeline/surveil/mqtt_link.hpp"
 #include "tests/mqtt_broker.hpp"
 
 namespace pptrack {

@@ -1,6 +1,6 @@
 // The control centre (cooperative-surveillance.txt §2.2–§2.3): sightings merged across cameras,
 // intruders identified against tag positions, and the hand-off message.
-#include "pipeline/surveillance.hpp"
+#include "pipeline/surveil/surveillance.hpp"
 
 #include <gtest/gtest.h>
 

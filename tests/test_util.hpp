@@ -7,7 +7,7 @@
 #include <string>
 
 #include "pipeline/frame.hpp"
-#include "pipeline/synthetic_scene.hpp"
+#include "pipeline/sim/synthetic_scene.hpp"
 
 namespace pptrack::test {
 

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline/thermal_synth.hpp"
+#include "pipeline/sim/thermal_synth.hpp"
 #include "test_util.hpp"
 
 namespace pptrack {

@@ -1,12 +1,12 @@
 // The thermal branch as an image-space plugin (thermal-tracking.txt Fig. 3): lock-on by pose,
 // tracking, searching again, map positions through a floor homography.
-#include "pipeline/thermal_plugin.hpp"
+#include "pipeline/plugins/thermal_plugin.hpp"
 
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
-#include "pipeline/pose_synth.hpp"
+#include "pipeline/sim/pose_synth.hpp"
 
 namespace pptrack {
 namespace {

@@ -1,7 +1,7 @@
 // The TUM RGB-D layout, written from the simulator's frames (depth × 5000 in 16-bit PNGs, colour
 // PNGs a few ms apart) and read back as pptrack reads public recordings.
 #include "pipeline/open_source.hpp"
-#include "pipeline/tum_source.hpp"
+#include "pipeline/io/tum_source.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "pipeline/people_detector.hpp"
-#include "pipeline/simulator.hpp"
+#include "pipeline/sim/simulator.hpp"
 #include "pipeline/source.hpp"
 
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "pipeline/pcd_source.hpp"
+#include "pipeline/io/pcd_source.hpp"
 #include "test_util.hpp"
 
 namespace pptrack {

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "pipeline/pcd_source.hpp"
+#include "pipeline/io/pcd_source.hpp"
 #include "pipeline/people_detector.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/pcl_reference.hpp"

@@ -11,11 +11,11 @@
 #include <sstream>
 
 #include "mapping/occupancy.hpp"
-#include "pipeline/navigation.hpp"
-#include "pipeline/output.hpp"
-#include "pipeline/pcd_source.hpp"
+#include "mapping/navigation.hpp"
+#include "pipeline/report/output.hpp"
+#include "pipeline/io/pcd_source.hpp"
 #include "pipeline/people_tracking.hpp"
-#include "pipeline/simulator.hpp"
+#include "pipeline/sim/simulator.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/pcl_reference.hpp"
 

@@ -8,10 +8,10 @@
 #include <memory>
 
 #include "pipeline/open_source.hpp"
-#include "pipeline/output.hpp"
+#include "pipeline/report/output.hpp"
 #include "pipeline/people_detector.hpp"
 #include "pipeline/source.hpp"
-#include "pipeline/synthetic_scene.hpp"
+#include "pipeline/sim/synthetic_scene.hpp"
 #include "tools/cli_common.hpp"
 
 namespace fs = std::filesystem;

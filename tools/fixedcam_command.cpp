@@ -15,9 +15,9 @@
 #include <sstream>
 
 #include "people/thermal_detect.hpp"
-#include "pipeline/fixed_camera.hpp"
-#include "pipeline/image_sequence.hpp"
-#include "pipeline/mot_io.hpp"
+#include "pipeline/plugins/fixed_camera.hpp"
+#include "pipeline/io/image_sequence.hpp"
+#include "pipeline/report/mot_io.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/surveil_common.hpp"
 

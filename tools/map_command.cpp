@@ -11,10 +11,10 @@
 #include "filters/voxel_grid.hpp"
 #include "mapping/bfs.hpp"
 #include "mapping/occupancy.hpp"
-#include "pipeline/navigation.hpp"
-#include "pipeline/pcd_source.hpp"
+#include "mapping/navigation.hpp"
+#include "pipeline/io/pcd_source.hpp"
 #include "pipeline/run.hpp"
-#include "pipeline/simulator.hpp"
+#include "pipeline/sim/simulator.hpp"
 #include "tools/cli_common.hpp"
 
 namespace pptrack::cli {

@@ -11,8 +11,8 @@
 #include "filters/voxel_grid.hpp"
 #include "people/euclidean_clustering.hpp"
 #include "pipeline/frame.hpp"
-#include "pipeline/pcd_source.hpp"
-#include "pipeline/synthetic_scene.hpp"
+#include "pipeline/io/pcd_source.hpp"
+#include "pipeline/sim/synthetic_scene.hpp"
 #include "tools/cli_common.hpp"
 
 namespace pptrack {

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <memory>
 
-#include "pipeline/report.hpp"
+#include "pipeline/report/report.hpp"
 #include "tools/cli_common.hpp"
 
 namespace pptrack::cli {

@@ -10,10 +10,10 @@
 #include <opencv2/video/tracking.hpp>
 #include <thread>
 
-#include "pipeline/mot_eval.hpp"
+#include "pipeline/report/mot_eval.hpp"
 #include "pipeline/people_tracking.hpp"
 #include "pipeline/run.hpp"
-#include "pipeline/simulator.hpp"
+#include "pipeline/sim/simulator.hpp"
 #include "tools/cli_common.hpp"
 
 namespace pptrack::cli {

@@ -9,9 +9,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "pipeline/mot_io.hpp"
-#include "pipeline/simulator.hpp"
-#include "pipeline/tum_source.hpp"
+#include "pipeline/report/mot_io.hpp"
+#include "pipeline/sim/simulator.hpp"
+#include "pipeline/io/tum_source.hpp"
 #include "tools/cli_common.hpp"
 
 namespace fs = std::filesystem;

@@ -20,9 +20,9 @@
 #include <thread>
 
 #include "people/fixed_camera_detect.hpp"
-#include "pipeline/image_sequence.hpp"
-#include "pipeline/mqtt_link.hpp"
-#include "pipeline/surveil_sim.hpp"
+#include "pipeline/io/image_sequence.hpp"
+#include "pipeline/surveil/mqtt_link.hpp"
+#include "pipeline/surveil/surveil_sim.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/surveil_common.hpp"
 

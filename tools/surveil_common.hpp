@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "pipeline/mqtt_link.hpp"
+#include "pipeline/surveil/mqtt_link.hpp"
 
 namespace pptrack::cli {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "people/mean_shift.hpp"
-#include "pipeline/thermal_synth.hpp"
+#include "pipeline/sim/thermal_synth.hpp"
 #include "tools/cli_common.hpp"
 
 namespace pptrack::cli {

@@ -13,10 +13,10 @@
 
 #include "people/mean_shift.hpp"
 #include "people/thermal_detect.hpp"
-#include "pipeline/image_sequence.hpp"
-#include "pipeline/pose_synth.hpp"
-#include "pipeline/thermal_plugin.hpp"
-#include "pipeline/thermal_synth.hpp"
+#include "pipeline/io/image_sequence.hpp"
+#include "pipeline/sim/pose_synth.hpp"
+#include "pipeline/plugins/thermal_plugin.hpp"
+#include "pipeline/sim/thermal_synth.hpp"
 #include "tools/cli_common.hpp"
 
 namespace fs = std::filesystem;

@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "people/pose.hpp"
-#include "pipeline/pose_synth.hpp"
+#include "pipeline/sim/pose_synth.hpp"
 #include "tools/cli_common.hpp"
 
 namespace fs = std::filesystem;

@@ -15,15 +15,15 @@
 #include <thread>
 
 #include "pipeline/open_source.hpp"
-#include "pipeline/mot_io.hpp"
-#include "pipeline/navigation.hpp"
+#include "pipeline/report/mot_io.hpp"
+#include "mapping/navigation.hpp"
 #include "pipeline/people_tracking.hpp"
 #include "pipeline/run.hpp"
-#include "pipeline/simulator.hpp"
+#include "pipeline/sim/simulator.hpp"
 #include "pipeline/source.hpp"
-#include "pipeline/track_outputs.hpp"
-#include "pipeline/tum_source.hpp"
-#include "pipeline/viewer.hpp"
+#include "pipeline/report/track_outputs.hpp"
+#include "pipeline/io/tum_source.hpp"
+#include "pipeline/report/viewer.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/config_file.hpp"
 

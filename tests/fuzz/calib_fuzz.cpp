@@ -1,5 +1,5 @@
 // Fuzz target: fixed-camera calibration files as `pptrack fixedcam --calib` reads them.
-#include "pipeline/fixed_camera.hpp"
+#include "pipeline/plugins/fixed_camera.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

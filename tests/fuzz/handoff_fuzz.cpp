@@ -3,7 +3,7 @@
 // three parsers.
 #include <cmath>
 
-#include "pipeline/surveillance.hpp"
+#include "pipeline/surveil/surveillance.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 namespace {

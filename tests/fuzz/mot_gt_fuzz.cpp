@@ -1,7 +1,7 @@
 // Fuzz target: MOTChallenge gt.txt as `pptrack fixedcam eval` reads it.
 #include <cmath>
 
-#include "pipeline/mot_io.hpp"
+#include "pipeline/report/mot_io.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "pipeline/pcd_source.hpp"
+#include "pipeline/io/pcd_source.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {

@@ -1,7 +1,7 @@
 // Fuzz target: a TUM trajectory (`pptrack track --poses FILE`).
 #include <cmath>
 
-#include "pipeline/tum_source.hpp"
+#include "pipeline/io/tum_source.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

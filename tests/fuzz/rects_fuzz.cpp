@@ -1,7 +1,7 @@
 // Fuzz target: groundtruth_rect.txt as `pptrack thermal track | eval` read it.
 #include <cmath>
 
-#include "pipeline/image_sequence.hpp"
+#include "pipeline/io/image_sequence.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

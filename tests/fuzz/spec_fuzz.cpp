@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "pipeline/simulator.hpp"
+#include "pipeline/sim/simulator.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 #include "tools/cli_common.hpp"
 

@@ -1,7 +1,7 @@
 // Fuzz target: tag streams (t, tag, x, y) as the control centre reads them.
 #include <cmath>
 
-#include "pipeline/surveillance.hpp"
+#include "pipeline/surveil/surveillance.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
