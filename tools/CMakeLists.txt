@@ -3,10 +3,11 @@ target_link_libraries(pptrack_pcl_reference PUBLIC pptrack_filters pptrack_peopl
   PRIVATE ${PCL_LIBRARIES})
 
 # The subcommands, as a library: the `pptrack` executable and the config fuzz target share them.
-add_library(pptrack_commands STATIC cli_common.cpp detect_command.cpp bench_command.cpp
-  simulate_command.cpp track_command.cpp scenarios_bench.cpp map_command.cpp config_file.cpp
-  report_command.cpp clustering_bench.cpp thermal_command.cpp
-  thermal_pose_command.cpp thermal_bench.cpp fixedcam_command.cpp surveil_command.cpp)
+add_library(pptrack_commands STATIC cli_common.cpp config_file.cpp
+  commands/detect.cpp commands/bench.cpp commands/simulate.cpp commands/track.cpp
+  commands/map.cpp commands/report.cpp commands/thermal.cpp commands/thermal_pose.cpp
+  commands/fixedcam.cpp commands/surveil.cpp
+  bench/scenarios.cpp bench/clustering.cpp bench/thermal.cpp)
 target_link_libraries(pptrack_commands PUBLIC pptrack_pipeline pptrack_viewer pptrack_pcl_reference CLI11::CLI11
   yaml-cpp PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_video
   ${PCL_IO_LIBRARIES})
