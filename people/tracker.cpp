@@ -53,6 +53,8 @@ bool TrackerConfig::IsValid(std::string* error) const {
   if (!(model_rate >= 0 && model_rate <= 1))
     return Violation(error, "0 <= tracker model_rate <= 1");
   if (!(merge_distance_m >= 0)) return Violation(error, "tracker merge_distance_m >= 0");
+  if (!(tentative_cost_penalty >= 0))
+    return Violation(error, "tracker tentative_cost_penalty >= 0");
   if (target_id < -1 || target_id == 0)
     return Violation(error, "tracker target_id >= 1 (or -1: automatic)");
   return true;
@@ -63,7 +65,27 @@ Tracker::~Tracker() = default;
 
 TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
                              const Probe& occluded, const Probe& in_view) {
-  const TrackerConfig& c = config_;
+  Predict(t);
+  // §6.3 drops the colour term while the target is occluded because what is seen of it then is
+  // partly the occluder. That holds for a detection that is itself partly hidden; a detection in
+  // full view — the person stepping out, or someone else, such as the occluder — has a colour
+  // worth comparing, and ignoring it lets an occluded track take whoever stands in its gate.
+  std::vector<char> det_hidden(dets.size());
+  for (std::size_t j = 0; j < dets.size(); ++j) det_hidden[j] = occluded(dets[j].position);
+  const Costs costs = PairCosts(dets, det_hidden);
+  const std::vector<int> assigned = SolveAssignment(costs.cost, Costs::kForbidden);
+  TrackerFrame out;
+  out.t = t;
+  std::vector<char> taken(dets.size(), 0);
+  Apply(t, dets, costs, assigned, occluded, in_view, &out, &taken);
+  const std::vector<char> merged = Merge(&out);
+  Prune(t, assigned, merged, &out);
+  Birth(t, dets, taken, &out);
+  ChooseTarget(t, &out);
+  return out;
+}
+
+void Tracker::Predict(double t) {
   // A gap in frames is elapsed time; a repeated or backward stamp predicts nothing.
   const double dt = std::isnan(last_t_) ? 0.0 : std::max(0.0, t - last_t_);
   last_t_ = std::max(std::isnan(last_t_) ? t : last_t_, t);
@@ -72,18 +94,15 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
     if ((tr->state != TrackState::kLost || !config_.use_appearance) && dt > 0)
       tr->filter.Predict(dt);
   }
+}
 
+Tracker::Costs Tracker::PairCosts(const std::vector<TrackDetection>& dets,
+                                  const std::vector<char>& det_hidden) const {
   // Cost of every track × detection pair: Eq. (20) with the weights of the track's state.
-  const double kForbidden = 1e9;
-  std::vector<std::vector<double>> cost(tracks_.size(),
-                                        std::vector<double>(dets.size(), kForbidden));
-  std::vector<std::vector<TrackReport>> pair(tracks_.size(), std::vector<TrackReport>(dets.size()));
-  // §6.3 drops the colour term while the target is occluded because what is seen of it then is
-  // partly the occluder. That holds for a detection that is itself partly hidden; a detection in
-  // full view — the person stepping out, or someone else, such as the occluder — has a colour
-  // worth comparing, and ignoring it lets an occluded track take whoever stands in its gate.
-  std::vector<char> det_hidden(dets.size());
-  for (std::size_t j = 0; j < dets.size(); ++j) det_hidden[j] = occluded(dets[j].position);
+  const TrackerConfig& c = config_;
+  Costs out;
+  out.cost.assign(tracks_.size(), std::vector<double>(dets.size(), Costs::kForbidden));
+  out.pair.assign(tracks_.size(), std::vector<TrackReport>(dets.size()));
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Track& tr = *tracks_[i];
     const bool appearance = c.use_appearance;
@@ -118,28 +137,31 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
                  dist_c > c.recover_max_color_distance) {
         continue;  // coming out of occlusion, in full view: only with the track's colour
       }
-      TrackReport& r = pair[i][j];
+      TrackReport& r = out.pair[i][j];
       r.rho_motion = std::clamp(1.0f - dm / c.gate_chi2, 0.0f, 1.0f);  // Eq. (15) on the gate
       r.rho_color = rho_c;
       r.rho_hog = rho_h;
       r.joint = r.rho_motion * r.rho_color * r.rho_hog;   // Eq. (19)
       r.cost = g * dm + a * dist_c + b * (1.0f - rho_h);  // Eq. (20)
       // Confirmed tracks are served before tentative ones claim a detection.
-      cost[i][j] = r.cost + (tr.state == TrackState::kTentative ? 100.0 : 0.0);
+      out.cost[i][j] =
+          r.cost + (tr.state == TrackState::kTentative ? c.tentative_cost_penalty : 0.0);
     }
   }
-  const std::vector<int> assigned = SolveAssignment(cost, kForbidden);
+  return out;
+}
 
-  std::vector<char> taken(dets.size(), 0);
-  TrackerFrame out;
-  out.t = t;
+void Tracker::Apply(double t, const std::vector<TrackDetection>& dets, const Costs& costs,
+                    const std::vector<int>& assigned, const Probe& occluded, const Probe& in_view,
+                    TrackerFrame* out, std::vector<char>* taken) {
+  const TrackerConfig& c = config_;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& tr = *tracks_[i];
     const int j = assigned[i];
     TrackReport report;
     if (j >= 0) {
-      taken[j] = 1;
-      report = pair[i][j];
+      (*taken)[j] = 1;
+      report = costs.pair[i][j];
       report.detection = j;
       const TrackDetection& d = dets[j];
       const Eigen::Matrix2f R = ObservationNoise(c.voxel_m, d.range_m, c.body_sigma_m);
@@ -156,35 +178,40 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       if (tr.state != TrackState::kTentative || tr.hits >= c.confirm_hits)
         tr.state = TrackState::kConfirmed;
     } else if (tr.state != TrackState::kTentative) {
-      const Eigen::Vector2f p = tr.filter.Mean().head<2>();
-      const bool hidden = tr.state != TrackState::kLost && in_view(p) && occluded(p);
-      if (tr.state != TrackState::kLost) {
-        if (hidden) {
-          tr.state = TrackState::kOccluded;  // the model is frozen while occluded
-        } else if (t - tr.last_seen > c.lost_after_s) {
-          tr.state = TrackState::kLost;
-          tr.lost_since = t;
-          if (tr.id == target_) {
-            const Eigen::Vector4f x = tr.filter.Mean();
-            const float heading = std::atan2(x[3], x[2]) * 180.0f / float(M_PI);
-            search_ = SearchPoints(x.head<2>(), heading, tr.width_m, tr.height_m);  // §5
-          }
-        }
-      }
+      Missed(t, occluded, in_view, &tr);
     }
     report.id = tr.id;
     report.state = tr.state;
     report.x = tr.filter.Mean();
     report.covariance = tr.filter.Covariance();
-    out.tracks.push_back(report);
+    out->tracks.push_back(report);
   }
+}
 
+void Tracker::Missed(double t, const Probe& occluded, const Probe& in_view, Track* tr) {
+  if (tr->state == TrackState::kLost) return;
+  const Eigen::Vector2f p = tr->filter.Mean().head<2>();
+  if (in_view(p) && occluded(p)) {
+    tr->state = TrackState::kOccluded;  // the model is frozen while occluded
+  } else if (t - tr->last_seen > config_.lost_after_s) {
+    tr->state = TrackState::kLost;
+    tr->lost_since = t;
+    if (tr->id == target_) {
+      const Eigen::Vector4f x = tr->filter.Mean();
+      const float heading = std::atan2(x[3], x[2]) * 180.0f / float(M_PI);
+      search_ = SearchPoints(x.head<2>(), heading, tr->width_m, tr->height_m);  // §5
+    }
+  }
+}
+
+std::vector<char> Tracker::Merge(TrackerFrame* out) {
   // One person seen as two tracks (a duplicate started while its track missed a manoeuvre, then
   // the old one taken back): two live tracks on the same spot with similar colour. The target,
   // else the older track, keeps the person.
   // Likewise a lost target whose return started a new track (the recovery gate was not met on
   // the first, partial views): a track born after the target was last seen, with its colour, is the
   // target come back, and the target takes it over (§4.2 ③, colour first; motion is not trusted).
+  const TrackerConfig& c = config_;
   std::vector<char> merged(tracks_.size(), 0);
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& lost = *tracks_[i];
@@ -200,8 +227,8 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       lost.last_seen = back.last_seen;
       lost.height_m = back.height_m;
       lost.width_m = back.width_m;
-      out.tracks[i] = out.tracks[k];
-      out.tracks[i].id = lost.id;
+      out->tracks[i] = out->tracks[k];
+      out->tracks[i].id = lost.id;
       merged[k] = 1;
       break;
     }
@@ -219,8 +246,13 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       merged[drop_a ? i : k] = 1;
     }
   }
+  return merged;
+}
 
+void Tracker::Prune(double t, const std::vector<int>& assigned, const std::vector<char>& merged,
+                    TrackerFrame* out) {
   // Deletion: tentative tracks that miss within their window, others unseen for too long.
+  const TrackerConfig& c = config_;
   std::vector<std::unique_ptr<Track>> kept;
   std::vector<TrackReport> kept_reports;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
@@ -232,12 +264,16 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
         (tr.id == target_ && unseen > c.target_forget_s);
     if (drop || merged[i]) continue;
     kept.push_back(std::move(tracks_[i]));
-    kept_reports.push_back(out.tracks[i]);
+    kept_reports.push_back(out->tracks[i]);
   }
   tracks_.swap(kept);
-  out.tracks.swap(kept_reports);
+  out->tracks.swap(kept_reports);
+}
 
+void Tracker::Birth(double t, const std::vector<TrackDetection>& dets,
+                    const std::vector<char>& taken, TrackerFrame* out) {
   // New tentative tracks for the detections nobody took.
+  const TrackerConfig& c = config_;
   for (std::size_t j = 0; j < dets.size(); ++j) {
     if (taken[j] || dets[j].partial) continue;
     auto tr = std::make_unique<Track>(next_id_++, c);
@@ -253,11 +289,14 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
     r.detection = int(j);
     r.x = tr->filter.Mean();
     r.covariance = tr->filter.Covariance();
-    out.tracks.push_back(r);
+    out->tracks.push_back(r);
     tracks_.push_back(std::move(tr));
   }
+}
 
+void Tracker::ChooseTarget(double t, TrackerFrame* out) {
   // The target: the one asked for, else the first person confirmed.
+  const TrackerConfig& c = config_;
   if (target_ < 0) {
     for (const auto& tr : tracks_) {
       if (c.target_id > 0 ? tr->id == c.target_id : tr->state == TrackState::kConfirmed) {
@@ -266,16 +305,15 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
       }
     }
   }
-  out.target_id = target_;
-  for (auto& r : out.tracks) r.is_target = r.id == target_;
+  out->target_id = target_;
+  for (auto& r : out->tracks) r.is_target = r.id == target_;
   const auto it = std::find_if(tracks_.begin(), tracks_.end(),
                                [&](const auto& tr) { return tr->id == target_; });
   if (it != tracks_.end() && (*it)->state == TrackState::kLost) {
-    out.target_lost = true;
-    out.search_points = search_;
-    out.alert = t - (*it)->lost_since > c.search_alert_s;
+    out->target_lost = true;
+    out->search_points = search_;
+    out->alert = t - (*it)->lost_since > c.search_alert_s;
   }
-  return out;
 }
 
 }  // namespace pptrack

@@ -45,6 +45,9 @@ struct TrackerConfig {
   /// Two confirmed tracks closer than this, of similar colour, are one person seen twice: the
   /// target (else the older track) keeps it and the other is dropped [m].
   float merge_distance_m = 0.35f;
+  /// Added to a tentative track's Eq. (20) cost in the assignment, so that confirmed tracks are
+  /// served first: larger than any gated cost.
+  double tentative_cost_penalty = 100.0;
   int target_id = -1;  ///< the target track; −1: the first confirmed person
   /// false: motion only (alpha = beta = 0; lost tracks keep predicting and are taken back by the
   /// motion gate): the "particle filter" baseline of the paper's Table 2.
@@ -99,6 +102,29 @@ class Tracker {
 
  private:
   struct Track;
+  /// Eq. (20) for every track × detection pair (kForbidden outside the gates) and the
+  /// similarities each pair would report.
+  struct Costs {
+    static constexpr double kForbidden = 1e9;
+    std::vector<std::vector<double>> cost;
+    std::vector<std::vector<TrackReport>> pair;
+  };
+  // The phases of Update, in order.
+  void Predict(double t);
+  Costs PairCosts(const std::vector<TrackDetection>& dets,
+                  const std::vector<char>& det_hidden) const;
+  void Apply(double t, const std::vector<TrackDetection>& dets, const Costs& costs,
+             const std::vector<int>& assigned, const Probe& occluded, const Probe& in_view,
+             TrackerFrame* out, std::vector<char>* taken);
+  /// A live track that took no detection: occluded, or lost after lost_after_s (§5 search).
+  void Missed(double t, const Probe& occluded, const Probe& in_view, Track* tr);
+  std::vector<char> Merge(TrackerFrame* out);
+  void Prune(double t, const std::vector<int>& assigned, const std::vector<char>& merged,
+             TrackerFrame* out);
+  void Birth(double t, const std::vector<TrackDetection>& dets, const std::vector<char>& taken,
+             TrackerFrame* out);
+  void ChooseTarget(double t, TrackerFrame* out);
+
   TrackerConfig config_;
   std::vector<std::unique_ptr<Track>> tracks_;
   int next_id_ = 1;
