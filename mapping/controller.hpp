@@ -19,8 +19,8 @@ struct BasePose {
 /// @brief Settings of the velocity controller.
 struct ControlConfig {
   /// Kept from the target, as robot-person-tracking.txt §6.1 keeps it. From 0.8 m a camera 1 m up
-  /// sees only 0.7–1.3 m of a person: the detector reports such views as partial (cut by the
-  /// image's top edge) and they keep the track (`bench follow`) [m].
+  /// sees only the middle of a person: the detector reports such views as partial (cut by the
+  /// image's top edge) and they keep the track (docs/BENCHMARKS.md) [m].
   float follow_distance_m = 0.8f;
   /// Action threshold α (cooperative-surveillance.txt §3.3): a turn or a move changes only after
   /// this many consecutive frames judge the same.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "filters/validate.hpp"
+#include "pipeline/timing.hpp"
 
 namespace pptrack {
 
@@ -15,6 +16,7 @@ bool NavigationConfig::IsValid(std::string* error) const {
     return Violation(error, "navigation map_every, replan_every >= 1");
   if (!(search_view_distance_m >= 0))
     return Violation(error, "navigation search_view_distance_m >= 0");
+  if (!(stop_margin_m >= 0)) return Violation(error, "navigation stop_margin_m >= 0");
   return true;
 }
 
@@ -49,7 +51,7 @@ void Navigator::FinishMap() {
 
 const Grid2D& Navigator::Floor() {
   if (stale_ && !Inserting()) {  // never reads the octree while its thread writes it
-    const auto start = std::chrono::steady_clock::now();
+    const ScopedTimer timer(&grid_ms_);
     floor_ = map_.Project();
     free_ = Traversable(floor_, config_.traversability);
     TraversabilityConfig body = config_.traversability;
@@ -57,8 +59,6 @@ const Grid2D& Navigator::Floor() {
     body.unknown_traversable = false;
     safe_ = Traversable(floor_, body);
     stale_ = false;
-    grid_ms_ +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   return floor_;
 }
@@ -82,11 +82,45 @@ bool Navigator::ClearAhead(const BasePose& robot, float distance) {
 
 NavigationStep Navigator::Step(const TrackingResult& r) {
   NavigationStep out;
-  const Eigen::Isometry3f& T = r.T_world_camera;
-  out.robot = BaseFromCamera(T);
+  out.robot = BaseFromCamera(r.T_world_camera);
   robot_path_.Add(out.robot.position);
   const double t = r.tracks.t;
+  UpdateMap(r, &out);
 
+  const TrackReport* target = nullptr;
+  for (const auto& tr : r.tracks.tracks)
+    if (tr.is_target) target = &tr;
+  const bool seen =
+      target && (target->state == TrackState::kConfirmed || target->state == TrackState::kOccluded);
+  if (seen) target_path_.Add(target->x.head<2>());
+
+  ++plan_age_;
+  // Stop check: the stopping distance at full speed, plus a margin, must be clear.
+  const ControlConfig& cc = config_.control;
+  const float stop_m = cc.v_max * cc.v_max / (2 * cc.a_max) + config_.stop_margin_m;
+  controller_.Block(!ClearAhead(out.robot, stop_m), !ClearAhead(out.robot, -stop_m));
+  if (seen) {
+    out.command = FollowTarget(t, out.robot, *target);
+  } else if (r.tracks.target_lost && !r.tracks.alert && !r.tracks.search_points.empty()) {
+    out.command = Search(t, out.robot, r.tracks.search_points);
+  } else if (goto_) {
+    out.command = GoToPlace(t, out.robot);
+  } else {
+    plan_ = Plan{};
+    plan_for_ = DriveMode::kStop;
+    out.command =
+        controller_.Stop(t, r.tracks.alert ? "target lost, first search layer failed: waiting"
+                            : target       ? "target not in view"
+                                           : "no target yet");
+  }
+  out.plan = plan_;
+  out.grid_ms = grid_ms_;
+  grid_ms_ = 0;
+  return out;
+}
+
+void Navigator::UpdateMap(const TrackingResult& r, NavigationStep* out) {
+  const Eigen::Isometry3f& T = r.T_world_camera;
   // The map: this frame's filtered cloud in the world frame, without the people in it, inserted
   // at once or spread over the frames until the next one goes in (each frame then pays a part).
   const auto start = std::chrono::steady_clock::now();
@@ -111,141 +145,120 @@ NavigationStep Navigator::Step(const TrackingResult& r) {
       map_.Insert(points, T.translation(), people);
       stale_ = true;
     }
-    out.map_updated = true;
+    out->map_updated = true;
   }
   // The thread's insertion is taken in (waited for) in the frame in which the spread one would
   // be complete, so both plan with the same map in every frame: the same commands, whatever the
   // timing of the thread.
   if (Inserting() && frame >= insertion_due_) {
-    out.map_updated = true;
+    out->map_updated = true;
     CollectInsertion();
   }
-  if (Inserting()) out.map_updated = true;  // a part of the scan is going in, on the thread
+  if (Inserting()) out->map_updated = true;  // a part of the scan is going in, on the thread
   if (map_.pending()) {
-    out.map_updated = true;
+    out->map_updated = true;
     if (!map_.Continue()) stale_ = true;  // the whole scan is in: project the grid again
   }
-  if (out.map_updated)
-    out.map_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (out->map_updated) out->map_ms = MsSince(start);
+}
 
-  const TrackReport* target = nullptr;
-  for (const auto& tr : r.tracks.tracks)
-    if (tr.is_target) target = &tr;
-  const bool seen =
-      target && (target->state == TrackState::kConfirmed || target->state == TrackState::kOccluded);
-  if (seen) target_path_.Add(target->x.head<2>());
-
-  ++plan_age_;
-  // Stop check: the stopping distance at full speed, plus a margin, must be clear.
-  const ControlConfig& cc = config_.control;
-  const float stop_m = cc.v_max * cc.v_max / (2 * cc.a_max) + 0.15f;
-  controller_.Block(!ClearAhead(out.robot, stop_m), !ClearAhead(out.robot, -stop_m));
-  if (seen) {
-    goto_.reset();
-    search_.clear();
-    const Eigen::Vector2f p = target->x.head<2>();
-    const Eigen::Vector2f goal =
-        FollowGoal(p, out.robot.position, config_.control.follow_distance_m);
-    // Straight at the target while the way is clear; around obstacles by BFS otherwise.
-    const BoolGrid& g = Traversability();
-    bool clear = true;
-    const float len = (goal - out.robot.position).norm();
-    for (float s = 0.3f; s < len && clear && !g.free.empty(); s += 0.5f * g.geometry.resolution) {
-      const Eigen::Vector2i c =
-          g.geometry.CellOf(out.robot.position + (goal - out.robot.position) * (s / len));
-      clear = !g.geometry.Contains(c) || g.Free(c);
-    }
-    if (clear) {
-      plan_ = Plan{};
-      plan_for_ = DriveMode::kStop;
-      out.command = controller_.Follow(t, out.robot, p, target->x.tail<2>());
-    } else {
-      if (Stale(DriveMode::kFollow)) {
-        plan_ = PlanBfs(g, out.robot.position, goal);
-        Planned(DriveMode::kFollow);
-      }
-      out.command = plan_.reachable
-                        ? controller_.Follow(t, out.robot, p, target->x.tail<2>(), &plan_)
-                        : controller_.Stop(t, "target behind an obstacle, no way: " + plan_.reason);
-    }
-  } else if (r.tracks.target_lost && !r.tracks.alert && !r.tracks.search_points.empty()) {
-    // §5: visit the search points in their order, the first reachable one first.
-    if (search_ != r.tracks.search_points) {
-      search_ = r.tracks.search_points;
-      search_index_ = 0;
-      plan_for_ = DriveMode::kStop;  // a new search: plan afresh
-    }
-    // A point within the view distance is looked at; one further away is driven towards until
-    // it is that near (the path's end may lie up to goal_reached_m further).
-    const float view = config_.search_view_distance_m;
-    const float near = view + config_.control.goal_reached_m + 0.05f;
-    if (plan_for_ == DriveMode::kSearch && plan_.reachable &&
-        controller_.Reached(out.robot, plan_)) {
-      if (search_index_ < int(search_.size()) &&
-          (search_[search_index_] - out.robot.position).norm() > near)
-        ++search_index_;             // the path ended short of it: on to the next point
-      plan_for_ = DriveMode::kStop;  // plan afresh
-    }
-    const auto label = [&] {
-      return "searching: point " + std::to_string(search_index_ + 1) + " of " +
-             std::to_string(search_.size());
-    };
-    bool looking = false;
-    while (search_index_ < int(search_.size()) &&
-           (search_[search_index_] - out.robot.position).norm() <= near) {
-      bool facing = false;
-      out.command = controller_.Face(t, out.robot, search_[search_index_], DriveMode::kSearch,
-                                     label() + ", looking at it", &facing);
-      if (!facing) {
-        looking = true;
-        break;
-      }
-      ++search_index_;
-      plan_for_ = DriveMode::kStop;
-    }
-    if (!looking && Stale(DriveMode::kSearch) && search_index_ < int(search_.size())) {
-      int k = -1;
-      const std::vector<Eigen::Vector2f> rest(search_.begin() + search_index_, search_.end());
-      plan_ = PlanFirstReachable(Traversability(), out.robot.position, rest, &k);
-      if (k >= 0) search_index_ += k;
-      // Driven only until the point is within the view distance.
-      if (plan_.reachable && k >= 0) {
-        const Eigen::Vector2f goal = search_[search_index_];
-        while (plan_.points.size() > 1 && (plan_.points.back() - goal).norm() < view) {
-          plan_.points.pop_back();
-          plan_.cells.pop_back();
-        }
-        plan_.steps = int(plan_.cells.size()) - 1;
-      }
-      Planned(DriveMode::kSearch);
-    }
-    if (!looking)  // else out.command turns towards the point
-      out.command = search_index_ >= int(search_.size())
-                        ? controller_.Stop(t, "searched every point of the first layer")
-                    : plan_.reachable
-                        ? controller_.Drive(t, out.robot, plan_, DriveMode::kSearch, label())
-                        : controller_.Stop(t, "no search point is reachable: " + plan_.reason);
-  } else if (goto_) {
-    if (Stale(DriveMode::kGoto)) {
-      plan_ = PlanBfs(Traversability(), out.robot.position, *goto_);
-      Planned(DriveMode::kGoto);
-    }
-    out.command =
-        controller_.Drive(t, out.robot, plan_, DriveMode::kGoto, "going to the hand-off place");
-    if (out.command.mode == DriveMode::kStop) goto_.reset();
-  } else {
+Command Navigator::FollowTarget(double t, const BasePose& robot, const TrackReport& target) {
+  goto_.reset();
+  search_.clear();
+  const Eigen::Vector2f p = target.x.head<2>();
+  const Eigen::Vector2f goal = FollowGoal(p, robot.position, config_.control.follow_distance_m);
+  // Straight at the target while the way is clear; around obstacles by BFS otherwise.
+  const BoolGrid& g = Traversability();
+  bool clear = true;
+  const float len = (goal - robot.position).norm();
+  for (float s = 0.3f; s < len && clear && !g.free.empty(); s += 0.5f * g.geometry.resolution) {
+    const Eigen::Vector2i c =
+        g.geometry.CellOf(robot.position + (goal - robot.position) * (s / len));
+    clear = !g.geometry.Contains(c) || g.Free(c);
+  }
+  if (clear) {
     plan_ = Plan{};
     plan_for_ = DriveMode::kStop;
-    out.command =
-        controller_.Stop(t, r.tracks.alert ? "target lost, first search layer failed: waiting"
-                            : target       ? "target not in view"
-                                           : "no target yet");
+    return controller_.Follow(t, robot, p, target.x.tail<2>());
+  } else {
+    if (Stale(DriveMode::kFollow)) {
+      plan_ = PlanBfs(g, robot.position, goal);
+      Planned(DriveMode::kFollow);
+    }
+    return plan_.reachable
+               ? controller_.Follow(t, robot, p, target.x.tail<2>(), &plan_)
+               : controller_.Stop(t, "target behind an obstacle, no way: " + plan_.reason);
   }
-  out.plan = plan_;
-  out.grid_ms = grid_ms_;
-  grid_ms_ = 0;
-  return out;
+}
+
+Command Navigator::Search(double t, const BasePose& robot,
+                          const std::vector<Eigen::Vector2f>& points) {
+  // §5: visit the search points in their order, the first reachable one first.
+  if (search_ != points) {
+    search_ = points;
+    search_index_ = 0;
+    plan_for_ = DriveMode::kStop;  // a new search: plan afresh
+  }
+  // A point within the view distance is looked at; one further away is driven towards until
+  // it is that near (the path's end may lie up to goal_reached_m further).
+  const float view = config_.search_view_distance_m;
+  const float near = view + config_.control.goal_reached_m + 0.05f;
+  if (plan_for_ == DriveMode::kSearch && plan_.reachable && controller_.Reached(robot, plan_)) {
+    if (search_index_ < int(search_.size()) &&
+        (search_[search_index_] - robot.position).norm() > near)
+      ++search_index_;             // the path ended short of it: on to the next point
+    plan_for_ = DriveMode::kStop;  // plan afresh
+  }
+  const auto label = [&] {
+    return "searching: point " + std::to_string(search_index_ + 1) + " of " +
+           std::to_string(search_.size());
+  };
+  Command command;
+  bool looking = false;
+  while (search_index_ < int(search_.size()) &&
+         (search_[search_index_] - robot.position).norm() <= near) {
+    bool facing = false;
+    command = controller_.Face(t, robot, search_[search_index_], DriveMode::kSearch,
+                               label() + ", looking at it", &facing);
+    if (!facing) {
+      looking = true;
+      break;
+    }
+    ++search_index_;
+    plan_for_ = DriveMode::kStop;
+  }
+  if (!looking && Stale(DriveMode::kSearch) && search_index_ < int(search_.size())) {
+    int k = -1;
+    const std::vector<Eigen::Vector2f> rest(search_.begin() + search_index_, search_.end());
+    plan_ = PlanFirstReachable(Traversability(), robot.position, rest, &k);
+    if (k >= 0) search_index_ += k;
+    // Driven only until the point is within the view distance.
+    if (plan_.reachable && k >= 0) {
+      const Eigen::Vector2f goal = search_[search_index_];
+      while (plan_.points.size() > 1 && (plan_.points.back() - goal).norm() < view) {
+        plan_.points.pop_back();
+        plan_.cells.pop_back();
+      }
+      plan_.steps = int(plan_.cells.size()) - 1;
+    }
+    Planned(DriveMode::kSearch);
+  }
+  if (looking) return command;  // turning towards the point
+  return search_index_ >= int(search_.size())
+             ? controller_.Stop(t, "searched every point of the first layer")
+         : plan_.reachable ? controller_.Drive(t, robot, plan_, DriveMode::kSearch, label())
+                           : controller_.Stop(t, "no search point is reachable: " + plan_.reason);
+}
+
+Command Navigator::GoToPlace(double t, const BasePose& robot) {
+  if (Stale(DriveMode::kGoto)) {
+    plan_ = PlanBfs(Traversability(), robot.position, *goto_);
+    Planned(DriveMode::kGoto);
+  }
+  const Command command =
+      controller_.Drive(t, robot, plan_, DriveMode::kGoto, "going to the hand-off place");
+  if (command.mode == DriveMode::kStop) goto_.reset();
+  return command;
 }
 
 }  // namespace pptrack

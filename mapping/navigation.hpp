@@ -17,10 +17,8 @@ struct NavigationConfig {
   TraversabilityConfig traversability;
   ControlConfig control;
   /// The map takes every this-many-th frame: ray casting a VGA frame costs more than detecting
-  /// people in it (../shared/ANCHORS.md: 73 ms), and the room changes slower than the people.
-  /// Spread over 5 frames each takes 5–9 ms of it (`pptrack bench clustering`, column part);
-  /// every 10th frame halves that but lags the map by 0.33 s, and the robot then followed less
-  /// closely (`bench follow`: 8 of 10 trials within 0.2 m of the follow distance, 10 of 10 at 5).
+  /// people in it, and the room changes slower than the people. Fewer map frames cost less but
+  /// lag the map, and the robot then follows less closely (docs/BENCHMARKS.md).
   int map_every = 5;
   /// Each map frame's insertion is spread over the map_every frames until the next one, so no
   /// frame pays a whole ray cast (the map is the same once the scan is in); false: at once.
@@ -31,6 +29,8 @@ struct NavigationConfig {
   /// the same plans and commands, as with one thread and map_spread.
   int threads = 1;
   int replan_every = 10;  ///< search / go-to paths are planned again this often [frames]
+  /// The stop check: the stopping distance at full speed plus this must be clear [m].
+  float stop_margin_m = 0.15f;
   /// A search point is looked at from this far, not driven to: a camera 1 m up with a 49°
   /// vertical field of view sees a whole person (what a lost target's recovery needs: §4.2 ③,
   /// colour and HOG) only from about 2.2 m on [m].
@@ -103,6 +103,12 @@ class Navigator {
   bool Inserting() const { return insertion_.valid(); }
   int insertion_due_ = 0;   // the frame in which it is waited for
   void CollectInsertion();  // waits for it, then marks the grid stale
+  // The phases of Step: the map, then one handler per drive mode.
+  void UpdateMap(const TrackingResult& r, NavigationStep* out);
+  Command FollowTarget(double t, const BasePose& robot, const TrackReport& target);
+  /// §5: the search points in their order, the first reachable one first.
+  Command Search(double t, const BasePose& robot, const std::vector<Eigen::Vector2f>& points);
+  Command GoToPlace(double t, const BasePose& robot);
 };
 
 /// @brief The robot base's pose on the floor from the camera's: its position under the camera,

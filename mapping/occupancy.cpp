@@ -76,8 +76,7 @@ void OccupancyMap::BeginInsert(const std::vector<Eigen::Vector3f>& points,
   s.scan = WithoutPeople(points, people, config_.person_radius_m);
   s.origin = octomap::point3d(sensor.x(), sensor.y(), sensor.z());
   // About a third of the time goes to casting the rays and two thirds to updating the cells
-  // (`pptrack bench clustering`, crowd 5 at 640 × 480: 12 ms and 23 ms), so the rays get 35 %
-  // of the steps.
+  // (docs/BENCHMARKS.md), so the rays get 35 % of the steps.
   steps = std::max(1, steps);
   const int ray_steps = steps == 1 ? 1 : std::clamp((steps * 35 + 50) / 100, 1, steps - 1);
   s.update_steps = steps - ray_steps;  // 0: the updates follow the rays in the same call

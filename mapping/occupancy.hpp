@@ -20,7 +20,7 @@ struct OccupancyConfig {
   float robot_height_m = 1.2f;    ///< ... and end at the robot's height
   float person_radius_m = 0.45f;  ///< points this close (on the floor) to a person are left out
   /// One ray per end voxel (OctoMap's `discretize`). Off: the pipeline inserts voxel-filtered
-  /// clouds, one point per voxel already (`pptrack bench map`: no gain, 0.3 % of cells differ).
+  /// clouds, one point per voxel already, so it gains nothing (docs/BENCHMARKS.md).
   bool discretize = false;
   bool IsValid(std::string* error) const;
 };

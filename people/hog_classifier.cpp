@@ -9,9 +9,9 @@ namespace pptrack {
 
 HogBounds DefaultHogBounds(HogClassifierKind kind) {
   if (kind == HogClassifierKind::kPcl) return {-1.5, 2.0};  // robot-person-tracking §3.3
-  // OpenCV's Dalal–Triggs SVM, best window of the scale/offset search, measured on
-  // five_people.pcd: the five people 0.69–2.37, the two background clusters −1.23 and −0.97
-  // (README "HOG confirmation"). −0.5 lies between the classes; 2.5 is about the best person.
+  // OpenCV's Dalal–Triggs SVM, best window of the scale/offset search: the minimum lies between
+  // the people and the background clusters of five_people.pcd, the maximum about at the best
+  // person (docs/BENCHMARKS.md).
   return {-0.5, 2.5};
 }
 

@@ -11,13 +11,12 @@ namespace pptrack {
 
 /// @brief Settings of the multi-feature histogram and the mean-shift search.
 struct MeanShiftConfig {
-  int grey_bits = 4;  ///< M: grey levels quantised to 2^M bins; default 4 (measured on S1–S3)
+  int grey_bits = 4;  ///< M: grey levels quantised to 2^M bins (docs/BENCHMARKS.md)
   /// The edge bit (Eqs. 25–27): set where the Sobel gradient magnitude exceeds edge_threshold,
   /// giving 2^(M+1) bins. Off: the traditional single-feature (grey only) tracker, same code.
   bool edge_feature = true;
-  /// Th on |∇I| of 3×3 Sobel on 8-bit grey. Default 60, measured on S1–S3 (seeds 1–4): at 40
-  /// blur fringes and noise set the bit and S3 was lost on 2 of 4 seeds; at 120 the bit keeps
-  /// only silhouettes, the 44-grey bands of a jacket are missed, and S2 is lost.
+  /// Th on |∇I| of 3×3 Sobel on 8-bit grey: low enough for the bands of a jacket, high enough
+  /// that blur fringes and noise do not set the bit (docs/BENCHMARKS.md).
   float edge_threshold = 60.0f;
   float min_shift_px = 0.5f;  ///< iterations stop when the centre moves less [px]
   int max_iterations = 20;    ///< per scale and frame

@@ -47,8 +47,8 @@ class PoseModel {
   /// @brief Learns one class per label from its features. Each class needs at least 8 samples
   /// (7 dimensions: an invertible covariance); false + *error otherwise. The covariance gets a
   /// ridge of 1 % of its mean variance: 25 samples of 7 moments give near-singular estimates whose
-  /// thin directions made single test silhouettes of the true pose hundreds of units away
-  /// (measured: T rows with 1e-6: one of 25 at 531).
+  /// thin directions put single test silhouettes of the true pose far from their class
+  /// (docs/BENCHMARKS.md).
   bool Train(const std::vector<std::string>& labels, const std::vector<HuFeature>& features,
              std::string* error);
   /// @brief Eq. (24) to each class; the nearest one unless its distance exceeds reject_distance.

@@ -14,8 +14,7 @@ namespace pptrack {
 /// person's aspect ratio and size.
 struct WarmRegionConfig {
   /// A pixel is warm above mean + sigmas · standard deviation of its frame (night LWIR: people
-  /// are the warm tail of the grey distribution); default 2.5, measured on LLVIP (P 0.67 R 0.60 at
-  /// IoU 0.5; 2: 0.60 / 0.59, 3: 0.60 / 0.52).
+  /// are the warm tail of the grey distribution); the default is LLVIP's best (docs/BENCHMARKS.md).
   float sigmas = 2.5f;
   int open_px = 3;    ///< opening removes speckle smaller than this [px]; 0 = none
   int close_px = 15;  ///< closing joins a body split by cooler clothing [px]; 0 = none

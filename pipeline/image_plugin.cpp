@@ -2,8 +2,25 @@
 
 #include <cmath>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace pptrack {
+
+cv::Mat BgrFromRgb(const RgbImage& img) {
+  const cv::Mat rgb(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+RgbImage RgbFromBgr(const cv::Mat& m) {
+  RgbImage img;
+  img.width = m.cols, img.height = m.rows;
+  img.rgb.resize(std::size_t(m.cols) * m.rows * 3);
+  cv::Mat rgb(m.rows, m.cols, CV_8UC3, img.rgb.data());
+  cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB);  // writes into img.rgb (same size and type)
+  return img;
+}
 namespace {
 
 // Twice the area of the triangle a, b, c, relative to the squared longest side: ~0 when the three

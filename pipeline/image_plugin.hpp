@@ -13,6 +13,11 @@
 
 namespace pptrack {
 
+/// @brief pptrack's RGB image as OpenCV's BGR (a copy, by cv::cvtColor on the image's bytes).
+cv::Mat BgrFromRgb(const RgbImage& image);
+/// @brief OpenCV's 8-bit BGR as pptrack's RGB image.
+RgbImage RgbFromBgr(const cv::Mat& bgr);
+
 /// @brief One frame of an image-space sensor.
 struct ImageFrame {
   double stamp = 0;  ///< [s]

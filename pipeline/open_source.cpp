@@ -2,8 +2,8 @@
 
 #include "pipeline/io/openni2_source.hpp"
 #include "pipeline/io/pcd_source.hpp"
-#include "pipeline/sim/simulator.hpp"
 #include "pipeline/io/tum_source.hpp"
+#include "pipeline/sim/simulator.hpp"
 
 namespace pptrack {
 namespace {

@@ -5,14 +5,12 @@
 #include <cmath>
 
 #include "people/euclidean_clustering.hpp"
+#include "pipeline/timing.hpp"
 
 namespace pptrack {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 /// True when the image's top edge cuts the candidate: one of its points projects within a voxel's
 /// size (at its depth) of row 0, so what lies above it was outside the view.

@@ -12,6 +12,11 @@ bool TrackingConfig::IsValid(std::string* error) const {
   if (!(occlusion_margin_m > 0)) return Violation(error, "occlusion_margin_m > 0");
   if (!(body_offset_m >= 0 && body_offset_m < 0.5f))
     return Violation(error, "0 <= body_offset_m < 0.5");
+  if (!(probe_height_m > 0) || !(probe_min_depth_m >= 0))
+    return Violation(error, "probe_height_m > 0, probe_min_depth_m >= 0");
+  if (probe_window_half_px < 0 || probe_window_step_px < 1 || probe_min_pixels < 1)
+    return Violation(error,
+                     "probe_window_half_px >= 0, probe_window_step_px >= 1, probe_min_pixels >= 1");
   return true;
 }
 
@@ -83,13 +88,13 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
     }
   }
 
-  // Probes of the world: a floor point's torso (1 m up) projected into this frame.
+  // Probes of the world: a floor point's torso projected into this frame.
   auto torso_in_camera = [&](const Eigen::Vector2f& xy) {
-    return T_camera_world * Eigen::Vector3f(xy.x(), xy.y(), 1.0f);
+    return T_camera_world * Eigen::Vector3f(xy.x(), xy.y(), config_.probe_height_m);
   };
   const Tracker::Probe in_view = [&](const Eigen::Vector2f& xy) {
     const Eigen::Vector3f p = torso_in_camera(xy);
-    if (p.z() < 0.3f) return false;
+    if (p.z() < config_.probe_min_depth_m) return false;
     const Eigen::Vector2f uv = K.Project(p);
     return uv.x() >= 0 && uv.y() >= 0 && uv.x() < K.width && uv.y() < K.height;
   };
@@ -98,14 +103,15 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
     const Eigen::Vector3f p = torso_in_camera(xy);
     const Eigen::Vector2f uv = K.Project(p);
     std::vector<float> zs;
-    for (int dv = -6; dv <= 6; dv += 3)
-      for (int du = -6; du <= 6; du += 3) {
+    const int half = config_.probe_window_half_px, step = config_.probe_window_step_px;
+    for (int dv = -half; dv <= half; dv += step)
+      for (int du = -half; du <= half; du += step) {
         const int u = int(uv.x()) + du, v = int(uv.y()) + dv;
         if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
         const float z = depth_[std::size_t(v) * K.width + u];
         if (std::isfinite(z)) zs.push_back(z);
       }
-    if (zs.size() < 5) return false;
+    if (int(zs.size()) < config_.probe_min_pixels) return false;
     std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
     return zs[zs.size() / 2] < p.z() - config_.occlusion_margin_m;  // something stands in front
   };

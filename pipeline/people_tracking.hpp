@@ -14,9 +14,16 @@ struct TrackingConfig {
   PipelineConfig detection;
   TrackerConfig tracker;
   float occlusion_margin_m = 0.4f;  ///< something this much nearer than a track hides it [m]
+  /// The probes look at a track's torso: this high above its floor position [m].
+  float probe_height_m = 1.0f;
+  /// ... seen only this far in front of the camera at least (nearer: out of view) [m].
+  float probe_min_depth_m = 0.3f;
+  /// The occlusion probe's depth window: the median of a (2·half + 1)² grid of pixels, `step`
+  /// apart, around the torso's pixel, with at least `min_pixels` finite depths [px].
+  int probe_window_half_px = 6, probe_window_step_px = 3, probe_min_pixels = 5;
   /// A detection's points are the near side of a body: its centre is about 0.1 m further along
-  /// the camera's ray. Moving detections by this much brings `normal`'s MOTP from 0.064 to 0.041 m
-  /// but costs `crowd` 0.006–0.037 MOTA (seeds 1–4), so the default leaves them [m].
+  /// the camera's ray. Moving detections by this much improves the position error of one person
+  /// but costs MOTA in a crowd, so the default leaves them (docs/BENCHMARKS.md) [m].
   float body_offset_m = 0.0f;
   bool IsValid(std::string* error) const;
 };

@@ -29,11 +29,6 @@ double Median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
 std::string DataDir() {
   if (const char* env = std::getenv("PPTRACK_DATA"); env && *env) return env;
   return PPTRACK_DEFAULT_DATA_DIR;

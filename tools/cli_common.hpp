@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pipeline/config.hpp"
+#include "pipeline/timing.hpp"
 
 namespace pptrack::cli {
 
@@ -18,7 +19,6 @@ std::optional<std::vector<float>> ParseNumberList(const std::string& text, std::
 double Median(std::vector<double> samples);
 
 /// @brief Milliseconds since `start`, on the steady clock.
-double MsSince(std::chrono::steady_clock::time_point start);
 
 /// @brief `$PPTRACK_DATA`, else `../shared/data` beside the source tree (set at build time).
 std::string DataDir();

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "pipeline/image_plugin.hpp"
 #include "pipeline/report/output.hpp"
 
 namespace pptrack {
@@ -19,9 +20,7 @@ cv::Mat FrameBgr(const Frame& frame) {
   if (frame.image.empty()) {
     bgr = cv::Mat(frame.intrinsics.height, frame.intrinsics.width, CV_8UC3, cv::Scalar::all(0));
   } else {
-    const cv::Mat rgb(frame.image.height, frame.image.width, CV_8UC3,
-                      const_cast<std::uint8_t*>(frame.image.rgb.data()));
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    bgr = BgrFromRgb(frame.image);
   }
   return bgr;
 }

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/frame.hpp"
+#include "pipeline/timing.hpp"
 
 namespace pptrack {
 namespace {
@@ -54,27 +55,6 @@ SensorModel Sensor(int width, int height) {
   k.height = height;
   s.max_range_m = 15.0f;
   return s;
-}
-
-// RgbImage ↔ OpenCV's BGR, by cv::cvtColor on the image's own bytes (as annotate.cpp does).
-cv::Mat ToBgr(const RgbImage& img) {
-  const cv::Mat rgb(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  return bgr;
-}
-
-RgbImage FromBgr(const cv::Mat& m) {
-  RgbImage img;
-  img.width = m.cols, img.height = m.rows;
-  img.rgb.resize(std::size_t(m.cols) * m.rows * 3);
-  cv::Mat rgb(m.rows, m.cols, CV_8UC3, img.rgb.data());
-  cv::cvtColor(m, rgb, cv::COLOR_BGR2RGB);  // writes into img.rgb (same size and type)
-  return img;
-}
-
-double Ms(std::chrono::steady_clock::time_point a) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
 }
 
 }  // namespace
@@ -201,7 +181,7 @@ cv::Mat RenderFixedCamera(const SurveilScene& scene, double t, bool empty_room,
   const SimRender r =
       RenderWorld(world, scene.fixed_sensor, scene.T_world_fixed, std::uint64_t(t * 1000.0) + 17u);
   if (intruder) *intruder = r.people.empty() ? PersonPixels{} : r.people[0];
-  return ToBgr(ImageFromCloud(r.cloud, scene.fixed_sensor.intrinsics));
+  return BgrFromRgb(ImageFromCloud(r.cloud, scene.fixed_sensor.intrinsics));
 }
 
 Eigen::Vector2f IntruderAt(const SurveilScene& scene, double t) {
@@ -223,13 +203,22 @@ CameraStation::CameraStation(const CameraCalibration& calibration, const BlobCon
   plugin_.set_calibration(calibration.homography);
 }
 
+bool CameraStation::WatchEmptyRoom(const SurveilScene& scene, std::string* error, int frames,
+                                   double start_s, double period_s) {
+  std::vector<CameraSighting> sightings;
+  const cv::Mat empty = RenderFixedCamera(scene, 0.0, true);
+  for (int k = 0; k < frames; ++k)
+    if (!Process(start_s + k * period_s, empty, &sightings, error)) return false;
+  return true;
+}
+
 bool CameraStation::Process(double t, const cv::Mat& bgr, std::vector<CameraSighting>* sightings,
                             std::string* error) {
   ImageResult result;
   if (!plugin_.Process({t, bgr}, &result, error)) return false;
   sightings->clear();
   if (result.detections.empty()) return true;
-  const RgbImage rgb = FromBgr(bgr);
+  const RgbImage rgb = RgbFromBgr(bgr);
   const cv::Mat& fg = plugin_.foreground();
   for (const ImageDetection& d : result.detections) {
     if (!d.map) continue;
@@ -360,6 +349,10 @@ bool RobotConfig::IsValid(std::string* error) const {
   if (!traversability.IsValid(error) || !control.IsValid(error) || !search.IsValid(error) ||
       !filter.IsValid(error))
     return false;
+  if (replan_frames < 1) {
+    *error = "robot: replan_frames >= 1";
+    return false;
+  }
   if (!(view_min_m > 0) || !(view_max_m > view_min_m)) {
     *error = "robot: viewing distances must satisfy 0 < min < max";
     return false;
@@ -521,7 +514,6 @@ bool SurveilRobot::ClearAhead(const BasePose& pose, float distance) const {
 
 RobotStep SurveilRobot::Step(double t, const BasePose& pose, const RgbImage& image) {
   RobotStep out;
-  const double dt = config_.frame_s;
   if (new_handoff_ && phase_ != RobotPhase::kFollowing) {
     new_handoff_ = false;
     tried_.clear();
@@ -534,129 +526,149 @@ RobotStep SurveilRobot::Step(double t, const BasePose& pose, const RgbImage& ima
       cmd = controller_.Stop(t, "waiting for a hand-off");
       break;
     case RobotPhase::kGoing:
-      if (controller_.Reached(pose, plan_)) {
-        phase_ = RobotPhase::kFacing;
-        cmd = controller_.Stop(t, "at the viewing location");
-        break;
-      }
-      if (++since_plan_ >= 20) {  // replanned from where the robot is now
-        Plan p = PlanBfs(free_, pose.position, goal_);
-        if (p.reachable) plan_ = p;
-        since_plan_ = 0;
-      }
-      cmd = controller_.Drive(t, pose, plan_, DriveMode::kGoto, "to the hand-off");
+      cmd = Going(t, pose);
       break;
-    case RobotPhase::kFacing: {
-      bool facing = false;
-      cmd =
-          controller_.Face(t, pose, handoff_->xy, DriveMode::kGoto, "facing the hand-off", &facing);
-      if (facing) phase_ = RobotPhase::kSearching, search_frames_ = 0;
+    case RobotPhase::kFacing:
+      cmd = Facing(t, pose);  // facing the hand-off: the search starts in this same frame
       break;
-    }
     case RobotPhase::kSearching:
     case RobotPhase::kFollowing:
       break;
   }
-  if (phase_ == RobotPhase::kSearching) {
-    // §3.2, every frame until found; after a while the robot turns on the spot to look around.
-    SearchResult r = StochasticTargetSearch(image, handoff_->model, config_.search, &rng_);
-    if (r.found) {
-      // Someone the hand-off cannot be: too far from where the intruder was handed over.
-      out.target_xy = FloorOf(pose, r.box);
-      const float reach = config_.accept_m + config_.walk_speed * float(t - handoff_->t);
-      if (out.target_xy && (*out.target_xy - handoff_->xy).norm() > reach) {
-        r.found = false;
-        out.rejected = 1;
-        out.target_xy.reset();
-      }
-    }
-    if (r.found) {
-      mismatch_run_ = 0;
-      filter_.Init(r.box, &rng_);
-      reference_height_ = 0;
-      heights_.clear();
-      decider_ = MotionDecider(config_.decider);
-      phase_ = RobotPhase::kFollowing;
-      lost_run_ = 0;
-      out.found_now = true;
-      out.target = r.box;
-      out.distance = r.best_distance;
-      cmd = controller_.Stop(t, "found");
-    } else if (++search_frames_ > config_.scan_after_frames) {
-      cmd.v = 0, cmd.w = config_.scan_rate;
-      // A whole turn without the target: the next viewing location (none left: keep turning).
-      const int turn = int(2 * M_PI / config_.scan_rate / dt);
-      if (search_frames_ > config_.scan_after_frames + turn) {
-        tried_.push_back(pose.position);
-        search_frames_ = 0;
-        if (!SetGoal(pose.position)) tried_.clear();
-      }
-    } else {
-      cmd = controller_.Stop(t, "searching");
-    }
-  } else if (phase_ == RobotPhase::kFollowing && !out.found_now) {
-    // §3.3: the filter's estimate, then the α-gated decision.
-    const ImageBox box = filter_.Step(image, handoff_->model, &rng_);
-    out.target = box;
-    out.distance = filter_.distance();
-    out.target_xy = FloorOf(pose, box);
-    lost_run_ = filter_.distance() > config_.lost_distance ? lost_run_ + 1 : 0;
-    // The centre still sees the intruder, and somewhere else: this is someone else — unless the
-    // colours match so well that the robot trusts its own eyes (the centre, too, can take
-    // someone else for the intruder once it has lost it).
-    if (out.target_xy && t - handoff_->t <= config_.fresh_s &&
-        filter_.distance() > config_.trusted_distance)
-      mismatch_run_ =
-          (*out.target_xy - handoff_->xy).norm() > config_.accept_m + 0.5f ? mismatch_run_ + 1 : 0;
-    if (mismatch_run_ >= config_.mismatch_frames) {
-      mismatch_run_ = 0;
-      tried_.clear();
-      if (!SetGoal(pose.position)) phase_ = RobotPhase::kSearching, search_frames_ = 0;
-      out.target.reset();
-      cmd = controller_.Stop(t, "following someone else");
-    } else if (lost_run_ >= config_.lost_frames) {
-      phase_ = RobotPhase::kSearching;
-      search_frames_ = 0;
-      out.target.reset();
-      cmd = controller_.Stop(t, "lost");
-    } else {
-      cmd.v = cmd.w = 0;
-      // The reference size is the filter's own (the search's mean box is larger): the median
-      // of its first frames; until then turns only.
-      if (reference_height_ <= 0) {
-        heights_.push_back(box.height);
-        if (int(heights_.size()) >= config_.reference_frames) {
-          std::nth_element(heights_.begin(), heights_.begin() + heights_.size() / 2,
-                           heights_.end());
-          reference_height_ = heights_[heights_.size() / 2];
-        }
-      }
-      const float reference = reference_height_ > 0 ? reference_height_ : box.height;
-      switch (decider_.Update(box, image.width, reference)) {
-        case RobotMove::kTurnLeft:
-          cmd.w = config_.turn_rate;
-          break;
-        case RobotMove::kTurnRight:
-          cmd.w = -config_.turn_rate;
-          break;
-        case RobotMove::kForward:  // not onto a person who already fills the view
-          if (box.height < config_.close_fraction * float(image.height))
-            cmd.v = config_.forward_speed;
-          break;
-        case RobotMove::kBack:
-          cmd.v = -config_.back_speed;
-          break;
-        case RobotMove::kStay:
-          break;
-      }
-    }
-  }
+  if (phase_ == RobotPhase::kSearching)
+    cmd = Searching(t, pose, image, &out);
+  else if (phase_ == RobotPhase::kFollowing && !out.found_now)
+    cmd = Following(t, pose, image, &out);
   // Never into a wall: the plan's cells are safe, the decisions' moves are checked.
-  if (cmd.v != 0 && !ClearAhead(pose, float(cmd.v * dt * 3))) cmd.v = 0;
+  if (cmd.v != 0 && !ClearAhead(pose, float(cmd.v * config_.frame_s * 3))) cmd.v = 0;
   out.phase = phase_;
   out.v = cmd.v;
   out.w = cmd.w;
   return out;
+}
+
+Command SurveilRobot::Going(double t, const BasePose& pose) {
+  if (controller_.Reached(pose, plan_)) {
+    phase_ = RobotPhase::kFacing;
+    return controller_.Stop(t, "at the viewing location");
+  }
+  if (++since_plan_ >= config_.replan_frames) {  // replanned from where the robot is now
+    Plan p = PlanBfs(free_, pose.position, goal_);
+    if (p.reachable) plan_ = p;
+    since_plan_ = 0;
+  }
+  return controller_.Drive(t, pose, plan_, DriveMode::kGoto, "to the hand-off");
+}
+
+Command SurveilRobot::Facing(double t, const BasePose& pose) {
+  bool facing = false;
+  const Command cmd =
+      controller_.Face(t, pose, handoff_->xy, DriveMode::kGoto, "facing the hand-off", &facing);
+  if (facing) phase_ = RobotPhase::kSearching, search_frames_ = 0;
+  return cmd;
+}
+
+Command SurveilRobot::Searching(double t, const BasePose& pose, const RgbImage& image,
+                                RobotStep* out) {
+  const double dt = config_.frame_s;
+  Command cmd;
+  // §3.2, every frame until found; after a while the robot turns on the spot to look around.
+  SearchResult r = StochasticTargetSearch(image, handoff_->model, config_.search, &rng_);
+  if (r.found) {
+    // Someone the hand-off cannot be: too far from where the intruder was handed over.
+    out->target_xy = FloorOf(pose, r.box);
+    const float reach = config_.accept_m + config_.walk_speed * float(t - handoff_->t);
+    if (out->target_xy && (*out->target_xy - handoff_->xy).norm() > reach) {
+      r.found = false;
+      out->rejected = 1;
+      out->target_xy.reset();
+    }
+  }
+  if (r.found) {
+    mismatch_run_ = 0;
+    filter_.Init(r.box, &rng_);
+    reference_height_ = 0;
+    heights_.clear();
+    decider_ = MotionDecider(config_.decider);
+    phase_ = RobotPhase::kFollowing;
+    lost_run_ = 0;
+    out->found_now = true;
+    out->target = r.box;
+    out->distance = r.best_distance;
+    cmd = controller_.Stop(t, "found");
+  } else if (++search_frames_ > config_.scan_after_frames) {
+    cmd.v = 0, cmd.w = config_.scan_rate;
+    // A whole turn without the target: the next viewing location (none left: keep turning).
+    const int turn = int(2 * M_PI / config_.scan_rate / dt);
+    if (search_frames_ > config_.scan_after_frames + turn) {
+      tried_.push_back(pose.position);
+      search_frames_ = 0;
+      if (!SetGoal(pose.position)) tried_.clear();
+    }
+  } else {
+    cmd = controller_.Stop(t, "searching");
+  }
+  return cmd;
+}
+
+Command SurveilRobot::Following(double t, const BasePose& pose, const RgbImage& image,
+                                RobotStep* out) {
+  Command cmd;
+  // §3.3: the filter's estimate, then the α-gated decision.
+  const ImageBox box = filter_.Step(image, handoff_->model, &rng_);
+  out->target = box;
+  out->distance = filter_.distance();
+  out->target_xy = FloorOf(pose, box);
+  lost_run_ = filter_.distance() > config_.lost_distance ? lost_run_ + 1 : 0;
+  // The centre still sees the intruder, and somewhere else: this is someone else — unless the
+  // colours match so well that the robot trusts its own eyes (the centre, too, can take
+  // someone else for the intruder once it has lost it).
+  if (out->target_xy && t - handoff_->t <= config_.fresh_s &&
+      filter_.distance() > config_.trusted_distance)
+    mismatch_run_ =
+        (*out->target_xy - handoff_->xy).norm() > config_.accept_m + 0.5f ? mismatch_run_ + 1 : 0;
+  if (mismatch_run_ >= config_.mismatch_frames) {
+    mismatch_run_ = 0;
+    tried_.clear();
+    if (!SetGoal(pose.position)) phase_ = RobotPhase::kSearching, search_frames_ = 0;
+    out->target.reset();
+    cmd = controller_.Stop(t, "following someone else");
+  } else if (lost_run_ >= config_.lost_frames) {
+    phase_ = RobotPhase::kSearching;
+    search_frames_ = 0;
+    out->target.reset();
+    cmd = controller_.Stop(t, "lost");
+  } else {
+    cmd.v = cmd.w = 0;
+    // The reference size is the filter's own (the search's mean box is larger): the median
+    // of its first frames; until then turns only.
+    if (reference_height_ <= 0) {
+      heights_.push_back(box.height);
+      if (int(heights_.size()) >= config_.reference_frames) {
+        std::nth_element(heights_.begin(), heights_.begin() + heights_.size() / 2, heights_.end());
+        reference_height_ = heights_[heights_.size() / 2];
+      }
+    }
+    const float reference = reference_height_ > 0 ? reference_height_ : box.height;
+    switch (decider_.Update(box, image.width, reference)) {
+      case RobotMove::kTurnLeft:
+        cmd.w = config_.turn_rate;
+        break;
+      case RobotMove::kTurnRight:
+        cmd.w = -config_.turn_rate;
+        break;
+      case RobotMove::kForward:  // not onto a person who already fills the view
+        if (box.height < config_.close_fraction * float(image.height))
+          cmd.v = config_.forward_speed;
+        break;
+      case RobotMove::kBack:
+        cmd.v = -config_.back_speed;
+        break;
+      case RobotMove::kStay:
+        break;
+    }
+  }
+  return cmd;
 }
 
 // --- the simulated robot --------------------------------------------------------------------
@@ -730,7 +742,7 @@ RobotStep RobotRun::Frame(double t, const PersonPixels* fixed_view) {
   image_ = body_.View(t, &px);
   const auto t0 = std::chrono::steady_clock::now();
   const RobotStep step = robot_->Step(t, body_.pose(), image_);
-  robot_ms_ += Ms(t0);
+  robot_ms_ += MsSince(t0);
   ++frames_;
   if (trial_.first_handoff_t >= 0 && fixed.VisibleFraction() < 0.05f) {
     ++trial_.hidden_frames;
@@ -796,10 +808,8 @@ bool RunSurveilTrial(const SurveilScene& scene, const SurveilOptions& options, S
   ControlCentre centre(options.centre);
   const std::vector<TagFix> tags = SceneTagStream(scene);
   // The camera has watched the empty room before the trial starts (its background model).
+  if (!camera.WatchEmptyRoom(scene, error)) return false;
   std::vector<CameraSighting> sightings;
-  const cv::Mat empty = RenderFixedCamera(scene, 0.0, true);
-  for (int k = 0; k < 30; ++k)
-    if (!camera.Process(-3.0 + k * 0.1, empty, &sightings, error)) return false;
   double fixed_ms = 0;
   std::vector<cv::Mat> strip;
   const int strip_every = scene.frames / 6;
@@ -810,7 +820,7 @@ bool RunSurveilTrial(const SurveilScene& scene, const SurveilOptions& options, S
     const auto t0 = std::chrono::steady_clock::now();
     if (!camera.Process(t, view, &sightings, error)) return false;
     const std::optional<HandOff> h = centre.Update(t, sightings, TagsAt(tags, t, 1.5));
-    fixed_ms += Ms(t0);
+    fixed_ms += MsSince(t0);
     if (h) {
       // Through the message format, as over the broker.
       HandOff received;
@@ -819,7 +829,7 @@ bool RunSurveilTrial(const SurveilScene& scene, const SurveilOptions& options, S
     }
     const RobotStep step = robot->Frame(t, &seen);
     if (!options.strip_path.empty() && strip_every > 0 && f % strip_every == strip_every / 2) {
-      cv::Mat a = view.clone(), b = ToBgr(robot->image());
+      cv::Mat a = view.clone(), b = BgrFromRgb(robot->image());
       for (const auto& s : sightings)
         cv::rectangle(a, cv::Rect2f(s.box.x, s.box.y, s.box.width, s.box.height), {0, 255, 255}, 1);
       if (step.target)

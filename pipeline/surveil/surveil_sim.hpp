@@ -61,6 +61,11 @@ class CameraStation {
   bool Process(double t, const cv::Mat& bgr, std::vector<CameraSighting>* sightings,
                std::string* error);
   const std::string& name() const { return name_; }
+  /// @brief The background model's start: `frames` views of the empty room, `period_s` apart
+  /// from `start_s` on, before the trial's t = 0 (its MOG2 would otherwise take the first people
+  /// for background). False + *error as Process.
+  bool WatchEmptyRoom(const SurveilScene& scene, std::string* error, int frames = 30,
+                      double start_s = -3.0, double period_s = 0.1);
 
  private:
   std::string name_;
@@ -114,11 +119,12 @@ class ControlCentre {
 };
 
 struct RobotConfig {
-  double frame_s = 0.1;  ///< the robot's frame period (the scene's 10 frames/s) [s]
+  double frame_s = 0.1;    ///< the robot's frame period (the scene's 10 frames/s) [s]
+  int replan_frames = 20;  ///< going to a viewing location: replanned this often [frames]
   TraversabilityConfig traversability;
   ControlConfig control;
-  /// Found only below B = 0.35: in the trials the intruder measured 0.17–0.21 and the best
-  /// stretch of wall or floor 0.45–0.48 (`surveil --out`'s frames.csv, column distance).
+  /// Found only below B = 0.35: between the intruder's own match and the best stretch of wall
+  /// or floor in the trials (docs/BENCHMARKS.md).
   StochasticSearchConfig search = [] {
     StochasticSearchConfig c;
     c.max_distance = 0.35f;
@@ -145,8 +151,8 @@ struct RobotConfig {
   float walk_speed = 1.0f;  ///< [m/s]
   double fresh_s = 1.5;     ///< a hand-off younger than this shows where the intruder is
   int mismatch_frames = 5;
-  /// A target matching the model better than this (B; the intruder measured 0.17–0.21) is kept
-  /// whatever the hand-offs say.
+  /// A target matching the model better than this (B; above the intruder's own match in the
+  /// trials, docs/BENCHMARKS.md) is kept whatever the hand-offs say.
   float trusted_distance = 0.25f;
   float lost_distance = 0.35f;  ///< the filter's B above this for `lost_frames`: search again
   int lost_frames = 10;
@@ -196,6 +202,15 @@ class SurveilRobot {
  private:
   SurveilRobot(const RobotConfig& config, const Grid2D& floor, std::uint32_t seed);
   bool ClearAhead(const BasePose& pose, float distance) const;
+  // One handler per phase (Step runs the search in the frame the robot comes to face the
+  // hand-off, and the filter from the frame after the find).
+  Command Going(double t, const BasePose& pose);
+  Command Facing(double t, const BasePose& pose);
+  /// §3.2 until found; after scan_after_frames the robot turns on the spot, and after a whole
+  /// turn it goes on to the next viewing location.
+  Command Searching(double t, const BasePose& pose, const RgbImage& image, RobotStep* out);
+  /// §3.3: the filter's estimate, then the α-gated decision.
+  Command Following(double t, const BasePose& pose, const RgbImage& image, RobotStep* out);
   RobotConfig config_;
   Grid2D floor_;
   BoolGrid free_;

@@ -10,11 +10,11 @@
 #include <iostream>
 #include <sstream>
 
-#include "mapping/occupancy.hpp"
 #include "mapping/navigation.hpp"
-#include "pipeline/report/output.hpp"
+#include "mapping/occupancy.hpp"
 #include "pipeline/io/pcd_source.hpp"
 #include "pipeline/people_tracking.hpp"
+#include "pipeline/report/output.hpp"
 #include "pipeline/sim/simulator.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/pcl_reference.hpp"
@@ -25,8 +25,6 @@ namespace pptrack::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double Ms(Clock::time_point t0) { return MsSince(t0); }
 
 struct ClusteringArgs {
   std::vector<std::string> inputs;  // PCD files or directories
@@ -175,10 +173,10 @@ bool Measure(const ClusteringArgs& a, const Input& in, const DetectorOptions& op
     auto t0 = Clock::now();
     Frame f = in.frame;
     f.image = ImageFromCloud(*in.frame.cloud, in.frame.intrinsics);
-    const double image = Ms(t0);
+    const double image = MsSince(t0);
     t0 = Clock::now();
     r = tracking->Process(f);
-    const double process = Ms(t0);
+    const double process = MsSince(t0);
     if (!r.detection.ok) {
       *error = in.name + ": " + r.detection.error;
       return false;
@@ -190,7 +188,7 @@ bool Measure(const ClusteringArgs& a, const Input& in, const DetectorOptions& op
     if (reference) {
       t0 = Clock::now();
       reference->Detect(in.frame.cloud, *tc.detection.ground_coeffs, &theirs);
-      pcl.push_back(Ms(t0));
+      pcl.push_back(MsSince(t0));
     }
   }
   // Mapping: this frame's voxel cloud into a fresh octree, as `track --map` inserts it.
@@ -202,7 +200,7 @@ bool Measure(const ClusteringArgs& a, const Input& in, const DetectorOptions& op
     OccupancyMap octree{OccupancyConfig{}};
     const auto t0 = Clock::now();
     octree.Insert(points, r.T_world_camera.translation());
-    map.push_back(Ms(t0));
+    map.push_back(MsSince(t0));
     // The same insertion spread over the frames until the next map frame, as track does: the
     // longest part is what the worst frame of the cycle pays.
     OccupancyMap spread{OccupancyConfig{}};
@@ -212,7 +210,7 @@ bool Measure(const ClusteringArgs& a, const Input& in, const DetectorOptions& op
     double longest = 0;
     for (bool more = true; more;) {
       more = spread.Continue();
-      longest = std::max(longest, Ms(t1));
+      longest = std::max(longest, MsSince(t1));
       t1 = Clock::now();
     }
     part.push_back(longest);

@@ -10,8 +10,8 @@
 
 #include "filters/voxel_grid.hpp"
 #include "mapping/bfs.hpp"
-#include "mapping/occupancy.hpp"
 #include "mapping/navigation.hpp"
+#include "mapping/occupancy.hpp"
 #include "pipeline/io/pcd_source.hpp"
 #include "pipeline/run.hpp"
 #include "pipeline/sim/simulator.hpp"
@@ -21,7 +21,6 @@ namespace pptrack::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Ms(Clock::time_point a) { return MsSince(a); }
 
 struct PlanArgs {
   std::string map, from, to;
@@ -126,7 +125,7 @@ int RunMapBench(int repeats) {
         OccupancyMap map(oc);
         const auto t0 = Clock::now();
         map.Insert(*pts, T.translation());
-        ms.push_back(Ms(t0));
+        ms.push_back(MsSince(t0));
         bytes = map.MemoryBytes();
         if (k == 0) floor[mode] = map.Project({-6, -6}, {6, 6});
       }
@@ -157,7 +156,7 @@ int RunMapBench(int repeats) {
   for (int k = 0; k < repeats; ++k) {
     const auto t0 = Clock::now();
     p = PlanBfsCells(g, {0, 0}, {999, 999});
-    ms.push_back(Ms(t0));
+    ms.push_back(MsSince(t0));
   }
   std::printf("BFS, 1000 x 1000 grid, 20 %% obstacles, corner to corner: %.1f ms (%s, %d moves)\n",
               Median(ms), p.reachable ? "reached" : "unreachable", p.steps);
@@ -181,14 +180,14 @@ int RunMapBench(int repeats) {
         for (const auto& q : voxel.Filter(r.cloud).cloud) pts.push_back(Tc * q.getVector3fMap());
         const auto t0 = Clock::now();
         map.Insert(pts, Tc.translation());
-        insert_ms += Ms(t0);
+        insert_ms += MsSince(t0);
       }
   const auto tp = Clock::now();
   const Grid2D floor = map.Project();
-  const double project_ms = Ms(tp);
+  const double project_ms = MsSince(tp);
   const auto ti = Clock::now();
   const BoolGrid free = Traversable(floor, TraversabilityConfig{});
-  const double inflate_ms = Ms(ti);
+  const double inflate_ms = MsSince(ti);
   int known = 0;
   for (Cell c : floor.cells) known += c != Cell::kUnknown;
   std::printf(
@@ -330,7 +329,7 @@ int RunFollowBench(const FollowArgs& a) {
     for (std::size_t i; (i = next++) < work.size();) {
       const auto t0 = Clock::now();
       results[i] = RunClosedLoop(work[i].first, std::uint32_t(work[i].second), a.nav);
-      seconds[i] = Ms(t0) / 1000;
+      seconds[i] = MsSince(t0) / 1000;
     }
   };
   std::vector<std::thread> pool;

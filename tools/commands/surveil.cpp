@@ -503,13 +503,11 @@ int RunFixedCamSim(const std::string& source, const std::string& mqtt, double pa
   }
   const SurveilScene scene = MakeSurveilScene(seed);
   CameraStation camera(scene.calibration, BlobConfig{});
+  if (!camera.WatchEmptyRoom(scene, &error)) {  // the empty room, watched before the trial
+    std::cerr << "pptrack fixedcam: " << error << "\n";
+    return 1;
+  }
   std::vector<CameraSighting> sightings;
-  const cv::Mat empty = RenderFixedCamera(scene, 0.0, true);
-  for (int k = 0; k < 30; ++k)  // the empty room, watched before the trial
-    if (!camera.Process(-3.0 + k * 0.1, empty, &sightings, &error)) {
-      std::cerr << "pptrack fixedcam: " << error << "\n";
-      return 1;
-    }
   ProcessArgs a;
   a.mqtt = mqtt;
   std::unique_ptr<MqttLink> link;
