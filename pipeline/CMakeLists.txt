@@ -8,7 +8,7 @@
 #   pptrack_report   result files (writers beside their readers), evaluation, report, images
 #   pptrack_run      composition: a spec → its source, and the run loop
 add_library(pptrack_core STATIC frame.cpp config.cpp people_detector.cpp people_tracking.cpp
-  source.cpp image_plugin.cpp)
+  source.cpp image_plugin.cpp image_run.cpp)
 target_link_libraries(pptrack_core PUBLIC pptrack_people pptrack_filters Threads::Threads
   opencv_core PRIVATE opencv_calib3d opencv_imgproc)
 target_include_directories(pptrack_core PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -4,14 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <climits>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
 
-#include "pipeline/report/mot_io.hpp"
 #include "mapping/navigation.hpp"
-#include "pipeline/sim/simulator.hpp"
+#include "pipeline/image_run.hpp"
+#include "pipeline/report/mot_io.hpp"
 #include "pipeline/report/track_outputs.hpp"
+#include "pipeline/sim/simulator.hpp"
 
 namespace pptrack {
 namespace {
@@ -346,6 +349,95 @@ TEST(TrackOutputs, RefusesADirectoryItCannotWriteAndBadSettings) {
   o.snapshots = 0;
   o.navigation = true;  // the map files need a navigator
   EXPECT_FALSE(TrackOutputs::Open(o, nullptr, &error));
+}
+
+}  // namespace
+}  // namespace pptrack
+
+namespace pptrack {
+namespace {
+
+/// Frames 0..n-1 of a 4 × 4 grey image whose pixels hold the index; frame `bad` cannot be read.
+class CountingImages final : public ImageSource {
+ public:
+  CountingImages(std::size_t n, std::size_t bad = SIZE_MAX) : n_(n), bad_(bad) {}
+  std::size_t size() const override { return n_; }
+  bool Read(std::size_t i, ImageFrame* f, std::string* error) override {
+    if (i == bad_) {
+      *error = "frame " + std::to_string(i) + " is unreadable";
+      return false;
+    }
+    f->stamp = double(i);
+    f->image = cv::Mat(4, 4, CV_8UC1, cv::Scalar(double(i)));
+    return true;
+  }
+
+ private:
+  std::size_t n_, bad_;
+};
+
+/// One detection per frame whose x is the frame's pixel value; refuses frame `refuse`.
+class EchoPlugin final : public ImagePlugin {
+ public:
+  explicit EchoPlugin(int refuse = -1) : refuse_(refuse) {}
+  std::string name() const override { return "echo"; }
+
+ protected:
+  bool DoProcess(const ImageFrame& f, ImageResult* r, std::string* error) override {
+    const int v = f.image.at<std::uint8_t>(0, 0);
+    if (v == refuse_) {
+      *error = "refused";
+      return false;
+    }
+    ImageDetection d;
+    d.box.x = float(v);
+    r->detections.push_back(d);
+    return true;
+  }
+
+ private:
+  int refuse_;
+};
+
+TEST(RunImageBranch, EveryFrameInOrderThroughThePluginIntoEverySink) {
+  CountingImages source(6);
+  EchoPlugin plugin;
+  ImageResults a, b;
+  const ImageRunSummary s = RunImageBranch(source, plugin, {&a, &b});
+  EXPECT_TRUE(s.ok());
+  EXPECT_EQ(s.frames, 6u);
+  for (const ImageResults* r : {&a, &b}) {
+    ASSERT_EQ(r->results.size(), 6u);
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_DOUBLE_EQ(r->results[i].stamp, double(i));
+      ASSERT_EQ(r->results[i].detections.size(), 1u);
+      EXPECT_FLOAT_EQ(r->results[i].detections[0].box.x, float(i));
+    }
+  }
+  ImageResults first;
+  CountingImages again(6);
+  EXPECT_EQ(RunImageBranch(again, plugin, {&first}, 4).frames, 4u);  // max_frames
+  EXPECT_EQ(first.results.size(), 4u);
+}
+
+TEST(RunImageBranch, AFailureEndsTheRunSayingWhereAndWhy) {
+  CountingImages unreadable(6, 3);
+  EchoPlugin plugin;
+  ImageResults kept;
+  ImageRunSummary s = RunImageBranch(unreadable, plugin, {&kept});
+  EXPECT_EQ(s.failure, ImageRunSummary::Failure::kRead);
+  EXPECT_EQ(s.failed_at, 3u);
+  EXPECT_EQ(s.error, "frame 3 is unreadable");
+  EXPECT_EQ(kept.results.size(), 3u);  // the frames before it
+
+  CountingImages source(6);
+  EchoPlugin refusing(2);
+  ImageResults kept2;
+  s = RunImageBranch(source, refusing, {&kept2});
+  EXPECT_EQ(s.failure, ImageRunSummary::Failure::kPlugin);
+  EXPECT_EQ(s.failed_at, 2u);
+  EXPECT_EQ(s.error, "refused");
+  EXPECT_EQ(kept2.results.size(), 2u);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "people/mean_shift.hpp"
+#include "pipeline/image_run.hpp"
 
 namespace cv {
 class VideoCapture;
@@ -66,6 +67,22 @@ class ImageSequence {
   std::vector<ImageBox> truth_;
   GreyScaling scaling_;
   cv::Size size_;
+};
+
+/// @brief A sequence as the frames of an image branch: grey (thermal) or BGR (fixed cameras),
+/// stamped with their index.
+class SequenceImages final : public ImageSource {
+ public:
+  SequenceImages(ImageSequence& sequence, bool colour) : seq_(sequence), colour_(colour) {}
+  std::size_t size() const override { return seq_.size(); }
+  bool Read(std::size_t i, ImageFrame* frame, std::string* error) override {
+    frame->stamp = double(i);
+    return colour_ ? seq_.ReadColour(i, &frame->image, error) : seq_.Read(i, &frame->image, error);
+  }
+
+ private:
+  ImageSequence& seq_;
+  bool colour_;
 };
 
 }  // namespace pptrack

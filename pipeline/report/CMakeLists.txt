@@ -1,7 +1,7 @@
 # Results: the run's files as sinks (writers beside their readers), detection JSON, annotated
 # images and video, plots, MOT evaluation, the HTML report.
 add_library(pptrack_report STATIC output.cpp annotate.cpp report.cpp mot_eval.cpp mot_io.cpp
-  track_outputs.cpp)
+  track_outputs.cpp image_outputs.cpp)
 target_link_libraries(pptrack_report PUBLIC pptrack_core pptrack_navigation
   PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
 

@@ -15,8 +15,9 @@
 #include <sstream>
 
 #include "people/thermal_detect.hpp"
-#include "pipeline/plugins/fixed_camera.hpp"
 #include "pipeline/io/image_sequence.hpp"
+#include "pipeline/plugins/fixed_camera.hpp"
+#include "pipeline/report/image_outputs.hpp"
 #include "pipeline/report/mot_io.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/surveil_common.hpp"
@@ -67,63 +68,38 @@ int RunFixedCam(const FixedCamArgs& a) {
       a.frames ? std::min<std::size_t>(std::size_t(a.frames), seq->size()) : seq->size();
   std::error_code ec;
   fs::create_directories(a.out, ec);
-  std::ofstream csv(fs::path(a.out) / "blobs.csv");
-  csv << "frame,x,y,w,h,contact_u,contact_v,map_x,map_y\n";
-  std::vector<int> counts;
-  std::vector<double> ms;
-  std::vector<cv::Mat> tiles;
-  const std::size_t every = std::max<std::size_t>(1, n / 8);
-  for (std::size_t i = 0; i < n; ++i) {
-    ImageFrame frame;
-    frame.stamp = double(i);
-    if (!seq->ReadColour(i, &frame.image, &error)) {
-      std::cerr << "pptrack fixedcam: " << error << " (the frames before it are in blobs.csv)\n";
-      return 1;
-    }
-    ImageResult r;
-    const auto t0 = std::chrono::steady_clock::now();
-    if (!plugin.Process(frame, &r, &error)) {
-      std::cerr << "pptrack fixedcam: frame " << i + 1 << ": " << error << "\n";
-      return 1;
-    }
-    ms.push_back(MsSince(t0));
-    counts.push_back(int(r.detections.size()));
-    for (const ImageDetection& d : r.detections) {
-      csv << i + 1 << ',' << d.box.x << ',' << d.box.y << ',' << d.box.width << ',' << d.box.height
-          << ',' << d.box.cx() << ',' << d.box.y + d.box.height << ',';
-      if (d.map)
-        csv << d.map->x() << ',' << d.map->y();
-      else
-        csv << ',';
-      csv << '\n';
-    }
-    if (i % every == every / 2 && tiles.size() < 8) {  // blobs green, contact points red
-      cv::Mat tile = frame.image.clone();
-      for (const ImageDetection& d : r.detections) {
-        cv::rectangle(tile, cv::Rect2f(d.box.x, d.box.y, d.box.width, d.box.height), {0, 220, 0},
-                      2);
-        const cv::Point2f foot(d.box.cx(), d.box.y + d.box.height);
-        cv::circle(tile, foot, 4, {0, 0, 255}, cv::FILLED);
-        if (d.map) {
-          char label[32];
-          std::snprintf(label, sizeof(label), "%.1f,%.1f", d.map->x(), d.map->y());
-          cv::putText(tile, label, foot + cv::Point2f(5, 12), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                      {0, 0, 255}, 1);
-        }
-      }
-      char label[48];
-      std::snprintf(label, sizeof(label), "#%zu: %zu blobs", i + 1, r.detections.size());
-      cv::putText(tile, label, {6, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {0, 220, 255}, 2);
-      cv::resize(tile, tile, cv::Size(384, tile.rows * 384 / std::max(1, tile.cols)));
-      tiles.push_back(tile);
-    }
-  }
-  cv::Mat strip;
-  if (!tiles.empty()) cv::hconcat(tiles, strip);
-  if (!csv || (!strip.empty() && !cv::imwrite((fs::path(a.out) / "strip.png").string(), strip))) {
+  DetectionsCsvSink csv;
+  if (!csv.Open((fs::path(a.out) / "blobs.csv").string(), &error)) {
     std::cerr << "pptrack fixedcam: " << a.out << ": cannot write\n";
     return 1;
   }
+  DetectionStripSink strip(n);
+  struct Tally final : ImageSink {  // blobs and time per frame
+    bool Add(std::size_t, const ImageFrame&, const ImageResult& r, double plugin_ms,
+             std::string*) override {
+      counts.push_back(int(r.detections.size()));
+      ms.push_back(plugin_ms);
+      return true;
+    }
+    std::vector<int> counts;
+    std::vector<double> ms;
+  } tally;
+  SequenceImages frames(*seq, true);
+  const ImageRunSummary run = RunImageBranch(frames, plugin, {&csv, &tally, &strip}, n);
+  if (run.failure == ImageRunSummary::Failure::kRead) {
+    std::cerr << "pptrack fixedcam: " << run.error << " (the frames before it are in blobs.csv)\n";
+    return 1;
+  }
+  if (!run.ok()) {
+    std::cerr << "pptrack fixedcam: frame " << run.failed_at + 1 << ": " << run.error << "\n";
+    return 1;
+  }
+  if (!csv.Close(&error) || !strip.Write((fs::path(a.out) / "strip.png").string(), &error)) {
+    std::cerr << "pptrack fixedcam: " << a.out << ": cannot write\n";
+    return 1;
+  }
+  const std::vector<int>& counts = tally.counts;
+  const std::vector<double>& ms = tally.ms;
   // Stability: how much the blob count changes from one frame to the next.
   std::vector<double> sorted(counts.begin(), counts.end()), jumps;
   for (std::size_t i = 1; i < counts.size(); ++i)

@@ -14,8 +14,8 @@
 #include "people/mean_shift.hpp"
 #include "people/thermal_detect.hpp"
 #include "pipeline/io/image_sequence.hpp"
-#include "pipeline/sim/pose_synth.hpp"
 #include "pipeline/plugins/thermal_plugin.hpp"
+#include "pipeline/sim/pose_synth.hpp"
 #include "pipeline/sim/thermal_synth.hpp"
 #include "tools/cli_common.hpp"
 
@@ -218,24 +218,19 @@ int RunTrack(const ThermalArgs& a) {
     return 2;
   }
   ThermalPlugin plugin(pc, &poses);
-  std::vector<ImageResult> results;
-  double ms = 0;
-  for (std::size_t i = 0; i < seq->size(); ++i) {
-    ImageFrame frame;
-    frame.stamp = double(i);
-    if (!seq->Read(i, &frame.image, &error)) {
-      std::cerr << "pptrack thermal track: " << error << " (frames before it are not written)\n";
-      return 1;
-    }
-    ImageResult r;
-    const auto t0 = std::chrono::steady_clock::now();
-    if (!plugin.Process(frame, &r, &error)) {
-      std::cerr << "pptrack thermal track: frame " << i + 1 << ": " << error << "\n";
-      return 1;
-    }
-    ms += MsSince(t0);
-    results.push_back(r);
+  SequenceImages frames(*seq, false);
+  ImageResults kept;
+  const ImageRunSummary run = RunImageBranch(frames, plugin, {&kept});
+  if (run.failure == ImageRunSummary::Failure::kRead) {
+    std::cerr << "pptrack thermal track: " << run.error << " (frames before it are not written)\n";
+    return 1;
   }
+  if (!run.ok()) {
+    std::cerr << "pptrack thermal track: frame " << run.failed_at + 1 << ": " << run.error << "\n";
+    return 1;
+  }
+  const std::vector<ImageResult>& results = kept.results;
+  const double ms = run.plugin_ms;
   std::error_code ec;
   fs::create_directories(a.out, ec);
   std::ofstream csv(fs::path(a.out) / "boxes.csv");
