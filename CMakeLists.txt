@@ -20,8 +20,12 @@ option(PPTRACK_PROCESS_TESTS "Build the tests that spawn pptrack processes" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
-  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  # Paths relative to the checkout in ccache's keys, so that a clone in another folder (CI's)
+  # hits what this one compiled.
+  set(PPTRACK_CCACHE ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+      ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${PPTRACK_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${PPTRACK_CCACHE})
 endif()
 
 # Only the PCL modules pptrack really uses, so that VTK & co. are not dragged into every target.
