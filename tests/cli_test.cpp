@@ -613,6 +613,15 @@ TEST_F(CliTest, TrackAndEvalRejectBadInput) {
   r = Pptrack("track " + Path("seq") + " --poses " + Path("back.txt") + " --out " + Path("o"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("timestamps are not increasing at entry 3"), std::string::npos) << r.out;
+  // A corrupt frame in a directory: the others are tracked, exit 1, and its reason is printed
+  // after the closing line.
+  std::ofstream(dir_ / "seq" / "b.pcd", std::ios::trunc) << "not a pcd\n";
+  r = Pptrack("track " + Path("seq") + " --classifier none --out " + Path("o"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("3 frames, 1 failed"), std::string::npos) << r.out;
+  const std::size_t first = r.out.find("first failure(s):\n  ");
+  ASSERT_NE(first, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("b.pcd", first), std::string::npos) << r.out;
   r = Pptrack("track 'sim:normal?frames=5' --classifier none --target 42 --out " + Path("o"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("--target 42: no track 42 was ever created"), std::string::npos) << r.out;

@@ -7,23 +7,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
-#include <thread>
 
-#include "pipeline/open_source.hpp"
-#include "pipeline/report/mot_io.hpp"
 #include "mapping/navigation.hpp"
+#include "pipeline/io/tum_source.hpp"
+#include "pipeline/open_source.hpp"
 #include "pipeline/people_tracking.hpp"
+#include "pipeline/report/mot_io.hpp"
+#include "pipeline/report/track_outputs.hpp"
+#include "pipeline/report/viewer.hpp"
 #include "pipeline/run.hpp"
 #include "pipeline/sim/simulator.hpp"
 #include "pipeline/source.hpp"
-#include "pipeline/report/track_outputs.hpp"
-#include "pipeline/io/tum_source.hpp"
-#include "pipeline/report/viewer.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/config_file.hpp"
 
@@ -147,10 +144,12 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   int failed = s.failed;
   std::string written = outputs->Written();
   if (viewer && !a.view_shot.empty()) {
-    if (viewer->SaveScreenshot(a.view_shot, &error))
+    if (viewer->SaveScreenshot(a.view_shot, &error)) {
       written += ", " + a.view_shot;
-    else
-      fail(0, error), ++failed;
+    } else {
+      std::cerr << "pptrack track: " << error << "\n";
+      ++failed;
+    }
   }
   if (s.sink_stopped)
     std::cerr << "pptrack track: the viewer window was closed after " << s.frames
