@@ -7,6 +7,7 @@
 #   pptrack_surveil  the surveillance roles (camera station, centre, robot) and their MQTT link
 #   pptrack_report   result files (writers beside their readers), evaluation, report, images
 #   pptrack_run      composition: a spec → its source, and the run loop
+#   pptrack_bench    the trials and measurements behind `pptrack bench`, PCL's detector as peer
 add_library(pptrack_core STATIC frame.cpp config.cpp people_detector.cpp people_tracking.cpp
   source.cpp image_plugin.cpp image_run.cpp)
 target_link_libraries(pptrack_core PUBLIC pptrack_people pptrack_filters Threads::Threads
@@ -23,7 +24,9 @@ add_library(pptrack_run STATIC open_source.cpp run.cpp)
 target_link_libraries(pptrack_run PUBLIC pptrack_core pptrack_navigation
   PRIVATE pptrack_io pptrack_sim)
 
+add_subdirectory(bench)
+
 # All of it, for the command line.
 add_library(pptrack_pipeline INTERFACE)
 target_link_libraries(pptrack_pipeline INTERFACE pptrack_run pptrack_io pptrack_sim
-  pptrack_plugins pptrack_surveil pptrack_report)
+  pptrack_plugins pptrack_surveil pptrack_report pptrack_bench)

@@ -185,4 +185,50 @@ bool CheckPoses(const std::vector<std::pair<double, Eigen::Isometry3f>>& poses,
   return true;
 }
 
+DetectionRunSummary RunDetection(FrameSource& source, PeopleDetector& detector,
+                                 const std::vector<DetectionSink*>& sinks,
+                                 const std::function<void(const std::string&)>& log) {
+  DetectionRunSummary s;
+  bool warned_no_color = false;
+  for (int i = 0;; ++i) {
+    Frame frame;
+    std::string error;
+    const std::string name = source.NextName();
+    const FrameSource::Status status = source.Next(&frame, &error);
+    if (status == FrameSource::Status::kEnd) break;
+    ++s.frames;
+    if (status == FrameSource::Status::kError) {
+      log("error: " + error);
+      for (DetectionSink* sink : sinks) {
+        std::string e;
+        if (!sink->Failed(i, name, error, &e)) log("error: " + e);
+      }
+      ++s.failed;
+      continue;
+    }
+    if (!frame.has_color && detector.config().use_hog && !warned_no_color) {
+      log("warning: " + frame.name +
+          ": cloud has no colour; running without colour and HOG confirmation");
+      warned_no_color = true;
+    }
+    const DetectionResult r = detector.Detect(frame);
+    bool written = true;
+    for (DetectionSink* sink : sinks) {
+      std::string e;
+      if (!sink->Add(frame, r, &e)) {
+        log("error: " + e);
+        written = false;
+      }
+    }
+    if (!r.ok) {
+      log("error: " + frame.name + ": " + r.error);
+      ++s.failed;
+      continue;
+    }
+    s.people += int(r.people.size());
+    s.failed += !written;
+  }
+  return s;
+}
+
 }  // namespace pptrack

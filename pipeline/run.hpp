@@ -90,6 +90,33 @@ struct RunSummary {
 RunSummary RunTracking(FrameSource& source, PeopleTracking& tracking, Navigator* navigator,
                        const std::vector<RunSink*>& sinks, const RunOptions& options = {});
 
+/// @brief Where a detection-only run's results go (`pptrack detect`): one call per frame.
+class DetectionSink {
+ public:
+  virtual ~DetectionSink() = default;
+  /// @brief One detected frame (`result.ok` false: the detector failed on it); false + *error
+  /// when this sink failed on it (counted as a failure, the run goes on).
+  virtual bool Add(const Frame& frame, const DetectionResult& result, std::string* error) = 0;
+  /// @brief A frame the source could not deliver: its index in the run, the name it would have.
+  virtual bool Failed(int /*sequence*/, const std::string& /*name*/, const std::string& /*why*/,
+                      std::string* /*error*/) {
+    return true;
+  }
+};
+
+/// @brief What a detection-only run did.
+struct DetectionRunSummary {
+  int frames = 0;  ///< frames the source delivered or failed to
+  int failed = 0;  ///< frames that failed (source, detector) and results that were not written
+  int people = 0;  ///< people found over all frames
+};
+
+/// @brief Reads `source` to its end, each frame through `detector` then every sink; `log` gets
+/// each failure ("error: ...") and a warning when HOG is asked for but a frame has no colour.
+DetectionRunSummary RunDetection(FrameSource& source, PeopleDetector& detector,
+                                 const std::vector<DetectionSink*>& sinks,
+                                 const std::function<void(const std::string&)>& log);
+
 /// @brief `poses` fit a source of `frames` frames (when known): stamps increasing, one per
 /// frame at least. False + *error (naming `name` and the entry) otherwise.
 bool CheckPoses(const std::vector<std::pair<double, Eigen::Isometry3f>>& poses,

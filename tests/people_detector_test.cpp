@@ -5,10 +5,10 @@
 
 #include <algorithm>
 
+#include "pipeline/bench/pcl_reference.hpp"
 #include "pipeline/io/pcd_source.hpp"
 #include "pipeline/sim/sim_render.hpp"
 #include "test_util.hpp"
-#include "tools/pcl_reference.hpp"
 
 namespace pptrack {
 namespace {

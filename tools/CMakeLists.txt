@@ -1,14 +1,10 @@
-add_library(pptrack_pcl_reference STATIC pcl_reference.cpp)
-target_link_libraries(pptrack_pcl_reference PUBLIC pptrack_filters pptrack_people
-  PRIVATE ${PCL_LIBRARIES})
-
 # The subcommands, as a library: the `pptrack` executable and the config fuzz target share them.
 add_library(pptrack_commands STATIC cli_common.cpp config_file.cpp
   commands/detect.cpp commands/bench.cpp commands/simulate.cpp commands/track.cpp
   commands/map.cpp commands/report.cpp commands/thermal.cpp commands/thermal_pose.cpp
   commands/fixedcam.cpp commands/surveil.cpp
   bench/scenarios.cpp bench/clustering.cpp bench/thermal.cpp)
-target_link_libraries(pptrack_commands PUBLIC pptrack_pipeline pptrack_viewer pptrack_pcl_reference CLI11::CLI11
+target_link_libraries(pptrack_commands PUBLIC pptrack_pipeline pptrack_viewer pptrack_bench CLI11::CLI11
   yaml-cpp PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_video
   ${PCL_IO_LIBRARIES})
 target_include_directories(pptrack_commands PUBLIC ${PROJECT_SOURCE_DIR})

@@ -22,13 +22,6 @@ std::optional<std::vector<float>> ParseNumberList(const std::string& text, std::
   return values;
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 std::string DataDir() {
   if (const char* env = std::getenv("PPTRACK_DATA"); env && *env) return env;
   return PPTRACK_DEFAULT_DATA_DIR;

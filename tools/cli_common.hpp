@@ -7,18 +7,13 @@
 #include <vector>
 
 #include "pipeline/config.hpp"
+#include "pipeline/stats.hpp"
 #include "pipeline/timing.hpp"
 
 namespace pptrack::cli {
 
 /// @brief "a,b,c,d" (or other counts) → numbers; nullopt unless exactly `count` finite numbers.
 std::optional<std::vector<float>> ParseNumberList(const std::string& text, std::size_t count);
-
-/// @brief The median of benchmark samples (the mean of the middle two for an even count); 0 when
-/// there are none.
-double Median(std::vector<double> samples);
-
-/// @brief Milliseconds since `start`, on the steady clock.
 
 /// @brief `$PPTRACK_DATA`, else `../shared/data` beside the source tree (set at build time).
 std::string DataDir();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -45,6 +46,62 @@ bool WriteGroundTruthRects(const std::string& path, const std::vector<ImageBox>&
     out << b.x << ',' << b.y << ',' << b.width << ',' << b.height << '\n';
   if (!out) *error = path + ": cannot write";
   return bool(out);
+}
+
+bool WriteImageSequence(const std::string& dir, const std::vector<cv::Mat>& frames,
+                        const std::vector<ImageBox>& truth, std::string* error) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "img", ec);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%08zu.png", i + 1);
+    if (!cv::imwrite((fs::path(dir) / "img" / name).string(), frames[i])) {
+      *error = dir + ": cannot write there";
+      return false;
+    }
+  }
+  return WriteGroundTruthRects((fs::path(dir) / "groundtruth_rect.txt").string(), truth, error);
+}
+
+bool ReadLabelledPoses(const std::string& dir, std::vector<std::string>* labels,
+                       std::vector<HuFeature>* features, std::string* error) {
+  if (!fs::is_directory(dir)) {
+    *error = dir + ": not a directory (one sub-folder of silhouette images per pose)";
+    return false;
+  }
+  std::vector<fs::path> folders;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory()) folders.push_back(e.path());
+  std::sort(folders.begin(), folders.end());
+  for (const fs::path& folder : folders) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(folder)) {
+      std::string ext = e.path().extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+      if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp")
+        files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+      const cv::Mat grey = cv::imread(f.string(), cv::IMREAD_GRAYSCALE);
+      if (grey.empty()) {
+        *error = f.string() + ": not a readable image";
+        return false;
+      }
+      HuFeature h;
+      if (!ComputeHuFeature(ExtractSilhouette(grey), &h)) {
+        *error = f.string() + ": no silhouette found (no warm region against the background)";
+        return false;
+      }
+      labels->push_back(folder.filename().string());
+      features->push_back(h);
+    }
+  }
+  if (labels->empty()) {
+    *error = dir + ": no labelled images (expected DIR/<pose>/*.png)";
+    return false;
+  }
+  return true;
 }
 
 ImageSequence::ImageSequence() = default;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "people/mean_shift.hpp"
+#include "people/pose.hpp"
 #include "pipeline/image_run.hpp"
 
 namespace cv {
@@ -33,6 +34,17 @@ bool ReadGroundTruthRects(const std::string& path, std::vector<ImageBox>* boxes,
 /// @brief Writes boxes in the same format (`x,y,w,h` lines).
 bool WriteGroundTruthRects(const std::string& path, const std::vector<ImageBox>& boxes,
                            std::string* error);
+
+/// @brief A sequence in the layout ImageSequence::Open reads: `dir`/img/00000001.png, ... and
+/// `dir`/groundtruth_rect.txt; false + *error naming what could not be written.
+bool WriteImageSequence(const std::string& dir, const std::vector<cv::Mat>& frames,
+                        const std::vector<ImageBox>& truth, std::string* error);
+
+/// @brief The silhouette images of each labelled sub-folder of `dir` (label = the folder's name,
+/// folders and files in name order) as Hu-moment features (thermal-tracking.txt §3.2); false +
+/// *error naming the image that is unreadable or shows no warm silhouette.
+bool ReadLabelledPoses(const std::string& dir, std::vector<std::string>* labels,
+                       std::vector<HuFeature>* features, std::string* error);
 
 /// @brief A sequence's frame files and ground truth; frames are read one at a time.
 class ImageSequence {

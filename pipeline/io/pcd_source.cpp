@@ -295,4 +295,10 @@ bool PcdSource::Read(std::size_t i, Frame* frame, std::string* error) const {
   return true;
 }
 
+bool WritePcdFile(const std::string& path, const Cloud& cloud, std::string* error) {
+  if (pcl::io::savePCDFileBinaryCompressed(path, cloud) == 0) return true;
+  *error = path + ": cannot write";
+  return false;
+}
+
 }  // namespace pptrack

@@ -14,6 +14,10 @@ namespace pptrack {
 bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, Frame* frame,
                   std::string* error);
 
+/// @brief Writes `cloud` as a binary-compressed PCD file (the format `pptrack simulate` and
+/// `pptrack sample` write); false + *error naming the file when it cannot.
+bool WritePcdFile(const std::string& path, const Cloud& cloud, std::string* error);
+
 /// @brief Seconds since the epoch (UTC) of a PCL grabber file name such as
 /// `frame_20121214T142255.814212.pcd`; nullopt when the name holds no such time.
 std::optional<double> StampFromGrabberName(const std::string& filename);

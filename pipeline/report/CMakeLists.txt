@@ -1,9 +1,9 @@
 # Results: the run's files as sinks (writers beside their readers), detection JSON, annotated
 # images and video, plots, MOT evaluation, the HTML report.
 add_library(pptrack_report STATIC output.cpp annotate.cpp report.cpp mot_eval.cpp mot_io.cpp
-  track_outputs.cpp image_outputs.cpp)
+  track_outputs.cpp image_outputs.cpp recording.cpp)
 target_link_libraries(pptrack_report PUBLIC pptrack_core pptrack_navigation
-  PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
+  PRIVATE pptrack_io nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc opencv_videoio)
 
 # `track --view` (PCLVisualizer, VTK) in a library of its own, so that only the command line
 # links VTK.

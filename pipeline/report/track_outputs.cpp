@@ -9,8 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "pipeline/report/mot_io.hpp"
 #include "mapping/navigation.hpp"
+#include "pipeline/report/mot_io.hpp"
 #include "pipeline/report/output.hpp"
 #include "pipeline/thinned_series.hpp"
 
@@ -463,6 +463,64 @@ std::string TrackOutputs::Written() const {
   for (const auto& s : sinks_)
     if (const std::string w = s->Written(); !w.empty()) list += ", " + w;
   return list;
+}
+
+namespace {
+
+class DetectionJsonLines final : public DetectionSink {
+ public:
+  explicit DetectionJsonLines(std::vector<std::ostream*> streams) : streams_(std::move(streams)) {}
+  bool Add(const Frame& frame, const DetectionResult& r, std::string*) override {
+    Emit(DetectionJson(frame, r));
+    return true;
+  }
+  bool Failed(int sequence, const std::string& name, const std::string& why,
+              std::string*) override {
+    Emit(ErrorJson(sequence, name, why));
+    return true;
+  }
+
+ private:
+  void Emit(const std::string& line) {
+    for (std::ostream* s : streams_) *s << line << std::endl;  // a line at a time, flushed
+  }
+  std::vector<std::ostream*> streams_;
+};
+
+class AnnotatedImages final : public DetectionSink {
+ public:
+  AnnotatedImages(std::string base, int every, bool several)
+      : base_(std::move(base)), every_(std::max(1, every)), several_(several) {}
+  bool Add(const Frame& frame, const DetectionResult& r, std::string* error) override {
+    if (!r.ok || frame.index % every_ != 0) return true;
+    const std::string path = ImagePathFor(base_, frame.index, several_);
+    if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
+    return WriteAnnotatedImage(path, frame, r, error);
+  }
+
+ private:
+  std::string base_;
+  int every_;
+  bool several_;
+};
+
+}  // namespace
+
+std::unique_ptr<DetectionSink> DetectionJsonLinesSink(std::vector<std::ostream*> streams) {
+  return std::make_unique<DetectionJsonLines>(std::move(streams));
+}
+
+std::unique_ptr<DetectionSink> AnnotatedImageSink(const std::string& base, int every,
+                                                  bool several) {
+  return std::make_unique<AnnotatedImages>(base, every, several);
+}
+
+std::string ImagePathFor(const std::string& base, int index, bool several) {
+  if (!several) return base;
+  const fs::path p(base);
+  char suffix[32];
+  std::snprintf(suffix, sizeof(suffix), "_%06d", index);
+  return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
 }
 
 }  // namespace pptrack

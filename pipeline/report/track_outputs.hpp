@@ -67,4 +67,17 @@ class TrackOutputs {
   std::vector<std::unique_ptr<RunSink>> sinks_;
 };
 
+// ---- a detection-only run (`pptrack detect`) ------------------------------------------------
+
+/// @brief The detections as JSON lines (DetectionJson; ErrorJson for a frame that failed), each
+/// written to every stream given and flushed, so a killed run keeps its frames.
+std::unique_ptr<DetectionSink> DetectionJsonLinesSink(std::vector<std::ostream*> streams);
+
+/// @brief The RGB frame with boxes and confidences (WriteAnnotatedImage) every `every` frames,
+/// at `base` for one frame, else at BASE_NNNNNN.EXT (`several`); parent folders created.
+std::unique_ptr<DetectionSink> AnnotatedImageSink(const std::string& base, int every, bool several);
+
+/// @brief OUT.png for one frame; OUT_000007.png for frame 7 of several.
+std::string ImagePathFor(const std::string& base, int index, bool several);
+
 }  // namespace pptrack

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -142,6 +145,28 @@ ThermalSequence MakeLockOnSequence(std::uint64_t seed, int frames) {
     s.other.push_back({fc.x - c.shoulders / 2, fc.y - c.height, c.shoulders, c.height});
   }
   return s;
+}
+
+bool WritePoseSet(const std::string& dir, const std::vector<BodyPose>& poses, int people, int reps,
+                  std::uint64_t seed, int* written, std::string* error) {
+  *written = 0;
+  for (BodyPose pose : poses) {
+    const std::filesystem::path folder = std::filesystem::path(dir) / PoseName(pose);
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    for (int p = 0; p < people; ++p)
+      for (int r = 0; r < reps; ++r) {
+        char name[40];
+        std::snprintf(name, sizeof(name), "person%d_rep%02d.png", p + 1, r + 1);
+        const PoseFrame f = RenderPose(pose, p, seed * 1000 + std::uint64_t(r));
+        if (!cv::imwrite((folder / name).string(), f.grey)) {
+          *error = folder.string() + ": cannot write";
+          return false;
+        }
+        ++*written;
+      }
+  }
+  return true;
 }
 
 }  // namespace pptrack

@@ -26,6 +26,11 @@ struct PoseFrame {
 /// `pose`; `seed` varies the repetition: arm angles ±7°, lean ±3°, size ±6 %, place, noise.
 PoseFrame RenderPose(BodyPose pose, int person, std::uint64_t seed);
 
+/// @brief A labelled set `train-poses` reads: `dir`/<pose>/personP_repRR.png for each pose,
+/// `people` builds and `reps` repetitions (seeds seed·1000 + r); *written counts the images.
+bool WritePoseSet(const std::string& dir, const std::vector<BodyPose>& poses, int people, int reps,
+                  std::uint64_t seed, int* written, std::string* error);
+
 /// @brief A build's proportions [px].
 struct PersonBuild {
   float height = 0, shoulders = 0, arm = 0, thick = 0;

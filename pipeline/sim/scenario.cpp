@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
 
 namespace pptrack {
@@ -354,6 +355,33 @@ bool MakeScenario(const std::string& name, std::uint32_t seed, Scenario* scenari
   }
   *scenario = std::move(s);
   return true;
+}
+
+std::string ScenarioJson(const Scenario& s) {
+  nlohmann::json boxes = nlohmann::json::array();
+  for (const auto& b : s.boxes)
+    boxes.push_back({{"min", {b.min.x(), b.min.y(), b.min.z()}},
+                     {"max", {b.max.x(), b.max.y(), b.max.z()}},
+                     {"color", {b.color[0], b.color[1], b.color[2]}}});
+  const auto& k = s.sensor.intrinsics;
+  const nlohmann::json j = {{"scenario", s.name},
+                            {"seed", s.seed},
+                            {"fps", s.fps},
+                            {"frame", "world: x, y on the floor, z up [m]"},
+                            {"floor_z", 0.0},
+                            {"boxes", boxes},
+                            {"camera",
+                             {{"height_m", s.camera_height_m},
+                              {"pitch_rad", s.camera_pitch_rad},
+                              {"intrinsics",
+                               {{"fx", k.fx},
+                                {"fy", k.fy},
+                                {"cx", k.cx},
+                                {"cy", k.cy},
+                                {"width", k.width},
+                                {"height", k.height}}}}},
+                            {"people", s.people.size()}};
+  return j.dump(2);
 }
 
 }  // namespace pptrack

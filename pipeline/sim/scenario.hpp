@@ -73,6 +73,10 @@ struct Scenario {
 /// @brief normal, lighting, occlusion, interference, loss, crowd.
 const std::vector<std::string>& ScenarioNames();
 
+/// @brief The scenario's world as JSON (scene.json of `pptrack simulate`): boxes, camera,
+/// intrinsics, the number of people; indented by 2.
+std::string ScenarioJson(const Scenario& scenario);
+
 /// @brief The scenario `name` with `seed`; false + *error (listing the valid names) otherwise.
 bool MakeScenario(const std::string& name, std::uint32_t seed, Scenario* scenario,
                   std::string* error, int crowd_people = 6);

@@ -56,4 +56,16 @@ Cloud RenderSyntheticScene(const SyntheticSceneConfig& s) {
   return RenderWorld(world, sensor, T_world_camera, s.seed).cloud;
 }
 
+Frame SyntheticSceneFrame(const CameraIntrinsics& intrinsics) {
+  SyntheticSceneConfig scene = DefaultSyntheticScene();
+  scene.intrinsics = intrinsics;
+  Frame f;
+  f.cloud = pcl::make_shared<Cloud>(RenderSyntheticScene(scene));
+  f.has_color = true;
+  f.intrinsics = intrinsics;
+  f.image = ImageFromCloud(*f.cloud, intrinsics);
+  f.name = "<built-in synthetic scene>";
+  return f;
+}
+
 }  // namespace pptrack

@@ -5,6 +5,7 @@
 
 #include "filters/cloud.hpp"
 #include "people/camera.hpp"
+#include "pipeline/frame.hpp"
 
 namespace pptrack {
 
@@ -42,5 +43,9 @@ SyntheticSceneConfig DefaultSyntheticScene();
 /// @brief Ray-casts the scene (with the simulator's renderer and sensor model) into an organized
 /// XYZRGBA cloud in the camera frame.
 Cloud RenderSyntheticScene(const SyntheticSceneConfig& scene);
+
+/// @brief The built-in scene (DefaultSyntheticScene) seen with `intrinsics`, as a frame with its
+/// colour image (`pptrack detect` without an input, `pptrack sample`).
+Frame SyntheticSceneFrame(const CameraIntrinsics& intrinsics);
 
 }  // namespace pptrack

@@ -1,192 +1,27 @@
 // `pptrack bench scenarios`: the experiment of robot-person-tracking.txt Table 2 on the simulator —
-// pptrack's joint likelihood, a motion-only particle filter, and OpenCV's CamShift.
-#include <atomic>
+// pptrack's joint likelihood, a motion-only particle filter, and OpenCV's CamShift
+// (pipeline/bench/scenario_trial).
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <mutex>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/video/tracking.hpp>
-#include <thread>
+#include <sstream>
 
-#include "pipeline/report/mot_eval.hpp"
-#include "pipeline/people_tracking.hpp"
-#include "pipeline/run.hpp"
-#include "pipeline/sim/simulator.hpp"
+#include "pipeline/bench/parallel.hpp"
+#include "pipeline/bench/scenario_trial.hpp"
+#include "pipeline/sim/scenario.hpp"
 #include "tools/cli_common.hpp"
 
 namespace pptrack::cli {
 namespace {
 
-/// OpenCV's CamShift on the hue back-projection, started on the target's first ground-truth box.
-class CamShiftBaseline {
- public:
-  /// Returns the window it holds now (empty before it starts).
-  cv::Rect Step(const RgbImage& image, const GroundTruth& target) {
-    const cv::Mat rgb(image.height, image.width, CV_8UC3,
-                      const_cast<std::uint8_t*>(image.rgb.data()));
-    cv::Mat hsv, mask;
-    cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV);
-    cv::inRange(hsv, cv::Scalar(0, 40, 40), cv::Scalar(180, 255, 255), mask);
-    const int channels[] = {0}, sizes[] = {30};
-    const float range[] = {0, 180};
-    const float* ranges[] = {range};
-    if (!started_) {
-      if (!target.has_box) return {};
-      window_ =
-          cv::Rect(target.u, target.v, target.w, target.h) & cv::Rect(0, 0, rgb.cols, rgb.rows);
-      cv::Mat roi = hsv(window_), roi_mask = mask(window_);
-      cv::calcHist(&roi, 1, channels, roi_mask, hist_, 1, sizes, ranges);
-      cv::normalize(hist_, hist_, 0, 255, cv::NORM_MINMAX);
-      started_ = true;
-      return window_;
-    }
-    cv::Mat back;
-    cv::calcBackProject(&hsv, 1, channels, hist_, back, ranges);
-    back &= mask;
-    if (window_.area() < 16) window_ = cv::Rect(0, 0, rgb.cols, rgb.rows);  // collapsed: look again
-    cv::CamShift(back, window_,
-                 cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 10, 1));
-    window_ &= cv::Rect(0, 0, rgb.cols, rgb.rows);
-    return window_;
-  }
-
- private:
-  bool started_ = false;
-  cv::Rect window_;
-  cv::Mat hist_;
-};
-
-/// Per frame: is the target visible, and does a method hold it?
-struct Timeline {
-  std::vector<char> visible, held;
-};
-
-/// Success as the issue defines it: the target held in ≥ 95 % of the frames in which it is
-/// visible, and re-acquired within 2 s of (re)appearing — frames before a (re)acquisition inside
-/// that grace are not counted.
-bool Succeeded(const Timeline& tl, double fps, double* held_fraction) {
-  const int grace = int(2.0 * fps), gap = int(0.5 * fps);
-  int counted = 0, held = 0, unseen = gap;  // the start counts as an appearance
-  int waiting = -1;                         // frames since (re)appearing, until held again
-  bool ok = true;
-  for (std::size_t k = 0; k < tl.visible.size(); ++k) {
-    if (!tl.visible[k]) {
-      ++unseen;
-      continue;
-    }
-    if (unseen >= gap) waiting = 0;
-    unseen = 0;
-    if (waiting >= 0) {
-      if (tl.held[k]) {
-        waiting = -1;
-      } else if (++waiting > grace) {
-        ok = false;  // not re-acquired within 2 s
-        waiting = -1;
-      } else {
-        continue;
-      }
-    }
-    ++counted;
-    held += tl.held[k];
-  }
-  *held_fraction = counted ? double(held) / counted : 0.0;
-  return ok && *held_fraction >= 0.95;
-}
-
-bool Holds(const TrackerFrame& f, const GroundTruth& target) {
-  for (const auto& t : f.tracks)
-    if (t.is_target && (t.state == TrackState::kConfirmed || t.state == TrackState::kOccluded))
-      return (t.x.head<2>() - target.position).norm() <= 0.5f;
-  return false;
-}
-
 struct Args {
   int trials = 30;
   std::string scenarios = "normal,lighting,occlusion,interference,loss";
   bool crowd = true;
-  int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = DefaultJobs();
 };
-
-/// One trial: did each method succeed, and what fraction of the visible frames did it hold?
-struct TrialResult {
-  std::array<bool, 3> ok{};
-  std::array<double, 3> held{};
-  std::string error;
-};
-
-/// Per frame of a trial: does each method (pptrack, the motion-only filter in `also`, CamShift
-/// on the image) hold the target while it is visible?
-class TrialTally final : public RunSink {
- public:
-  bool Add(const RunFrame& f, std::string*) override {
-    const GroundTruth& target = (*f.truth)[0];
-    const TrackingResult& r = *f.result;
-    const bool visible = target.has_box && target.visible_fraction >= 0.25f;
-    const cv::Rect w = camshift_.Step(f.frame->image, target);
-    const cv::Point c(w.x + w.width / 2, w.y + w.height / 2);
-    const bool cam_held = w.area() > 0 && target.has_box && c.x >= target.u &&
-                          c.x < target.u + target.w && c.y >= target.v && c.y < target.v + target.h;
-    const bool held[3] = {Holds(r.tracks, target), Holds(r.also[0], target), cam_held};
-    for (int m = 0; m < 3; ++m) {
-      timelines[m].visible.push_back(visible);
-      timelines[m].held.push_back(held[m]);
-    }
-    return true;
-  }
-  std::array<Timeline, 3> timelines;
-
- private:
-  CamShiftBaseline camshift_;
-};
-
-/// The ground truth and both trackers' confirmed tracks of a run, for CLEAR MOT / IDF1.
-class MotTally final : public RunSink {
- public:
-  bool Add(const RunFrame& f, std::string*) override {
-    const int k = f.frame->index;
-    for (const auto& g : *f.truth)
-      if (g.has_box && g.visible_fraction >= 0.25f) gt.push_back({k, g.id, g.position});
-    const TrackerFrame* fs[2] = {&f.result->tracks, &f.result->also[0]};
-    for (int m = 0; m < 2; ++m)
-      for (const auto& t : fs[m]->tracks)
-        if (t.state == TrackState::kConfirmed || t.state == TrackState::kOccluded)
-          hyp[m].push_back({k, t.id, t.x.head<2>()});
-    return true;
-  }
-  std::vector<MotObject> gt, hyp[2];
-};
-
-/// Runs scenario `name` (seed) through pptrack with the motion-only filter beside it.
-bool RunWithBaseline(const std::string& name, std::uint32_t seed, RunSink* tally, double* fps,
-                     std::string* error) {
-  SimOptions o;
-  o.seed = seed;
-  auto sim = Simulator::Create(name, o, error);
-  if (!sim) return false;
-  SimulatorSource source(std::move(sim));
-  TrackingConfig cfg;
-  auto joint = PeopleTracking::Create(cfg, error);
-  if (!joint) return false;
-  TrackerConfig motion_cfg = cfg.tracker;
-  motion_cfg.use_appearance = false;
-  Tracker motion(motion_cfg);
-  RunOptions run;
-  run.also = {&motion};
-  RunTracking(source, *joint, nullptr, {tally}, run);
-  *fps = source.simulator().scenario().fps;
-  return true;
-}
-
-TrialResult RunTrial(const std::string& name, std::uint32_t seed) {
-  TrialResult out;
-  TrialTally tally;
-  double fps = 30;
-  if (!RunWithBaseline(name, seed, &tally, &fps, &out.error)) return out;
-  for (int m = 0; m < 3; ++m) out.ok[m] = Succeeded(tally.timelines[m], fps, &out.held[m]);
-  return out;
-}
 
 int Run(const Args& a) {
   std::vector<std::string> names;
@@ -200,8 +35,7 @@ int Run(const Args& a) {
       return 2;
     }
   }
-  const char* methods[] = {"joint likelihood (pptrack)", "particle filter, motion only",
-                           "CamShift"};
+  const auto& methods = kTrialMethods;
   std::map<std::string, std::array<int, 3>> wins;
   std::map<std::string, std::array<double, 3>> held_sum;
   std::map<std::string, std::array<std::string, 3>> failed;  // the seeds each method failed
@@ -211,18 +45,13 @@ int Run(const Args& a) {
   for (const std::string& name : names)
     for (int trial = 1; trial <= a.trials; ++trial) work.emplace_back(name, trial);
   std::vector<TrialResult> results(work.size());
-  std::atomic<std::size_t> next{0}, done{0};
+  std::size_t done = 0;
   std::mutex print;
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < work.size();) {
-      results[i] = RunTrial(work[i].first, std::uint32_t(work[i].second));
-      std::lock_guard<std::mutex> lock(print);
-      std::cerr << "\rtrial " << ++done << "/" << work.size() << std::flush;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < std::max(1, a.jobs); ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  RunInPool(work.size(), a.jobs, [&](std::size_t i) {
+    results[i] = RunScenarioTrial(work[i].first, std::uint32_t(work[i].second));
+    std::lock_guard<std::mutex> lock(print);
+    std::cerr << "\rtrial " << ++done << "/" << work.size() << std::flush;
+  });
   for (std::size_t i = 0; i < work.size(); ++i) {
     const TrialResult& r = results[i];
     if (!r.error.empty()) {
@@ -267,15 +96,13 @@ int Run(const Args& a) {
                     failed[name][m].c_str());
   if (a.crowd) {  // MOTA / IDF1 on the crowd, seed 1
     std::string error;
-    MotTally mot;
-    double fps = 30;
-    if (!RunWithBaseline("crowd", 1, &mot, &fps, &error)) {
+    std::array<MotMetrics, 2> mot;
+    if (!RunMotTrial("crowd", 1, &mot, &error)) {
       std::cerr << "pptrack bench scenarios: " << error << "\n";
       return 2;
     }
     for (int m = 0; m < 2; ++m)
-      std::printf("crowd, %s: %s\n", methods[m],
-                  EvaluateMot(mot.gt, mot.hyp[m], 0.5f).BriefReport().c_str());
+      std::printf("crowd, %s: %s\n", methods[m], mot[std::size_t(m)].BriefReport().c_str());
   }
   std::printf("(%.0f s)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

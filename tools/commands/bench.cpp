@@ -1,24 +1,20 @@
 // `pptrack bench detect`: pptrack's detector and PCL's GroundBasedPeopleDetectionApp on the same
 // frames, same settings, same process; medians over repeats.
-#include <sys/resource.h>
-
-#include <algorithm>
-#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include "pipeline/bench/clustering_measure.hpp"
+#include "pipeline/bench/detect_bench.hpp"
 #include "pipeline/io/pcd_source.hpp"
 #include "pipeline/people_detector.hpp"
 #include "tools/cli_common.hpp"
-#include "tools/pcl_reference.hpp"
 
 namespace fs = std::filesystem;
 
 namespace pptrack::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 struct BenchArgs {
   std::vector<std::string> clouds;
@@ -26,29 +22,6 @@ struct BenchArgs {
   double match_m = 0.10;
   DetectorOptions detector;
 };
-
-double PeakRssMb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
-
-/// People of both detectors whose foot points are within `tol` [m] of each other (greedy).
-int CountMatched(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b,
-                 double tol) {
-  std::vector<char> used(b.size(), 0);
-  int matched = 0;
-  for (const auto& p : a) {
-    for (std::size_t j = 0; j < b.size(); ++j) {
-      if (!used[j] && (p - b[j]).norm() <= tol) {
-        used[j] = 1;
-        ++matched;
-        break;
-      }
-    }
-  }
-  return matched;
-}
 
 int RunBench(BenchArgs args) {
   const std::string data = DataDir();
@@ -71,17 +44,7 @@ int RunBench(BenchArgs args) {
     std::cerr << "pptrack bench detect: " << error << "\n";
     return 2;
   }
-  ReferenceConfig rc;
-  rc.svm_path = opt.svm_path;
-  rc.intrinsics = config.intrinsics;
-  rc.voxel_size_m = config.voxel.leaf_size_m;
-  rc.min_depth_m = config.voxel.min_depth_m;
-  rc.max_depth_m = config.voxel.max_depth_m;
-  rc.min_height_m = config.person.min_height_m;
-  rc.max_height_m = config.person.max_height_m;
-  rc.min_width_m = config.person.min_width_m;
-  rc.max_width_m = config.person.max_width_m;
-  rc.heads_min_distance_m = config.person.heads_min_distance_m;
+  const ReferenceConfig rc = ReferenceConfigFor(config, config.intrinsics, opt.svm_path);
   auto reference = PclReferenceDetector::Create(rc, &error);
   if (!reference) {
     std::cerr << "pptrack bench detect: " << error << "\n";
@@ -119,47 +82,31 @@ int RunBench(BenchArgs args) {
       std::cerr << "pptrack bench detect: " << error << "\n";
       return 2;
     }
-    std::vector<double> t_img, t_vox, t_gnd, t_clu, t_sub, t_hog, t_ours, t_pcl;
-    DetectionResult ours;
-    std::vector<ReferencePerson> theirs;
-    for (int k = 0; k < args.repeats; ++k) {
-      // pptrack: colour image (PCL's app extracts it inside compute) + detection.
-      detector->ResetGround();
-      auto t0 = Clock::now();
-      Frame f = frame;
-      f.image = ImageFromCloud(*frame.cloud, frame.intrinsics);
-      const double img_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      ours = detector->Detect(f);
-      t_img.push_back(img_ms);
-      t_vox.push_back(ours.times.voxel_ms);
-      t_gnd.push_back(ours.times.ground_ms);
-      t_clu.push_back(ours.times.cluster_ms);
-      t_sub.push_back(ours.times.subcluster_ms);
-      t_hog.push_back(ours.times.hog_ms);
-      t_ours.push_back(img_ms + ours.times.total_ms);
-
-      t0 = Clock::now();
-      reference->Detect(frame.cloud, *cfg.ground_coeffs, &theirs);
-      t_pcl.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    DetectBenchFigures f;
+    if (!MeasureDetectors(frame, *detector, *reference, args.repeats, &f, &error)) {
+      std::cerr << "pptrack bench detect: " << error << "\n";
+      return 2;
     }
+    const DetectionResult& ours = f.result;
+    const std::vector<ReferencePerson>& theirs = f.theirs;
     std::vector<Eigen::Vector3f> our_feet, their_feet;
     for (const auto& p : ours.people) our_feet.push_back(p.foot);
     for (const auto& p : theirs)
       if (p.confidence > pcl_min_conf) their_feet.push_back(p.foot);
-    const int matched = CountMatched(our_feet, their_feet, args.match_m);
-    const double ours_ms = Median(t_ours), pcl_ms = Median(t_pcl);
+    const int matched = CountMatchedFeet(our_feet, their_feet, args.match_m);
+    const double ours_ms = f.ours, pcl_ms = f.pcl;
 
     std::printf("%s: %zu points, %d repeats, one ground plane for both, pptrack HOG: %s\n",
                 path.c_str(), frame.cloud->size(), args.repeats,
                 config.hog.kind == HogClassifierKind::kPcl ? "PCL's SVM (as PCL's app)"
                                                            : "OpenCV's people detector");
     std::printf("  %-26s %10s\n", "stage (median)", "ms");
-    std::printf("  %-26s %10.3f\n", "image from cloud", Median(t_img));
-    std::printf("  %-26s %10.3f\n", "voxel grid + range crop", Median(t_vox));
-    std::printf("  %-26s %10.3f\n", "ground removal + refit", Median(t_gnd));
-    std::printf("  %-26s %10.3f\n", "euclidean clustering", Median(t_clu));
-    std::printf("  %-26s %10.3f\n", "head sub-clustering", Median(t_sub));
-    std::printf("  %-26s %10.3f\n", "HOG confirmation", Median(t_hog));
+    std::printf("  %-26s %10.3f\n", "image from cloud", f.image);
+    std::printf("  %-26s %10.3f\n", "voxel grid + range crop", f.voxel);
+    std::printf("  %-26s %10.3f\n", "ground removal + refit", f.ground);
+    std::printf("  %-26s %10.3f\n", "euclidean clustering", f.cluster);
+    std::printf("  %-26s %10.3f\n", "head sub-clustering", f.subcluster);
+    std::printf("  %-26s %10.3f\n", "HOG confirmation", f.hog);
     std::printf("  %-26s %10.3f\n", "pptrack total", ours_ms);
     std::printf("  %-26s %10.3f\n", "PCL GroundBasedPeople...", pcl_ms);
     std::printf("  ratio pptrack / PCL: %.3f\n", ours_ms / pcl_ms);
@@ -176,7 +123,7 @@ int RunBench(BenchArgs args) {
     const bool same = matched == int(our_feet.size()) && matched == int(their_feet.size());
     std::printf("  same people: %s\n", same ? "yes" : "NO");
   }
-  std::printf("peak memory (max RSS): %.1f MB\n", PeakRssMb());
+  std::printf("peak memory (max RSS): %.1f MB\n", PeakResidentMb());
   return status;
 }
 

@@ -1,17 +1,18 @@
 // `pptrack detect` and `pptrack sample`.
-#include <pcl/io/pcd_io.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "pipeline/io/pcd_source.hpp"
 #include "pipeline/open_source.hpp"
-#include "pipeline/report/output.hpp"
 #include "pipeline/people_detector.hpp"
-#include "pipeline/source.hpp"
+#include "pipeline/report/output.hpp"
+#include "pipeline/report/track_outputs.hpp"
+#include "pipeline/run.hpp"
 #include "pipeline/sim/synthetic_scene.hpp"
+#include "pipeline/source.hpp"
 #include "tools/cli_common.hpp"
 
 namespace fs = std::filesystem;
@@ -27,27 +28,6 @@ struct DetectArgs {
   double fps = 30.0;
   DetectorOptions detector;
 };
-
-/// OUT.png for one frame; OUT_000007.png for frame 7 of several.
-std::string ImagePathFor(const std::string& base, int index, bool several) {
-  if (!several) return base;
-  const fs::path p(base);
-  char suffix[32];
-  std::snprintf(suffix, sizeof(suffix), "_%06d", index);
-  return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
-}
-
-Frame BuiltInFrame(const CameraIntrinsics& intrinsics) {
-  SyntheticSceneConfig scene = DefaultSyntheticScene();
-  scene.intrinsics = intrinsics;
-  Frame f;
-  f.cloud = pcl::make_shared<Cloud>(RenderSyntheticScene(scene));
-  f.has_color = true;
-  f.intrinsics = intrinsics;
-  f.image = ImageFromCloud(*f.cloud, intrinsics);
-  f.name = "<built-in synthetic scene>";
-  return f;
-}
 
 int RunDetect(const DetectArgs& args) {
   PipelineConfig config;
@@ -84,48 +64,19 @@ int RunDetect(const DetectArgs& args) {
       return 2;
     }
   }
-  auto emit = [&](const std::string& line) {
-    std::cout << line << std::endl;  // a line at a time, flushed: a killed run keeps its frames
-    if (json_file.is_open()) json_file << line << std::endl;
-  };
-
-  const bool several = source->size().value_or(2) > 1;
-  int failed = 0, people = 0, frames = 0;
-  bool warned_no_color = false;
-  for (int i = 0;; ++i) {
-    Frame frame;
-    const std::string name = source->NextName();
-    const FrameSource::Status status = source->Next(&frame, &error);
-    if (status == FrameSource::Status::kEnd) break;
-    ++frames;
-    if (status == FrameSource::Status::kError) {
-      std::cerr << "pptrack detect: error: " << error << "\n";
-      emit(ErrorJson(i, name, error));
-      ++failed;
-      continue;
-    }
-    if (!frame.has_color && config.use_hog && !warned_no_color) {
-      std::cerr << "pptrack detect: warning: " << frame.name
-                << ": cloud has no colour; running without colour and HOG confirmation\n";
-      warned_no_color = true;
-    }
-    const DetectionResult r = detector->Detect(frame);
-    emit(DetectionJson(frame, r));
-    if (!r.ok) {
-      std::cerr << "pptrack detect: error: " << frame.name << ": " << r.error << "\n";
-      ++failed;
-      continue;
-    }
-    people += int(r.people.size());
-    if (!args.image_path.empty() && frame.index % args.image_every == 0) {
-      const std::string path = ImagePathFor(args.image_path, frame.index, several);
-      if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
-      if (!WriteAnnotatedImage(path, frame, r, &error)) {
-        std::cerr << "pptrack detect: error: " << error << "\n";
-        ++failed;
-      }
-    }
+  std::vector<std::ostream*> streams = {&std::cout};
+  if (json_file.is_open()) streams.push_back(&json_file);
+  auto json = DetectionJsonLinesSink(streams);
+  std::vector<DetectionSink*> sinks = {json.get()};
+  std::unique_ptr<DetectionSink> images;
+  if (!args.image_path.empty()) {
+    images = AnnotatedImageSink(args.image_path, args.image_every, source->size().value_or(2) > 1);
+    sinks.push_back(images.get());
   }
+  const DetectionRunSummary s = RunDetection(
+      *source, *detector, sinks,
+      [](const std::string& line) { std::cerr << "pptrack detect: " << line << "\n"; });
+  const int frames = s.frames, failed = s.failed, people = s.people;
   std::cerr << "pptrack detect: " << frames << " frame(s), " << failed << " failed, " << people
             << " people";
   if (!args.json_path.empty()) std::cerr << "; results in " << args.json_path;
@@ -162,10 +113,11 @@ void AddSampleCommand(CLI::App* app, int* exit_code) {
       app->add_subcommand("sample", "Write the built-in synthetic scene as a binary PCD file");
   cmd->add_option("output", *out, "output .pcd path")->required();
   cmd->callback([out, exit_code] {
-    const Frame f = BuiltInFrame(CameraIntrinsics{});
+    const Frame f = SyntheticSceneFrame(CameraIntrinsics{});
     if (fs::path(*out).has_parent_path()) fs::create_directories(fs::path(*out).parent_path());
-    if (pcl::io::savePCDFileBinaryCompressed(*out, *f.cloud) != 0) {
-      std::cerr << "pptrack sample: " << *out << ": cannot write\n";
+    std::string error;
+    if (!WritePcdFile(*out, *f.cloud, &error)) {
+      std::cerr << "pptrack sample: " << error << "\n";
       *exit_code = 1;
       return;
     }

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "people/thermal_detect.hpp"
+#include "pipeline/bench/camera_speed.hpp"
 #include "pipeline/io/image_sequence.hpp"
 #include "pipeline/plugins/fixed_camera.hpp"
 #include "pipeline/report/image_outputs.hpp"
@@ -74,16 +75,7 @@ int RunFixedCam(const FixedCamArgs& a) {
     return 1;
   }
   DetectionStripSink strip(n);
-  struct Tally final : ImageSink {  // blobs and time per frame
-    bool Add(std::size_t, const ImageFrame&, const ImageResult& r, double plugin_ms,
-             std::string*) override {
-      counts.push_back(int(r.detections.size()));
-      ms.push_back(plugin_ms);
-      return true;
-    }
-    std::vector<int> counts;
-    std::vector<double> ms;
-  } tally;
+  DetectionCountSink tally;
   SequenceImages frames(*seq, true);
   const ImageRunSummary run = RunImageBranch(frames, plugin, {&csv, &tally, &strip}, n);
   if (run.failure == ImageRunSummary::Failure::kRead) {
@@ -98,66 +90,30 @@ int RunFixedCam(const FixedCamArgs& a) {
     std::cerr << "pptrack fixedcam: " << a.out << ": cannot write\n";
     return 1;
   }
-  const std::vector<int>& counts = tally.counts;
-  const std::vector<double>& ms = tally.ms;
-  // Stability: how much the blob count changes from one frame to the next.
-  std::vector<double> sorted(counts.begin(), counts.end()), jumps;
-  for (std::size_t i = 1; i < counts.size(); ++i)
-    jumps.push_back(std::abs(counts[i] - counts[i - 1]));
-  const int max_jump = jumps.empty() ? 0 : int(*std::max_element(jumps.begin(), jumps.end()));
-  const double mean_jump = jumps.empty() ? 0 : [&] {
-    double s = 0;
-    for (double j : jumps) s += j;
-    return s / double(jumps.size());
-  }();
+  const DetectionCountSink::Stats st = tally.stats();
   std::printf(
       "fixedcam: %zu frames of %s; blobs per frame median %.0f (min %d, max %d), change from "
       "frame to frame mean %.2f (max %d); %.2f ms per frame median (%.0f frames/s, one core)%s\n"
       "%s: blobs.csv (frame,box,contact point,map position), strip.png\n",
-      n, a.source.c_str(), Median(sorted), *std::min_element(counts.begin(), counts.end()),
-      *std::max_element(counts.begin(), counts.end()), mean_jump, max_jump, Median(ms),
-      1000.0 / std::max(1e-9, Median(ms)),
+      n, a.source.c_str(), st.median, st.min, st.max, st.mean_change, st.max_change, st.median_ms,
+      1000.0 / std::max(1e-9, st.median_ms),
       a.calib.empty() ? "" : "; map positions from the calibration", a.out.c_str());
   return 0;
 }
 
 int RunFixedCamEval(const FixedCamArgs& a) {
   std::string error;
-  std::map<int, std::vector<ImageBox>> truth;
-  const fs::path root(a.source);
-  if (!ReadMotChallengeBoxes((root / "gt" / "gt.txt").string(), &truth, &error)) {
+  FixedCamEvalResult r;
+  if (!EvaluateFixedCamDetectors(a.source, a.blobs, a.hog_scale, &r, &error)) {
     std::cerr << "pptrack fixedcam eval: " << error << "\n";
     return 1;
   }
-  auto seq = ImageSequence::Open((root / "img1").string(), GreyScaling{}, &error);
-  if (!seq) {
-    std::cerr << "pptrack fixedcam eval: " << error << "\n";
-    return 1;
-  }
-  BlobDetector blobs(a.blobs);
-  HogPeopleDetector hog(a.hog_scale);
-  DetectionScore sb, sh;
-  double blob_ms = 0, hog_ms = 0;
-  int people = 0;
-  for (std::size_t i = 0; i < seq->size(); ++i) {
-    cv::Mat bgr;
-    if (!seq->ReadColour(i, &bgr, &error)) {
-      std::cerr << "pptrack fixedcam eval: " << error << "\n";
-      return 1;
-    }
-    const int frame = std::atoi(fs::path(seq->file(i)).stem().string().c_str());
-    const std::vector<ImageBox>& t = truth[frame];
-    people += int(t.size());
-    auto t0 = std::chrono::steady_clock::now();
-    sb += ScoreDetections(t, blobs.Apply(bgr));
-    blob_ms += MsSince(t0);
-    t0 = std::chrono::steady_clock::now();
-    sh += ScoreDetections(t, hog.Detect(bgr));
-    hog_ms += MsSince(t0);
-  }
-  const double n = double(seq->size());
+  const DetectionScore &sb = r.blobs, &sh = r.hog;
+  const double blob_ms = r.blob_ms, hog_ms = r.hog_ms;
+  const int people = r.people;
+  const double n = double(r.frames);
   std::printf("fixedcam eval: %zu frames of %s, %d people (gt.txt, considered pedestrians)\n",
-              seq->size(), a.source.c_str(), people);
+              r.frames, a.source.c_str(), people);
   std::printf("%-26s %9s %7s %5s %5s %5s %10s\n", "detector", "precision", "recall", "TP", "FP",
               "FN", "ms/frame");
   std::printf("%-26s %9.3f %7.3f %5d %5d %5d %10.1f\n", "MOG2 blobs", sb.precision(), sb.recall(),

@@ -3,152 +3,31 @@
 //   `pptrack bench surveil`      its figures over seeded trials;
 //   `pptrack centre` / `robot`   the control centre and the robot as processes on an MQTT
 //                                broker (with `pptrack fixedcam sim:surveil --mqtt` as the camera).
-#include <unistd.h>
-
-#include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <deque>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <map>
-#include <mutex>
-#include <opencv2/core/utility.hpp>
-#include <thread>
 
-#include "people/fixed_camera_detect.hpp"
-#include "pipeline/io/image_sequence.hpp"
-#include "pipeline/surveil/mqtt_link.hpp"
-#include "pipeline/surveil/surveil_sim.hpp"
+#include "pipeline/bench/camera_speed.hpp"
+#include "pipeline/surveil/processes.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/surveil_common.hpp"
 
 namespace fs = std::filesystem;
 
 namespace pptrack::cli {
-
-bool ParseSurveilSpec(const std::string& spec, std::uint32_t* seed, std::string* error) {
-  const std::string prefix = "sim:surveil";
-  if (spec.rfind(prefix, 0) != 0) {
-    *error = "'" + spec + "' is not sim:surveil[?seed=N]";
-    return false;
-  }
-  std::string rest = spec.substr(prefix.size());
-  *seed = 1;
-  if (rest.empty()) return true;
-  const std::string key = "?seed=";
-  if (rest.rfind(key, 0) != 0) {
-    *error = "'" + spec + "': the only parameter is seed (sim:surveil?seed=N)";
-    return false;
-  }
-  rest = rest.substr(key.size());
-  char* end = nullptr;
-  const unsigned long v = std::strtoul(rest.c_str(), &end, 10);
-  if (rest.empty() || *end != '\0' || v < 1 || v > 1000000) {
-    *error = "'" + spec + "': seed must be an integer 1..1000000";
-    return false;
-  }
-  *seed = std::uint32_t(v);
-  return true;
-}
-
-bool ParseBroker(const std::string& text, MqttConfig* config, std::string* error) {
-  const auto colon = text.rfind(':');
-  config->host = colon == std::string::npos ? text : text.substr(0, colon);
-  if (colon != std::string::npos) {
-    const std::string port = text.substr(colon + 1);
-    char* end = nullptr;
-    const long p = std::strtol(port.c_str(), &end, 10);
-    if (port.empty() || *end != '\0' || p < 1 || p > 65535) {
-      *error = "--mqtt '" + text + "': the port must be 1..65535";
-      return false;
-    }
-    config->port = int(p);
-  }
-  if (config->host.empty()) {
-    *error = "--mqtt '" + text + "': no host (HOST[:PORT])";
-    return false;
-  }
-  return config->IsValid(error);
-}
-
-void Pacer::WaitFor(double t_sim) const {
-  if (!(pace > 0)) return;
-  const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                               std::chrono::duration<double>(t_sim / pace));
-  std::this_thread::sleep_until(due);
-}
-
-Pacer Pacer::At(double start_at_unix_s, double pace) {
-  Pacer p;
-  p.pace = pace;
-  p.start = std::chrono::steady_clock::now();
-  if (start_at_unix_s > 0) {
-    const double now_unix =
-        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-    p.start += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(start_at_unix_s - now_unix));
-  }
-  return p;
-}
-
 namespace {
 
-/// Messages from the link's thread, taken by the main loop.
-class Inbox {
- public:
-  void Push(const std::string& topic, const std::string& payload) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    items_.emplace_back(topic, payload);
-    cv_.notify_one();
-  }
-  bool Pop(std::pair<std::string, std::string>* item, double timeout_s) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (!cv_.wait_for(lock, std::chrono::duration<double>(timeout_s),
-                      [&] { return !items_.empty(); }))
-      return false;
-    *item = std::move(items_.front());
-    items_.pop_front();
-    return true;
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<std::pair<std::string, std::string>> items_;
-};
-
-std::string TrialJson(const SurveilTrial& r) {
-  char buf[512];
-  std::snprintf(buf, sizeof(buf),
-                "{\"version\": 1, \"seed\": %u, \"handoffs\": %d, \"handoff_error_m\": %.3f, "
-                "\"mean_handoff_error_m\": %.3f, \"first_handoff_t\": %.2f, \"found_t\": %.2f, "
-                "\"time_to_find_s\": %.2f, \"found_right\": %s, \"frames_after\": %d, "
-                "\"in_view\": %.3f, \"on_target\": %.3f, \"hidden_frames\": %d, "
-                "\"hidden_in_view\": %.3f}\n",
-                r.seed, r.handoffs, r.handoff_error_m, r.mean_handoff_error_m, r.first_handoff_t,
-                r.found_t, r.time_to_find_s, r.found_right ? "true" : "false", r.frames_after,
-                r.in_view, r.on_target, r.hidden_frames, r.hidden_in_view);
-  return buf;
-}
-
-void PrintTrial(const SurveilTrial& r) {
-  std::printf(
-      "trial %2u: %2d hand-offs, localisation error %.2f m (mean %.2f), found %s at %.1f s, "
-      "time to find %.1f s, in view %.0f %% / on target %.0f %% of %d frames after; hidden from "
-      "the camera %d frames, in the robot's view in %.0f %% of them\n",
-      r.seed, r.handoffs, r.handoff_error_m, r.mean_handoff_error_m,
-      r.found_t < 0 ? "never" : (r.found_right ? "right" : "WRONG"), r.found_t, r.time_to_find_s,
-      100 * r.in_view, 100 * r.on_target, r.frames_after, r.hidden_frames, 100 * r.hidden_in_view);
-}
+void PrintTrial(const SurveilTrial& r) { std::printf("%s", SurveilTrialLine(r).c_str()); }
 
 bool WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  return bool(f);
+  return WriteTextFile(path.string(), text);
+}
+
+/// A process's log line on stderr: "pptrack WHO: line".
+ProcessLog LogAs(const std::string& who) {
+  return [who](const std::string& line) {
+    std::fprintf(stderr, "pptrack %s: %s\n", who.c_str(), line.c_str());
+  };
 }
 
 struct SurveilArgs {
@@ -159,50 +38,25 @@ struct SurveilArgs {
   int hog_frames = 40;
 };
 
-// One real camera at its own resolution: the station (MOG2 blobs, contact points, Eq. 4 models)
-// on every frame, and OpenCV's HOG people detector on the first frames, the same frames.
+// One real camera at its own resolution: the station and OpenCV's HOG on the same frames.
 int CameraSpeed(const SurveilArgs& a) {
   std::string error;
-  auto seq = ImageSequence::Open(a.video, GreyScaling{}, &error);
-  if (!seq) {
-    std::printf("camera speed: skipped (%s; Debian package opencv-doc has vtest.avi)\n",
-                error.c_str());
-    return 0;
+  CameraSpeedFigures f;
+  if (!MeasureCameraSpeed(a.video, a.hog_frames, &f, &error)) {
+    if (!f.opened) {
+      std::printf("camera speed: skipped (%s; Debian package opencv-doc has vtest.avi)\n",
+                  error.c_str());
+      return 0;
+    }
+    std::cerr << "pptrack bench surveil: " << error << "\n";
+    return 1;
   }
-  cv::setNumThreads(1);           // one core for both, as the issue asks
-  CameraCalibration calibration;  // the identity homography: the same work as a fitted one
-  calibration.name = "video";
-  CameraStation station(calibration, BlobConfig{});
-  HogPeopleDetector hog;
-  std::vector<double> ours, theirs;
-  std::vector<CameraSighting> sightings;
-  cv::Mat frame;
-  int size_w = 0, size_h = 0;
-  for (std::size_t i = 0; i < seq->size(); ++i) {
-    if (!seq->ReadColour(i, &frame, &error)) {
-      std::cerr << "pptrack bench surveil: " << error << "\n";
-      return 1;
-    }
-    size_w = frame.cols, size_h = frame.rows;
-    auto t0 = std::chrono::steady_clock::now();
-    if (!station.Process(double(i) / 10.0, frame, &sightings, &error)) {
-      std::cerr << "pptrack bench surveil: " << error << "\n";
-      return 1;
-    }
-    ours.push_back(MsSince(t0));
-    if (int(i) < a.hog_frames) {
-      t0 = std::chrono::steady_clock::now();
-      const auto boxes = hog.Detect(frame);
-      theirs.push_back(MsSince(t0));
-    }
-  }
-  std::vector<double> ours_first(ours.begin(), ours.begin() + std::ptrdiff_t(theirs.size()));
   std::printf(
       "camera speed on %s (%zu frames %dx%d, one core): station (MOG2 blobs + contact points + "
       "colour models) %.2f ms per frame median = %.0f frames/s; on the first %zu frames %.2f ms "
       "vs OpenCV's HOG people detector %.1f ms (ratio %.3f)\n",
-      a.video.c_str(), ours.size(), size_w, size_h, Median(ours), 1000.0 / Median(ours),
-      theirs.size(), Median(ours_first), Median(theirs), Median(ours_first) / Median(theirs));
+      a.video.c_str(), f.frames, f.width, f.height, f.station_ms, 1000.0 / f.station_ms,
+      f.hog_frames, f.station_first_ms, f.hog_ms, f.station_first_ms / f.hog_ms);
   return 0;
 }
 
@@ -228,7 +82,7 @@ int RunSurveil(const SurveilArgs& a) {
       "per frame: camera + centre %.2f ms, robot %.2f ms (rendering excluded)\n%s: "
       "result.json, frames.csv, strip.png (fixed camera | robot)\n",
       r.fixed_ms, r.robot_ms, a.out.c_str());
-  if (!WriteText(fs::path(a.out) / "result.json", TrialJson(r))) {
+  if (!WriteText(fs::path(a.out) / "result.json", SurveilTrialJson(r))) {
     std::cerr << "pptrack surveil: cannot write " << a.out << "/result.json\n";
     return 1;
   }
@@ -282,36 +136,6 @@ struct ProcessArgs {
   int cameras = 1;
 };
 
-std::unique_ptr<MqttLink> Connect(const std::string& who, const ProcessArgs& a,
-                                  const std::vector<std::string>& topics, Inbox* inbox,
-                                  std::string* error) {
-  MqttConfig config;
-  if (!ParseBroker(a.mqtt, &config, error)) return nullptr;
-  config.client_id = "pptrack-" + who + "-" + std::to_string(::getpid());
-  // A persistent session: while this process is away (the broker restarted, the network
-  // dropped) the broker keeps the QoS 1 messages of its subscriptions for it.
-  config.clean_session = false;
-  auto link = MqttLink::Start(
-      config, [inbox](const std::string& t, const std::string& p) { inbox->Push(t, p); }, error);
-  if (!link) return nullptr;
-  for (const auto& t : topics)
-    if (!link->Subscribe(t, 1, error)) return nullptr;
-  if (!link->WaitConnected(a.connect_s)) {
-    *error = "no broker at " + a.mqtt + " within " + std::to_string(int(a.connect_s)) + " s";
-    return nullptr;
-  }
-  std::fprintf(stderr, "pptrack %s: connected to %s\n", who.c_str(), a.mqtt.c_str());
-  return link;
-}
-
-// Waits until the broker has every QoS 1 message, at most `timeout_s`.
-bool Drain(const MqttLink& link, double timeout_s) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (link.pending() > 0 && std::chrono::steady_clock::now() < until)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  return link.pending() == 0;
-}
-
 int RunCentre(const ProcessArgs& a) {
   std::string error;
   if (a.cameras < 1 || !(a.idle_s > 0) || !(a.connect_s > 0)) {
@@ -337,69 +161,23 @@ int RunCentre(const ProcessArgs& a) {
     }
   }
   Inbox inbox;
-  auto link = Connect("centre", a, {MqttTopics::kDetections, MqttTopics::kTags}, &inbox, &error);
+  auto link =
+      ConnectProcess("centre", a.mqtt, a.connect_s, {MqttTopics::kDetections, MqttTopics::kTags},
+                     &inbox, LogAs("centre"), &error);
   if (!link) {
     std::cerr << "pptrack centre: " << error << "\n";
     return 1;
   }
   ControlCentre centre{CentreConfig{}};
-  // One instant = every camera's message of one frame (or a later frame arriving first).
-  std::map<long long, std::pair<double, std::vector<SightingsMessage>>> frames;
-  int messages = 0, dropped = 0, handoffs = 0;
-  auto decide = [&](double t, const std::vector<SightingsMessage>& ms) {
-    std::vector<CameraSighting> all;
-    for (const auto& m : ms) all.insert(all.end(), m.sightings.begin(), m.sightings.end());
-    const auto h = centre.Update(t, all, TagsAt(tags, t, 1.5));
-    if (!h) return;
-    std::string e;
-    if (!link->Publish(MqttTopics::kHandOff, HandOffToJson(*h), 1, &e))
-      std::fprintf(stderr, "pptrack centre: hand-off kept for later: %s\n", e.c_str());
-    ++handoffs;
-    std::fprintf(stderr, "pptrack centre: hand-off t=%.1f s at (%.2f, %.2f)\n", h->t, h->xy.x(),
-                 h->xy.y());
-  };
-  std::pair<std::string, std::string> item;
-  while (inbox.Pop(&item, messages ? a.idle_s : a.connect_s + a.idle_s + 60)) {
-    std::string e;
-    if (item.first == MqttTopics::kTags) {
-      TagFix f;
-      if (!TagFixFromJson(item.second, &f, &e)) {
-        ++dropped;
-        std::fprintf(stderr, "pptrack centre: dropped a message on %s: %s\n", item.first.c_str(),
-                     e.c_str());
-        continue;
-      }
-      auto at = std::upper_bound(tags.begin(), tags.end(), f.t,
-                                 [](double t, const TagFix& x) { return t < x.t; });
-      tags.insert(at, f);
-      continue;
-    }
-    SightingsMessage m;
-    if (!SightingsFromJson(item.second, &m, &e)) {
-      ++dropped;
-      std::fprintf(stderr, "pptrack centre: dropped a message on %s: %s\n", item.first.c_str(),
-                   e.c_str());
-      continue;
-    }
-    ++messages;
-    auto& slot = frames[m.frame];
-    slot.first = m.t;
-    slot.second.push_back(std::move(m));
-    // Complete frames, and older frames once a later one is complete, in order.
-    while (!frames.empty()) {
-      auto first = frames.begin();
-      const bool complete = int(first->second.second.size()) >= a.cameras;
-      const bool overtaken =
-          frames.size() > 1 && int(std::prev(frames.end())->second.second.size()) >= a.cameras;
-      if (!complete && !overtaken) break;
-      decide(first->second.first, first->second.second);
-      frames.erase(first);
-    }
-  }
-  for (const auto& [frame, slot] : frames) decide(slot.first, slot.second);
-  const bool delivered = Drain(*link, 5.0);
+  CentreProcessOptions options;
+  options.cameras = a.cameras;
+  options.idle_s = a.idle_s;
+  options.first_wait_s = a.connect_s + a.idle_s + 60;
+  const CentreProcessSummary s =
+      RunCentreProcess(centre, std::move(tags), inbox, *link, options, LogAs("centre"));
+  const bool delivered = DrainLink(*link, 5.0);
   std::printf("centre: %d detection messages, %d dropped, %d hand-offs%s; %d reconnects\n",
-              messages, dropped, handoffs, delivered ? "" : " (NOT all acknowledged)",
+              s.messages, s.dropped, s.handoffs, delivered ? "" : " (NOT all acknowledged)",
               link->reconnects());
   return delivered ? 0 : 1;
 }
@@ -426,53 +204,14 @@ int RunRobot(const ProcessArgs& a) {
     return 1;
   }
   Inbox inbox;
-  auto link = Connect("robot", a, {MqttTopics::kHandOff}, &inbox, &error);
+  auto link = ConnectProcess("robot", a.mqtt, a.connect_s, {MqttTopics::kHandOff}, &inbox,
+                             LogAs("robot"), &error);
   if (!link) {
     std::cerr << "pptrack robot: " << error << "\n";
     return 1;
   }
-  const Pacer pacer = Pacer::At(a.start_at, a.pace);
-  int dropped = 0, duplicates = 0;
-  std::deque<HandOff> due;
-  for (int f = 0; f < scene.frames; ++f) {
-    const double t = f / scene.fps;
-    pacer.WaitFor(t);
-    std::pair<std::string, std::string> item;
-    while (inbox.Pop(&item, 0.0)) {
-      HandOff h;
-      std::string e;
-      if (!HandOffFromJson(item.second, &h, &e)) {
-        ++dropped;
-        std::fprintf(stderr, "pptrack robot: dropped a message on %s: %s\n", item.first.c_str(),
-                     e.c_str());
-        continue;
-      }
-      due.push_back(h);
-    }
-    // A hand-off from the robot's future (the camera's clock ahead of this one) waits until its
-    // time: the robot acts on what the centre knew by now, as in one process.
-    std::stable_sort(due.begin(), due.end(),
-                     [](const HandOff& x, const HandOff& y) { return x.t < y.t; });
-    while (!due.empty() && due.front().t <= t + 1e-6) {
-      if (!run->Receive(due.front(), t)) {
-        ++duplicates;
-        std::fprintf(stderr, "pptrack robot: hand-off t=%.1f s received again, ignored\n",
-                     due.front().t);
-      }
-      due.pop_front();
-    }
-    const RobotStep step = run->Frame(t);
-    if (f % 10 == 0) {
-      char status[256];
-      std::snprintf(status, sizeof(status),
-                    "{\"version\": 1, \"t\": %.2f, \"phase\": \"%s\", \"x\": %.3f, \"y\": %.3f, "
-                    "\"yaw\": %.3f}",
-                    t, RobotPhaseName(step.phase), run->pose().position.x(),
-                    run->pose().position.y(), run->pose().yaw);
-      std::string e;
-      link->Publish(MqttTopics::kRobotStatus, status, 0, &e);  // QoS 0: the next one will come
-    }
-  }
+  const RobotProcessSummary s =
+      RunRobotProcess(*run, scene, inbox, *link, Pacer::At(a.start_at, a.pace), LogAs("robot"));
   SurveilTrial r;
   if (!run->Finish(&r, &error)) {
     std::cerr << "pptrack robot: " << error << "\n";
@@ -482,8 +221,8 @@ int RunRobot(const ProcessArgs& a) {
   std::printf(
       "robot: %d messages dropped, %d duplicate hand-offs ignored; %d reconnects; %s: "
       "result.json, frames.csv\n",
-      dropped, duplicates, link->reconnects(), a.out.c_str());
-  if (!WriteText(fs::path(a.out) / "result.json", TrialJson(r))) {
+      s.dropped, s.duplicates, link->reconnects(), a.out.c_str());
+  if (!WriteText(fs::path(a.out) / "result.json", SurveilTrialJson(r))) {
     std::cerr << "pptrack robot: cannot write " << a.out << "/result.json\n";
     return 1;
   }
@@ -507,33 +246,20 @@ int RunFixedCamSim(const std::string& source, const std::string& mqtt, double pa
     std::cerr << "pptrack fixedcam: " << error << "\n";
     return 1;
   }
-  std::vector<CameraSighting> sightings;
-  ProcessArgs a;
-  a.mqtt = mqtt;
   std::unique_ptr<MqttLink> link;
   Inbox inbox;
-  if (!mqtt.empty() && !(link = Connect("fixedcam", a, {}, &inbox, &error))) {
+  if (!mqtt.empty() && !(link = ConnectProcess("fixedcam", mqtt, ProcessArgs{}.connect_s, {},
+                                               &inbox, LogAs("fixedcam"), &error))) {
     std::cerr << "pptrack fixedcam: " << error << "\n";
     return 1;
   }
-  const Pacer pacer = Pacer::At(start_at, pace);
-  const int n = frames ? std::min(frames, scene.frames) : scene.frames;
-  int total = 0, unsent = 0;
-  for (int f = 0; f < n; ++f) {
-    const double t = f / scene.fps;
-    const cv::Mat view = RenderFixedCamera(scene, t);
-    pacer.WaitFor(t);
-    if (!camera.Process(t, view, &sightings, &error)) {
-      std::cerr << "pptrack fixedcam: frame " << f << ": " << error << "\n";
-      return 1;
-    }
-    total += int(sightings.size());
-    if (link) {
-      SightingsMessage m{camera.name(), f, t, sightings};
-      std::string e;
-      unsent += !link->Publish(MqttTopics::kDetections, SightingsToJson(m), 0, &e);
-    }
+  FixedCamProcessSummary sum;
+  if (!RunFixedCamProcess(scene, camera, link.get(), Pacer::At(start_at, pace), frames, &sum,
+                          &error)) {
+    std::cerr << "pptrack fixedcam: " << error << "\n";
+    return 1;
   }
+  const int n = sum.frames, total = sum.sightings, unsent = sum.unsent;
   std::string where;
   if (link) where = ", published on " + mqtt;
   if (unsent) where += " (" + std::to_string(unsent) + " not sent: the broker was away)";

@@ -13,8 +13,10 @@
 
 #include "people/mean_shift.hpp"
 #include "people/thermal_detect.hpp"
+#include "pipeline/bench/thermal_eval.hpp"
 #include "pipeline/io/image_sequence.hpp"
 #include "pipeline/plugins/thermal_plugin.hpp"
+#include "pipeline/report/image_outputs.hpp"
 #include "pipeline/sim/pose_synth.hpp"
 #include "pipeline/sim/thermal_synth.hpp"
 #include "tools/cli_common.hpp"
@@ -35,11 +37,6 @@ struct ThermalArgs {
   // thermal detect
   std::string detector = "both", cascade;
   WarmRegionConfig warm;
-};
-
-struct Tracked {
-  std::vector<MeanShiftResult> frames;  // frame 0: the initial box, distance 0
-  double ms_per_frame = 0;
 };
 
 // The user's settings: the grey range and the first box (empty when not given). False + *error
@@ -65,68 +62,6 @@ bool ParseSettings(const ThermalArgs& a, GreyScaling* scaling, std::optional<Ima
   return a.tracker.IsValid(error);
 }
 
-// Runs one tracker per config over the sequence, reading each frame once.
-bool TrackAll(ImageSequence* seq, const std::vector<MeanShiftConfig>& configs, const ImageBox& init,
-              std::vector<Tracked>* out, std::string* error) {
-  std::vector<MeanShiftTracker> trackers(configs.begin(), configs.end());
-  out->assign(configs.size(), Tracked{});
-  cv::Mat grey;
-  if (!seq->Read(0, &grey, error)) return false;
-  MeanShiftResult first;
-  first.box = init, first.rho = 1, first.distance = 0;
-  for (std::size_t k = 0; k < trackers.size(); ++k) {
-    if (!trackers[k].Init(grey, init, error)) return false;
-    (*out)[k].frames = {first};
-  }
-  for (std::size_t i = 1; i < seq->size(); ++i) {
-    if (!seq->Read(i, &grey, error)) return false;
-    for (std::size_t k = 0; k < trackers.size(); ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      (*out)[k].frames.push_back(trackers[k].Track(grey));
-      (*out)[k].ms_per_frame += MsSince(t0) / double(seq->size() - 1);
-    }
-  }
-  return true;
-}
-
-// Up to 8 frames evenly spread: the track's box in green (red once lost), the truth in white,
-// while searching the people found in yellow with their pose's name.
-bool WriteStrip(ImageSequence* seq, const std::vector<ImageResult>& results,
-                const std::string& path, std::string* error) {
-  const std::size_t n = std::min<std::size_t>(8, seq->size());
-  std::vector<cv::Mat> tiles;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = n == 1 ? 0 : k * (seq->size() - 1) / (n - 1);
-    cv::Mat grey, tile;
-    if (!seq->Read(i, &grey, error)) return false;
-    cv::cvtColor(grey, tile, cv::COLOR_GRAY2BGR);
-    auto rect = [](const ImageBox& b) { return cv::Rect2f(b.x, b.y, b.width, b.height); };
-    if (!seq->truth().empty()) cv::rectangle(tile, rect(seq->truth()[i]), {255, 255, 255}, 1);
-    const ImageResult& r = results[i];
-    for (const ImageDetection& d : r.detections) {
-      cv::rectangle(tile, rect(d.box), {0, 230, 230}, 1);
-      cv::putText(tile, d.label, {int(d.box.x), int(d.box.y) - 3}, cv::FONT_HERSHEY_SIMPLEX, 0.35,
-                  {0, 230, 230}, 1);
-    }
-    char label[64];
-    std::snprintf(label, sizeof(label), "#%zu %s", i + 1, r.state.c_str());
-    for (const ImageTrack& t : r.tracks) {
-      cv::rectangle(tile, rect(t.box), t.lost ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 220, 0), 2);
-      std::snprintf(label, sizeof(label), "#%zu d=%.2f", i + 1, t.distance);
-    }
-    cv::putText(tile, label, {4, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 220, 255}, 1);
-    if (!tiles.empty() && tile.size() != tiles[0].size()) cv::resize(tile, tile, tiles[0].size());
-    tiles.push_back(tile);
-  }
-  cv::Mat strip;
-  cv::hconcat(tiles, strip);
-  if (!cv::imwrite(path, strip)) {
-    *error = path + ": cannot write";
-    return false;
-  }
-  return true;
-}
-
 int RunSynth(const ThermalArgs& a) {
   ThermalCondition c;
   const bool lock_on = a.condition == "lockon";
@@ -136,19 +71,8 @@ int RunSynth(const ThermalArgs& a) {
   }
   const ThermalSequence s =
       lock_on ? MakeLockOnSequence(a.seed, a.frames) : MakeThermalSequence(c, a.seed, a.frames);
-  std::error_code ec;
-  fs::create_directories(fs::path(a.out) / "img", ec);
   std::string error;
-  for (std::size_t i = 0; i < s.frames.size(); ++i) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "%08zu.png", i + 1);
-    if (!cv::imwrite((fs::path(a.out) / "img" / name).string(), s.frames[i])) {
-      std::cerr << "pptrack thermal synth: " << a.out << ": cannot write there\n";
-      return 1;
-    }
-  }
-  if (!WriteGroundTruthRects((fs::path(a.out) / "groundtruth_rect.txt").string(), s.truth,
-                             &error)) {
+  if (!WriteImageSequence(a.out, s.frames, s.truth, &error)) {
     std::cerr << "pptrack thermal synth: " << error << "\n";
     return 1;
   }
@@ -220,7 +144,8 @@ int RunTrack(const ThermalArgs& a) {
   ThermalPlugin plugin(pc, &poses);
   SequenceImages frames(*seq, false);
   ImageResults kept;
-  const ImageRunSummary run = RunImageBranch(frames, plugin, {&kept});
+  TrackStripSink strip(seq->size(), seq->truth());
+  const ImageRunSummary run = RunImageBranch(frames, plugin, {&kept, &strip});
   if (run.failure == ImageRunSummary::Failure::kRead) {
     std::cerr << "pptrack thermal track: " << run.error << " (frames before it are not written)\n";
     return 1;
@@ -230,48 +155,27 @@ int RunTrack(const ThermalArgs& a) {
     return 1;
   }
   const std::vector<ImageResult>& results = kept.results;
-  const double ms = run.plugin_ms;
   std::error_code ec;
   fs::create_directories(a.out, ec);
-  std::ofstream csv(fs::path(a.out) / "boxes.csv");
-  csv << "frame,x,y,w,h,distance,lost,state\n";
-  int lost = 0, tracked = 0, first_lock = -1, hits = 0;
-  double mae = 0;
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const ImageResult& r = results[i];
-    csv << i + 1 << ',';
-    if (r.tracks.empty()) {
-      csv << ",,,,,," << r.state << '\n';
-      continue;
-    }
-    const ImageTrack& t = r.tracks[0];
-    csv << t.box.x << ',' << t.box.y << ',' << t.box.width << ',' << t.box.height << ','
-        << t.distance << ',' << int(t.lost) << ',' << r.state << '\n';
-    lost += t.lost;
-    ++tracked;
-    if (first_lock < 0) first_lock = int(i);
-    if (!seq->truth().empty()) {
-      mae += BoxError(seq->truth()[i], t.box);
-      hits += IntersectionOverUnion(seq->truth()[i], t.box) >= 0.5;
-    }
-  }
-  if (!csv || !WriteStrip(seq.get(), results, (fs::path(a.out) / "strip.png").string(), &error)) {
-    std::cerr << "pptrack thermal track: " << (error.empty() ? a.out + ": cannot write" : error)
-              << "\n";
+  TrackBoxStats st;
+  if (!WriteTrackBoxes((fs::path(a.out) / "boxes.csv").string(), results, seq->truth(), &st,
+                       &error) ||
+      !strip.Write((fs::path(a.out) / "strip.png").string(), &error)) {
+    std::cerr << "pptrack thermal track: " << error << "\n";
     return 1;
   }
   std::printf(
       "thermal track: %zu frames, %s tracker, locked on at frame %d (%d lock-ons), tracked in %d, "
       "lost in %d, %.3f ms per frame (one core); %s: boxes.csv (frame,x,y,w,h,d(y),lost,state), "
       "strip.png\n",
-      results.size(), a.single_feature ? "single-feature" : "multi-feature", first_lock + 1,
-      plugin.lock_count(), tracked, lost, ms / double(std::max<std::size_t>(1, results.size())),
-      a.out.c_str());
-  if (!seq->truth().empty() && tracked > 0)
+      results.size(), a.single_feature ? "single-feature" : "multi-feature", st.first_lock + 1,
+      plugin.lock_count(), st.tracked, st.lost,
+      run.plugin_ms / double(std::max<std::size_t>(1, results.size())), a.out.c_str());
+  if (!seq->truth().empty() && st.tracked > 0)
     std::printf(
         "against the ground truth, over the tracked frames: MAE %.2f px (Eq. 31), IoU >= "
         "0.5 in %d of %d\n",
-        mae / tracked, hits, tracked);
+        st.mae_px, st.iou_hits, st.tracked);
   return 0;
 }
 
@@ -287,13 +191,13 @@ int RunEval(const ThermalArgs& a) {
   if (seq && seq->truth().empty()) error = a.seq + ": no groundtruth_rect.txt to evaluate against";
   MeanShiftConfig m = a.tracker, s = a.tracker;
   m.edge_feature = true, s.edge_feature = false;
-  std::vector<Tracked> runs;
+  std::vector<TrackerRun> runs;
   if (!seq || seq->truth().empty() ||
-      !TrackAll(seq.get(), {m, s}, seq->truth()[0], &runs, &error)) {
+      !TrackWithEach(*seq, {m, s}, seq->truth()[0], &runs, &error)) {
     std::cerr << "pptrack thermal eval: " << error << "\n";
     return 1;
   }
-  const Tracked &multi = runs[0], &single = runs[1];
+  const TrackerRun &multi = runs[0], &single = runs[1];
   std::printf("thermal eval: %s, %zu frames; error of Eq. (31) [px] against the ground truth\n",
               a.seq.c_str(), seq->size());
   std::printf("%7s %14s %15s\n", "frame", "multi-feature", "single-feature");
@@ -346,59 +250,18 @@ int RunDetect(const ThermalArgs& a) {
   }
   std::error_code ec;
   fs::create_directories(a.out, ec);
-  std::ofstream csv(fs::path(a.out) / "detections.csv");
-  csv << "frame,detector,x,y,w,h\n";
-  DetectionScore warm_score, cascade_score;
-  double warm_ms = 0, cascade_ms = 0;
-  int truths = 0;
-  std::vector<cv::Mat> tiles;
-  for (std::size_t i = 0; i < seq->size(); ++i) {
-    cv::Mat grey;
-    if (!seq->Read(i, &grey, &error)) {
-      std::cerr << "pptrack thermal detect: " << error << "\n";
-      return 1;
-    }
-    const std::string stem = fs::path(seq->file(i)).stem().string();
-    std::vector<ImageBox> truth, warm, cas;
-    if (scored && !ReadVocBoxes((notes / (stem + ".xml")).string(), "person", &truth, &error)) {
-      std::cerr << "pptrack thermal detect: " << error << "\n";
-      return 1;
-    }
-    truths += int(truth.size());
-    if (use_warm) {
-      const auto t0 = std::chrono::steady_clock::now();
-      warm = DetectWarmRegions(grey, a.warm);
-      warm_ms += MsSince(t0);
-      warm_score += ScoreDetections(truth, warm);
-    }
-    if (use_cascade) {
-      const auto t0 = std::chrono::steady_clock::now();
-      cas = cascade->Detect(grey);
-      cascade_ms += MsSince(t0);
-      cascade_score += ScoreDetections(truth, cas);
-    }
-    for (const auto* set : {&warm, &cas})
-      for (const ImageBox& b : *set)
-        csv << stem << ',' << (set == &warm ? "warm" : "cascade") << ',' << b.x << ',' << b.y << ','
-            << b.width << ',' << b.height << '\n';
-    if (tiles.size() < 6) {  // the first frames: truth white, warm green, cascade orange
-      cv::Mat tile;
-      cv::cvtColor(grey, tile, cv::COLOR_GRAY2BGR);
-      auto rect = [](const ImageBox& b) { return cv::Rect2f(b.x, b.y, b.width, b.height); };
-      for (const ImageBox& b : truth) cv::rectangle(tile, rect(b), {255, 255, 255}, 2);
-      for (const ImageBox& b : warm) cv::rectangle(tile, rect(b), {0, 220, 0}, 3);
-      for (const ImageBox& b : cas) cv::rectangle(tile, rect(b), {0, 140, 255}, 3);
-      cv::resize(tile, tile, cv::Size(480, tile.rows * 480 / std::max(1, tile.cols)));
-      if (!tiles.empty() && tile.size() != tiles[0].size()) cv::resize(tile, tile, tiles[0].size());
-      tiles.push_back(tile);
-    }
-  }
-  cv::Mat strip;
-  cv::hconcat(tiles, strip);
-  if (!csv || !cv::imwrite((fs::path(a.out) / "strip.png").string(), strip)) {
-    std::cerr << "pptrack thermal detect: " << a.out << ": cannot write\n";
+  ThermalDetectOptions options;
+  options.warm = use_warm;
+  options.warm_config = a.warm;
+  options.cascade = cascade.get();
+  if (scored) options.annotations_dir = notes.string();
+  ThermalDetectResult d;
+  if (!RunThermalDetectors(*seq, options, (fs::path(a.out) / "detections.csv").string(),
+                           (fs::path(a.out) / "strip.png").string(), &d, &error)) {
+    std::cerr << "pptrack thermal detect: " << error << "\n";
     return 1;
   }
+  const int truths = d.truths;
   const double n = double(seq->size());
   std::printf("thermal detect: %zu frames of %s%s\n", seq->size(), frames.string().c_str(),
               scored ? (", " + std::to_string(truths) + " people in the annotations").c_str()
@@ -413,8 +276,8 @@ int RunDetect(const ThermalArgs& a) {
       std::printf("%-9s %9s %7s %5s %5d %5s %10.1f\n", name, "-", "-", "-", s.false_positives, "-",
                   ms / n);
   };
-  if (use_warm) row("warm", warm_score, warm_ms);
-  if (use_cascade) row("cascade", cascade_score, cascade_ms);
+  if (use_warm) row("warm", d.warm, d.warm_ms);
+  if (use_cascade) row("cascade", d.cascade, d.cascade_ms);
   std::printf("(IoU >= 0.5, one core); %s: detections.csv, strip.png\n", a.out.c_str());
   return 0;
 }

@@ -9,9 +9,9 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <random>
 
 #include "mapping/navigation.hpp"
+#include "pipeline/bench/tracker_bench.hpp"
 #include "pipeline/io/tum_source.hpp"
 #include "pipeline/open_source.hpp"
 #include "pipeline/people_tracking.hpp"
@@ -216,58 +216,17 @@ struct TrackerBenchArgs {
   int frames = 10000;
 };
 
-double RssMb() {
-  std::ifstream statm("/proc/self/statm");
-  long pages = 0, resident = 0;
-  statm >> pages >> resident;
-  return resident * 4096.0 / (1024.0 * 1024.0);
-}
-
 int RunTrackerBench(const TrackerBenchArgs& a) {
   if (a.people < 1 || a.particles < 2 || a.frames < 10) {
     std::cerr << "pptrack bench tracker: need --people >= 1, --particles >= 2, --frames >= 10\n";
     return 2;
   }
-  TrackerConfig cfg;
-  cfg.filter.particles = a.particles;
-  Tracker tracker(cfg);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  std::normal_distribution<float> noise(0.0f, 0.03f);
-  // People walking in circles of their own, far enough apart to stay distinct.
-  std::vector<TrackDetection> dets(a.people);
-  for (int i = 0; i < a.people; ++i) {
-    ColorHistogram h;
-    h.bins[i % ColorHistogram::kBins] = 1;
-    h.mass = 1;
-    dets[i].color = h;
-    dets[i].rho_hog = 0.7;
-  }
-  const Tracker::Probe no = [](const Eigen::Vector2f&) { return false; };
-  const Tracker::Probe yes = [](const Eigen::Vector2f&) { return true; };
-  std::vector<double> ms;
-  double rss_at_1000 = 0;
-  std::size_t live = 0;
-  for (int k = 0; k < a.frames; ++k) {
-    const double t = k / 30.0;
-    for (int i = 0; i < a.people; ++i) {
-      const float phase = float(t) * 0.3f + i;
-      dets[i].position = {2.0f * i + std::cos(phase) + noise(rng), std::sin(phase) + noise(rng)};
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    const TrackerFrame f = tracker.Update(t, dets, no, yes);
-    ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    live = f.tracks.size();
-    if (k == 1000) rss_at_1000 = RssMb();
-  }
-  std::sort(ms.begin(), ms.end());
+  const TrackerBenchFigures f = MeasureTrackerUpdates(a.people, a.particles, a.frames);
   std::printf("tracker update, %d people, %d particles each, %d frames (one core):\n", a.people,
               a.particles, a.frames);
-  std::printf("  ms per update: median %.3f, 99th percentile %.3f\n", ms[ms.size() / 2],
-              ms[ms.size() * 99 / 100]);
+  std::printf("  ms per update: median %.3f, 99th percentile %.3f\n", f.median_ms, f.p99_ms);
   std::printf("  live tracks at the end: %zu; RSS after 1000 frames %.1f MB, at the end %.1f MB\n",
-              live, rss_at_1000, RssMb());
+              f.live_tracks, f.rss_mb_at_1000, f.rss_mb_end);
   return 0;
 }
 
@@ -307,62 +266,17 @@ int RunSoak(const SoakArgs& a) {
   // Growth is judged from the end of the first minute (30 fps), or of the first third of a
   // shorter run, when start-up allocations are over.
   const int reference = std::min(30 * 60, a.frames / 3);
-  /// Samples memory, live tracks and time per frame as the run goes (soak.csv).
-  class Sampler final : public RunSink {
-   public:
-    Sampler(const SoakArgs& a, int reference, std::ofstream& csv)
-        : a_(a), reference_(reference), csv_(csv) {}
-    bool Add(const RunFrame& rf, std::string*) override {
-      const Frame& f = *rf.frame;
-      const TrackingResult& r = *rf.result;
-      const auto now = std::chrono::steady_clock::now();
-      const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
-      last_ = now;
-      window_ms_ += ms;
-      total_ms += ms;
-      ++window_;
-      ++frames;
-      int confirmed = 0, in_view = 0, present = 0;
-      for (const TrackReport& tr : r.tracks.tracks)
-        confirmed += tr.state == TrackState::kConfirmed || tr.state == TrackState::kOccluded;
-      if (rf.truth) {
-        present = int(rf.truth->size());
-        for (const GroundTruth& g : *rf.truth) in_view += g.visible_fraction >= 0.25f;
-      }
-      const int live = int(r.tracks.tracks.size());
-      max_live = std::max(max_live, live);
-      max_excess = std::max(max_excess, live - present);
-      present_max = std::max(present_max, present);
-      const double rss = RssMb();
-      peak = std::max(peak, rss);
-      if (f.index + 1 == reference_) at_minute = rss;
-      last_rss = rss;
-      if ((f.index + 1) % a_.every == 0 || f.index + 1 == a_.frames) {
-        std::printf("%8d %8.1f %8.1f %6d %10d %8d %8d %9.1f\n", f.index + 1, f.stamp_s, rss, live,
-                    confirmed, present, in_view, window_ms_ / window_);
-        std::fflush(stdout);
-        char row[160];
-        std::snprintf(row, sizeof(row), "%d,%.3f,%.1f,%d,%d,%d,%d,%.2f\n", f.index + 1, f.stamp_s,
-                      rss, live, confirmed, present, in_view, window_ms_ / window_);
-        csv_ << row << std::flush;
-        window_ = 0;
-        window_ms_ = 0;
-      }
-      return true;
-    }
-    double peak = 0, at_minute = 0, last_rss = 0, total_ms = 0;
-    int max_live = 0, max_excess = -1000, frames = 0, present_max = 0;
-
-   private:
-    const SoakArgs& a_;
-    const int reference_;
-    std::ofstream& csv_;
-    double window_ms_ = 0;
-    int window_ = 0;
-    std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-  } sampler(a, reference, csv);
+  SoakSampler sampler(a.every, a.frames, reference, [&csv](const SoakSample& s) {
+    std::printf("%8d %8.1f %8.1f %6d %10d %8d %8d %9.1f\n", s.frame, s.t, s.rss_mb, s.live,
+                s.confirmed, s.present, s.in_view, s.ms_per_frame);
+    std::fflush(stdout);
+    char row[160];
+    std::snprintf(row, sizeof(row), "%d,%.3f,%.1f,%d,%d,%d,%d,%.2f\n", s.frame, s.t, s.rss_mb,
+                  s.live, s.confirmed, s.present, s.in_view, s.ms_per_frame);
+    csv << row << std::flush;
+  });
   const int code = RunTrack(t, {&sampler});
-  const double peak = sampler.peak, at_minute = sampler.at_minute, last_rss = sampler.last_rss,
+  const double peak = sampler.peak_mb, at_minute = sampler.reference_mb, last_rss = sampler.last_mb,
                total_ms = sampler.total_ms;
   const int max_live = sampler.max_live, max_excess = sampler.max_excess, frames = sampler.frames,
             present_max = sampler.present_max;

@@ -1,5 +1,5 @@
 // The one translation unit that instantiates PCL's people app (heavy templates).
-#include "tools/pcl_reference.hpp"
+#include "pipeline/bench/pcl_reference.hpp"
 
 #include <pcl/console/print.h>
 #include <pcl/people/ground_based_people_detection_app.h>

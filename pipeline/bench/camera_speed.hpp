@@ -1,0 +1,38 @@
+#pragma once
+/// @file One real camera at its own resolution (`pptrack bench surveil`): the camera station
+/// (MOG2 blobs, contact points, Eq. 4 colour models) on every frame, and OpenCV's HOG people
+/// detector on the first frames, the same frames, on one core.
+#include <cstddef>
+#include <string>
+
+#include "people/fixed_camera_detect.hpp"
+#include "people/thermal_detect.hpp"
+
+namespace pptrack {
+
+struct CameraSpeedFigures {
+  bool opened = false;  ///< the video could be opened (else the figures were skipped)
+  std::size_t frames = 0, hog_frames = 0;
+  int width = 0, height = 0;
+  double station_ms = 0;        ///< median over every frame
+  double station_first_ms = 0;  ///< median over the frames HOG was timed on
+  double hog_ms = 0;            ///< OpenCV's HOG people detector, median
+};
+
+/// @brief false + *error when `video` cannot be opened or read.
+bool MeasureCameraSpeed(const std::string& video, int hog_frames, CameraSpeedFigures* figures,
+                        std::string* error);
+
+/// @brief MOG2 blobs and OpenCV's HOG people detector (on the frame scaled by `hog_scale`)
+/// scored against a MOT sequence's pedestrians (`mot_dir`/img1, `mot_dir`/gt/gt.txt) at IoU >= 0.5;
+/// times summed over the frames [ms] (`pptrack fixedcam eval`).
+struct FixedCamEvalResult {
+  std::size_t frames = 0;
+  int people = 0;
+  DetectionScore blobs, hog;
+  double blob_ms = 0, hog_ms = 0;
+};
+bool EvaluateFixedCamDetectors(const std::string& mot_dir, const BlobConfig& blobs,
+                               double hog_scale, FixedCamEvalResult* result, std::string* error);
+
+}  // namespace pptrack

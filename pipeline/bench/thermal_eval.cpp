@@ -1,0 +1,199 @@
+#include "pipeline/bench/thermal_eval.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/sim/thermal_synth.hpp"
+#include "pipeline/stats.hpp"
+#include "pipeline/timing.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pptrack {
+namespace {
+
+struct Candidate {
+  std::string name;
+  // Makes a fresh tracker: init(first frame, box) then track(frame) → box.
+  std::function<std::function<ImageBox(const cv::Mat&)>(const cv::Mat&, const ImageBox&)> make;
+};
+
+std::vector<Candidate> Candidates() {
+  std::vector<Candidate> c;
+  for (bool edges : {true, false}) {
+    c.push_back({std::string("pptrack mean shift, ") + (edges ? "multi-feature" : "single-feature"),
+                 [edges](const cv::Mat& g, const ImageBox& b) {
+                   MeanShiftConfig cfg;
+                   cfg.edge_feature = edges;
+                   auto t = std::make_shared<MeanShiftTracker>(cfg);
+                   std::string e;
+                   t->Init(g, b, &e);
+                   return std::function<ImageBox(const cv::Mat&)>(
+                       [t](const cv::Mat& f) { return t->Track(f).box; });
+                 }});
+  }
+  for (auto method :
+       {OpenCvHistogramTracker::Method::kMeanShift, OpenCvHistogramTracker::Method::kCamShift})
+    for (bool edges : {true, false}) {
+      const std::string name =
+          std::string(method == OpenCvHistogramTracker::Method::kMeanShift ? "cv::meanShift, "
+                                                                           : "cv::CamShift, ") +
+          (edges ? "multi-feature" : "single-feature");
+      c.push_back({name, [edges, method](const cv::Mat& g, const ImageBox& b) {
+                     MeanShiftConfig cfg;
+                     cfg.edge_feature = edges;
+                     auto t = std::make_shared<OpenCvHistogramTracker>(cfg, method);
+                     std::string e;
+                     t->Init(g, b, &e);
+                     return std::function<ImageBox(const cv::Mat&)>(
+                         [t](const cv::Mat& f) { return t->Track(f); });
+                   }});
+    }
+  return c;
+}
+
+}  // namespace
+
+bool TrackWithEach(ImageSequence& seq, const std::vector<MeanShiftConfig>& configs,
+                   const ImageBox& init, std::vector<TrackerRun>* out, std::string* error) {
+  std::vector<MeanShiftTracker> trackers(configs.begin(), configs.end());
+  out->assign(configs.size(), TrackerRun{});
+  cv::Mat grey;
+  if (!seq.Read(0, &grey, error)) return false;
+  MeanShiftResult first;
+  first.box = init, first.rho = 1, first.distance = 0;
+  for (std::size_t k = 0; k < trackers.size(); ++k) {
+    if (!trackers[k].Init(grey, init, error)) return false;
+    (*out)[k].frames = {first};
+  }
+  for (std::size_t i = 1; i < seq.size(); ++i) {
+    if (!seq.Read(i, &grey, error)) return false;
+    for (std::size_t k = 0; k < trackers.size(); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      (*out)[k].frames.push_back(trackers[k].Track(grey));
+      (*out)[k].ms_per_frame += MsSince(t0) / double(seq.size() - 1);
+    }
+  }
+  return true;
+}
+
+bool RunThermalDetectors(ImageSequence& seq, const ThermalDetectOptions& o,
+                         const std::string& csv_path, const std::string& strip_path,
+                         ThermalDetectResult* result, std::string* error) {
+  std::ofstream csv(csv_path);
+  csv << "frame,detector,x,y,w,h\n";
+  ThermalDetectResult& r = *result;
+  const bool scored = !o.annotations_dir.empty();
+  std::vector<cv::Mat> tiles;
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    cv::Mat grey;
+    if (!seq.Read(i, &grey, error)) return false;
+    const std::string stem = fs::path(seq.file(i)).stem().string();
+    std::vector<ImageBox> truth, warm, cas;
+    if (scored && !ReadVocBoxes((fs::path(o.annotations_dir) / (stem + ".xml")).string(), "person",
+                                &truth, error))
+      return false;
+    r.truths += int(truth.size());
+    if (o.warm) {
+      const auto t0 = std::chrono::steady_clock::now();
+      warm = DetectWarmRegions(grey, o.warm_config);
+      r.warm_ms += MsSince(t0);
+      r.warm += ScoreDetections(truth, warm);
+    }
+    if (o.cascade) {
+      const auto t0 = std::chrono::steady_clock::now();
+      cas = o.cascade->Detect(grey);
+      r.cascade_ms += MsSince(t0);
+      r.cascade += ScoreDetections(truth, cas);
+    }
+    for (const auto* set : {&warm, &cas})
+      for (const ImageBox& b : *set)
+        csv << stem << ',' << (set == &warm ? "warm" : "cascade") << ',' << b.x << ',' << b.y << ','
+            << b.width << ',' << b.height << '\n';
+    if (tiles.size() < 6) {  // the first frames: truth white, warm green, cascade orange
+      cv::Mat tile;
+      cv::cvtColor(grey, tile, cv::COLOR_GRAY2BGR);
+      auto rect = [](const ImageBox& b) { return cv::Rect2f(b.x, b.y, b.width, b.height); };
+      for (const ImageBox& b : truth) cv::rectangle(tile, rect(b), {255, 255, 255}, 2);
+      for (const ImageBox& b : warm) cv::rectangle(tile, rect(b), {0, 220, 0}, 3);
+      for (const ImageBox& b : cas) cv::rectangle(tile, rect(b), {0, 140, 255}, 3);
+      cv::resize(tile, tile, cv::Size(480, tile.rows * 480 / std::max(1, tile.cols)));
+      if (!tiles.empty() && tile.size() != tiles[0].size()) cv::resize(tile, tile, tiles[0].size());
+      tiles.push_back(tile);
+    }
+  }
+  cv::Mat strip;
+  cv::hconcat(tiles, strip);
+  if (!csv.flush() || !cv::imwrite(strip_path, strip)) {
+    *error = fs::path(csv_path).parent_path().string() + ": cannot write";
+    return false;
+  }
+  return true;
+}
+
+std::vector<ThermalTrackerFigures> CompareThermalTrackers(ThermalCondition condition, int seeds,
+                                                          int frames, int repeats,
+                                                          std::string* sequence) {
+  const std::vector<Candidate> candidates = Candidates();
+  std::vector<ThermalSequence> seqs;
+  for (int seed = 1; seed <= seeds; ++seed)
+    seqs.push_back(MakeThermalSequence(condition, std::uint64_t(seed), frames));
+  *sequence = seqs[0].name;
+  std::vector<ThermalTrackerFigures> out;
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    double mae = 0;
+    int far = 0;
+    std::vector<double> times;  // per repeat: ms per frame over all seeds
+    for (int rep = 0; rep < repeats; ++rep) {
+      double total_ms = 0;
+      int n = 0;
+      for (const ThermalSequence& s : seqs) {
+        auto track = candidates[c].make(s.frames[0], s.truth[0]);
+        for (std::size_t k = 1; k < s.frames.size(); ++k) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const ImageBox b = track(s.frames[k]);
+          total_ms += MsSince(t0);
+          ++n;
+          if (rep == 0) {
+            const double e = BoxError(s.truth[k], b);
+            mae += e;
+            far += e > 30;
+          }
+        }
+      }
+      times.push_back(total_ms / n);
+    }
+    const double all = double(seqs.size() * (seqs[0].frames.size() - 1));
+    out.push_back({candidates[c].name, mae / all, Median(times), far});
+  }
+  return out;
+}
+
+std::vector<PoseTableRow> PoseDistanceTable(const PoseModel& model,
+                                            const std::vector<std::string>& labels,
+                                            const std::vector<HuFeature>& features) {
+  std::vector<PoseTableRow> rows;
+  for (const std::string& l : labels)
+    if (std::none_of(rows.begin(), rows.end(), [&](const PoseTableRow& r) { return r.label == l; }))
+      rows.push_back({l, {}, 0, 0, 0});
+  for (PoseTableRow& row : rows) {
+    row.mean_distance.assign(model.classes().size(), 0);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      if (labels[i] != row.label) continue;
+      const PoseMatch m = model.Classify(features[i]);
+      for (std::size_t c = 0; c < row.mean_distance.size(); ++c)
+        row.mean_distance[c] += m.distances[c];
+      ++row.n, row.named += m.name == row.label, row.rejected += m.name.empty();
+    }
+    for (double& d : row.mean_distance) d /= row.n;
+  }
+  return rows;
+}
+
+}  // namespace pptrack

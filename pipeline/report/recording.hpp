@@ -1,0 +1,24 @@
+#pragma once
+/// @file A source's frames written as a recording that `pptrack track DIR --poses DIR/poses.txt`
+/// and `pptrack eval --gt DIR/gt.csv` read back (`pptrack simulate`).
+#include <string>
+
+#include "pipeline/source.hpp"
+
+namespace pptrack {
+
+/// @brief What WriteRecording did.
+struct RecordingSummary {
+  int frames = 0;
+  bool opened = false;  ///< the directory and its text files could be created
+  std::string error;    ///< non-empty: what could not be written (the files so far are kept)
+  bool ok() const { return opened && error.empty(); }
+};
+
+/// @brief Reads `source` to its end into `dir`: frame_NNNNNN.pcd (binary compressed),
+/// poses.txt (TUM lines of each frame's T_world_camera, when it has one), gt.csv (the source's
+/// ground truth, GroundTruthCsvRow) and, when `scene_json` is non-empty, scene.json.
+RecordingSummary WriteRecording(FrameSource& source, const std::string& dir,
+                                const std::string& scene_json);
+
+}  // namespace pptrack

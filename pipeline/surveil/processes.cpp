@@ -1,0 +1,289 @@
+#include "pipeline/surveil/processes.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <thread>
+
+namespace pptrack {
+
+bool ParseSurveilSpec(const std::string& spec, std::uint32_t* seed, std::string* error) {
+  const std::string prefix = "sim:surveil";
+  if (spec.rfind(prefix, 0) != 0) {
+    *error = "'" + spec + "' is not sim:surveil[?seed=N]";
+    return false;
+  }
+  std::string rest = spec.substr(prefix.size());
+  *seed = 1;
+  if (rest.empty()) return true;
+  const std::string key = "?seed=";
+  if (rest.rfind(key, 0) != 0) {
+    *error = "'" + spec + "': the only parameter is seed (sim:surveil?seed=N)";
+    return false;
+  }
+  rest = rest.substr(key.size());
+  char* end = nullptr;
+  const unsigned long v = std::strtoul(rest.c_str(), &end, 10);
+  if (rest.empty() || *end != '\0' || v < 1 || v > 1000000) {
+    *error = "'" + spec + "': seed must be an integer 1..1000000";
+    return false;
+  }
+  *seed = std::uint32_t(v);
+  return true;
+}
+
+bool ParseBroker(const std::string& text, MqttConfig* config, std::string* error) {
+  const auto colon = text.rfind(':');
+  config->host = colon == std::string::npos ? text : text.substr(0, colon);
+  if (colon != std::string::npos) {
+    const std::string port = text.substr(colon + 1);
+    char* end = nullptr;
+    const long p = std::strtol(port.c_str(), &end, 10);
+    if (port.empty() || *end != '\0' || p < 1 || p > 65535) {
+      *error = "--mqtt '" + text + "': the port must be 1..65535";
+      return false;
+    }
+    config->port = int(p);
+  }
+  if (config->host.empty()) {
+    *error = "--mqtt '" + text + "': no host (HOST[:PORT])";
+    return false;
+  }
+  return config->IsValid(error);
+}
+
+void Pacer::WaitFor(double t_sim) const {
+  if (!(pace > 0)) return;
+  const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(t_sim / pace));
+  std::this_thread::sleep_until(due);
+}
+
+Pacer Pacer::At(double start_at_unix_s, double pace) {
+  Pacer p;
+  p.pace = pace;
+  p.start = std::chrono::steady_clock::now();
+  if (start_at_unix_s > 0) {
+    const double now_unix =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    p.start += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(start_at_unix_s - now_unix));
+  }
+  return p;
+}
+
+void Inbox::Push(const std::string& topic, const std::string& payload) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  items_.emplace_back(topic, payload);
+  cv_.notify_one();
+}
+
+bool Inbox::Pop(std::pair<std::string, std::string>* item, double timeout_s) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (!cv_.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                    [&] { return !items_.empty(); }))
+    return false;
+  *item = std::move(items_.front());
+  items_.pop_front();
+  return true;
+}
+
+std::unique_ptr<MqttLink> ConnectProcess(const std::string& who, const std::string& broker,
+                                         double connect_s, const std::vector<std::string>& topics,
+                                         Inbox* inbox, const ProcessLog& log, std::string* error) {
+  MqttConfig config;
+  if (!ParseBroker(broker, &config, error)) return nullptr;
+  config.client_id = "pptrack-" + who + "-" + std::to_string(::getpid());
+  // A persistent session: while this process is away (the broker restarted, the network
+  // dropped) the broker keeps the QoS 1 messages of its subscriptions for it.
+  config.clean_session = false;
+  auto link = MqttLink::Start(
+      config, [inbox](const std::string& t, const std::string& p) { inbox->Push(t, p); }, error);
+  if (!link) return nullptr;
+  for (const auto& t : topics)
+    if (!link->Subscribe(t, 1, error)) return nullptr;
+  if (!link->WaitConnected(connect_s)) {
+    *error = "no broker at " + broker + " within " + std::to_string(int(connect_s)) + " s";
+    return nullptr;
+  }
+  log("connected to " + broker);
+  return link;
+}
+
+bool DrainLink(const MqttLink& link, double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (link.pending() > 0 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return link.pending() == 0;
+}
+
+CentreProcessSummary RunCentreProcess(ControlCentre& centre, std::vector<TagFix> tags, Inbox& inbox,
+                                      MqttLink& link, const CentreProcessOptions& options,
+                                      const ProcessLog& log) {
+  CentreProcessSummary s;
+  // One instant = every camera's message of one frame (or a later frame arriving first).
+  std::map<long long, std::pair<double, std::vector<SightingsMessage>>> frames;
+  auto decide = [&](double t, const std::vector<SightingsMessage>& ms) {
+    std::vector<CameraSighting> all;
+    for (const auto& m : ms) all.insert(all.end(), m.sightings.begin(), m.sightings.end());
+    const auto h = centre.Update(t, all, TagsAt(tags, t, 1.5));
+    if (!h) return;
+    std::string e;
+    if (!link.Publish(MqttTopics::kHandOff, HandOffToJson(*h), 1, &e))
+      log("hand-off kept for later: " + e);
+    ++s.handoffs;
+    char line[128];
+    std::snprintf(line, sizeof(line), "hand-off t=%.1f s at (%.2f, %.2f)", h->t, h->xy.x(),
+                  h->xy.y());
+    log(line);
+  };
+  std::pair<std::string, std::string> item;
+  while (inbox.Pop(&item, s.messages ? options.idle_s : options.first_wait_s)) {
+    std::string e;
+    if (item.first == MqttTopics::kTags) {
+      TagFix f;
+      if (!TagFixFromJson(item.second, &f, &e)) {
+        ++s.dropped;
+        log("dropped a message on " + item.first + ": " + e);
+        continue;
+      }
+      auto at = std::upper_bound(tags.begin(), tags.end(), f.t,
+                                 [](double t, const TagFix& x) { return t < x.t; });
+      tags.insert(at, f);
+      continue;
+    }
+    SightingsMessage m;
+    if (!SightingsFromJson(item.second, &m, &e)) {
+      ++s.dropped;
+      log("dropped a message on " + item.first + ": " + e);
+      continue;
+    }
+    ++s.messages;
+    auto& slot = frames[m.frame];
+    slot.first = m.t;
+    slot.second.push_back(std::move(m));
+    // Complete frames, and older frames once a later one is complete, in order.
+    while (!frames.empty()) {
+      auto first = frames.begin();
+      const bool complete = int(first->second.second.size()) >= options.cameras;
+      const bool overtaken = frames.size() > 1 &&
+                             int(std::prev(frames.end())->second.second.size()) >= options.cameras;
+      if (!complete && !overtaken) break;
+      decide(first->second.first, first->second.second);
+      frames.erase(first);
+    }
+  }
+  for (const auto& [frame, slot] : frames) decide(slot.first, slot.second);
+  return s;
+}
+
+RobotProcessSummary RunRobotProcess(RobotRun& run, const SurveilScene& scene, Inbox& inbox,
+                                    MqttLink& link, const Pacer& pacer, const ProcessLog& log) {
+  RobotProcessSummary s;
+  std::deque<HandOff> due;
+  for (int f = 0; f < scene.frames; ++f) {
+    const double t = f / scene.fps;
+    pacer.WaitFor(t);
+    std::pair<std::string, std::string> item;
+    while (inbox.Pop(&item, 0.0)) {
+      HandOff h;
+      std::string e;
+      if (!HandOffFromJson(item.second, &h, &e)) {
+        ++s.dropped;
+        log("dropped a message on " + item.first + ": " + e);
+        continue;
+      }
+      due.push_back(h);
+    }
+    // A hand-off from the robot's future (the camera's clock ahead of this one) waits until its
+    // time: the robot acts on what the centre knew by now, as in one process.
+    std::stable_sort(due.begin(), due.end(),
+                     [](const HandOff& x, const HandOff& y) { return x.t < y.t; });
+    while (!due.empty() && due.front().t <= t + 1e-6) {
+      if (!run.Receive(due.front(), t)) {
+        ++s.duplicates;
+        char line[96];
+        std::snprintf(line, sizeof(line), "hand-off t=%.1f s received again, ignored",
+                      due.front().t);
+        log(line);
+      }
+      due.pop_front();
+    }
+    const RobotStep step = run.Frame(t);
+    if (f % 10 == 0) {
+      char status[256];
+      std::snprintf(status, sizeof(status),
+                    "{\"version\": 1, \"t\": %.2f, \"phase\": \"%s\", \"x\": %.3f, \"y\": %.3f, "
+                    "\"yaw\": %.3f}",
+                    t, RobotPhaseName(step.phase), run.pose().position.x(), run.pose().position.y(),
+                    run.pose().yaw);
+      std::string e;
+      link.Publish(MqttTopics::kRobotStatus, status, 0, &e);  // QoS 0: the next one will come
+    }
+  }
+  return s;
+}
+
+bool RunFixedCamProcess(const SurveilScene& scene, CameraStation& camera, MqttLink* link,
+                        const Pacer& pacer, int frames, FixedCamProcessSummary* summary,
+                        std::string* error) {
+  std::vector<CameraSighting> sightings;
+  const int n = frames ? std::min(frames, scene.frames) : scene.frames;
+  summary->frames = n;
+  for (int f = 0; f < n; ++f) {
+    const double t = f / scene.fps;
+    const cv::Mat view = RenderFixedCamera(scene, t);
+    pacer.WaitFor(t);
+    if (!camera.Process(t, view, &sightings, error)) {
+      *error = "frame " + std::to_string(f) + ": " + *error;
+      return false;
+    }
+    summary->sightings += int(sightings.size());
+    if (link) {
+      SightingsMessage m{camera.name(), f, t, sightings};
+      std::string e;
+      summary->unsent += !link->Publish(MqttTopics::kDetections, SightingsToJson(m), 0, &e);
+    }
+  }
+  return true;
+}
+
+std::string SurveilTrialJson(const SurveilTrial& r) {
+  char buf[512];
+  std::snprintf(buf, sizeof(buf),
+                "{\"version\": 1, \"seed\": %u, \"handoffs\": %d, \"handoff_error_m\": %.3f, "
+                "\"mean_handoff_error_m\": %.3f, \"first_handoff_t\": %.2f, \"found_t\": %.2f, "
+                "\"time_to_find_s\": %.2f, \"found_right\": %s, \"frames_after\": %d, "
+                "\"in_view\": %.3f, \"on_target\": %.3f, \"hidden_frames\": %d, "
+                "\"hidden_in_view\": %.3f}\n",
+                r.seed, r.handoffs, r.handoff_error_m, r.mean_handoff_error_m, r.first_handoff_t,
+                r.found_t, r.time_to_find_s, r.found_right ? "true" : "false", r.frames_after,
+                r.in_view, r.on_target, r.hidden_frames, r.hidden_in_view);
+  return buf;
+}
+
+std::string SurveilTrialLine(const SurveilTrial& r) {
+  char buf[512];
+  std::snprintf(
+      buf, sizeof(buf),
+      "trial %2u: %2d hand-offs, localisation error %.2f m (mean %.2f), found %s at %.1f s, "
+      "time to find %.1f s, in view %.0f %% / on target %.0f %% of %d frames after; hidden from "
+      "the camera %d frames, in the robot's view in %.0f %% of them\n",
+      r.seed, r.handoffs, r.handoff_error_m, r.mean_handoff_error_m,
+      r.found_t < 0 ? "never" : (r.found_right ? "right" : "WRONG"), r.found_t, r.time_to_find_s,
+      100 * r.in_view, 100 * r.on_target, r.frames_after, r.hidden_frames, 100 * r.hidden_in_view);
+  return buf;
+}
+
+bool WriteTextFile(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  f.flush();
+  return bool(f);
+}
+
+}  // namespace pptrack
