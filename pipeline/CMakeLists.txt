@@ -6,7 +6,8 @@
 #   pptrack_plugins  the image-space plugins (thermal, fixed camera)
 #   pptrack_surveil  the surveillance roles (camera station, centre, robot) and their MQTT link
 #   pptrack_report   result files (writers beside their readers), evaluation, report, images
-#   pptrack_run      composition: a spec → its source, and the run loop
+#   pptrack_run      composition: a spec → its source, the run loops, the settings (one table
+#                    of every stage's settings, the YAML config file)
 #   pptrack_bench    the trials and measurements behind `pptrack bench`, PCL's detector as peer
 add_library(pptrack_core STATIC frame.cpp config.cpp people_detector.cpp people_tracking.cpp
   source.cpp image_plugin.cpp image_run.cpp)
@@ -20,9 +21,9 @@ add_subdirectory(plugins)
 add_subdirectory(surveil)
 add_subdirectory(report)
 
-add_library(pptrack_run STATIC open_source.cpp run.cpp)
+add_library(pptrack_run STATIC open_source.cpp run.cpp settings.cpp)
 target_link_libraries(pptrack_run PUBLIC pptrack_core pptrack_navigation
-  PRIVATE pptrack_io pptrack_sim)
+  PRIVATE pptrack_io pptrack_sim yaml-cpp)
 
 add_subdirectory(bench)
 

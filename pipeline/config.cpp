@@ -14,6 +14,13 @@ void PipelineConfig::DeriveFromVoxel(float v) {
   cluster.min_points = int(person.min_height_m * person.min_width_m / v / v);
   cluster.max_points = int(person.max_height_m * person.max_width_m / v / v);
   person.bin_size_m = v;
+  // Given explicitly, they override what the voxel size implies.
+  if (given.ground_band_m) ground.inlier_band_m = *given.ground_band_m;
+  if (given.ground_min_inliers) ground.min_inliers = *given.ground_min_inliers;
+  if (given.cluster_tolerance_m) cluster.tolerance_m = *given.cluster_tolerance_m;
+  if (given.cluster_min_points) cluster.min_points = *given.cluster_min_points;
+  if (given.cluster_max_points) cluster.max_points = *given.cluster_max_points;
+  if (given.height_bin_m) person.bin_size_m = *given.height_bin_m;
 }
 
 bool PipelineConfig::IsValid(std::string* error) const {

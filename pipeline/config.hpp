@@ -26,8 +26,16 @@ struct PipelineConfig {
   /// Candidates scoring at or below this are rejected; NaN = the classifier's Eq. (18) minimum.
   double min_confidence = std::numeric_limits<double>::quiet_NaN();
 
-  /// @brief The defaults that PCL's people app derives from the voxel size: ground band and
-  /// cluster tolerance 2 × voxel, ground inliers 300·0.06/voxel, cluster sizes from the limits.
+  /// The settings PCL's people app derives from the voxel size; a set one is used as given.
+  struct FromVoxel {
+    std::optional<float> ground_band_m, cluster_tolerance_m, height_bin_m;
+    std::optional<int> ground_min_inliers, cluster_min_points, cluster_max_points;
+  };
+  FromVoxel given;
+
+  /// @brief The voxel size and what PCL's people app derives from it (unless `given`): ground
+  /// band and cluster tolerance 2 × voxel, ground inliers 300·0.06/voxel, cluster sizes from the
+  /// person limits, the height-map bin = voxel.
   void DeriveFromVoxel(float voxel_size_m);
   /// @brief False with the first violated constraint in *error.
   bool IsValid(std::string* error) const;

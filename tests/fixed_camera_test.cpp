@@ -112,7 +112,7 @@ TEST(Calibration, ReadsCamerasFitsHomographiesAndNamesEveryProblem) {
       "listed twice");
   fails("cameras: [ {name: a, pairs: [[0,0,\n", "not YAML");
   EXPECT_FALSE(ReadCalibration("/nonexistent/calib.yaml", &cams, &error));
-  EXPECT_NE(error.find("cannot read"), std::string::npos) << error;
+  EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
 }
 
 TEST(FixedCameraPlugin, GivesEachBlobItsFloorPosition) {

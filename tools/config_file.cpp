@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 
+#include "pipeline/settings.hpp"
+
 namespace pptrack::cli {
 namespace {
 
@@ -20,79 +22,33 @@ std::string Scalar(const std::string& v) {
   return e.c_str();
 }
 
-// The sections `pptrack config dump` writes, in the pipeline's order ("" = the top level).
-const std::vector<std::string>& Sections() {
-  static const std::vector<std::string> kOrder = {"",        "run",        "camera",  "voxel",
-                                                  "ground",  "clustering", "person",  "hog",
-                                                  "tracker", "map",        "control", "output"};
-  return kOrder;
-}
+}  // namespace
 
-bool Flatten(const YAML::Node& map, const std::string& path, const CLI::App& cmd,
-             std::vector<std::string>* tokens, std::string* error) {
-  for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
-    const std::string where = path + ":" + std::to_string(kv.first.Mark().line + 1);
-    if (v.IsMap()) {  // a section: its keys are options too
-      if (!Flatten(v, path, cmd, tokens, error)) return false;
-      continue;
-    }
-    const auto& known = Sections();
-    if (v.IsNull() && !cmd.get_option_no_throw("--" + key) &&
-        std::find(known.begin(), known.end(), key) != known.end())
-      continue;  // a section whose options are all left at their defaults (commented out)
-    const CLI::Option* o = cmd.get_option_no_throw("--" + key);
+bool ConfigTokens(const std::string& path, const CLI::App& cmd, std::vector<std::string>* tokens,
+                  std::string* error) {
+  std::vector<ConfigEntry> entries;
+  if (!ReadConfigEntries(path, &entries, error)) return false;  // the library's reader
+  for (const ConfigEntry& e : entries) {
+    const std::string where = path + ":" + std::to_string(e.line);
+    const CLI::Option* o = cmd.get_option_no_throw("--" + e.key);
     if (!o || Skipped(o)) {
-      *error = where + ": unknown key '" + key + "' (no option --" + key + " of pptrack " +
+      *error = where + ": unknown key '" + e.key + "' (no option --" + e.key + " of pptrack " +
                cmd.get_name() + "; `pptrack config dump` lists them)";
       return false;
     }
     if (o->get_expected_min() == 0) {  // a flag
       bool on = false;
-      if (!v.IsScalar() || !YAML::convert<bool>::decode(v, on)) {
-        *error = where + ": '" + key + "' is a flag: true or false";
+      if (!e.is_scalar || !YAML::convert<bool>::decode(YAML::Node(e.value), on)) {
+        *error = where + ": '" + e.key + "' is a flag: true or false";
         return false;
       }
-      if (on) tokens->push_back("--" + key);
+      if (on) tokens->push_back("--" + e.key);
       continue;
     }
-    std::string value;
-    if (v.IsSequence()) {  // lists are comma-separated on the command line
-      for (const auto& item : v) value += (value.empty() ? "" : ",") + item.as<std::string>();
-    } else if (v.IsScalar()) {
-      value = v.as<std::string>();
-    } else {
-      *error = where + ": '" + key + "' has no value";
-      return false;
-    }
-    tokens->push_back("--" + key);
-    tokens->push_back(value);
+    tokens->push_back("--" + e.key);
+    tokens->push_back(e.value);
   }
   return true;
-}
-
-}  // namespace
-
-bool ConfigTokens(const std::string& path, const CLI::App& cmd, std::vector<std::string>* tokens,
-                  std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = "cannot open the config file '" + path + "'";
-    return false;
-  }
-  try {
-    const YAML::Node root = YAML::Load(in);
-    if (root.IsNull()) return true;  // an empty file changes nothing
-    if (!root.IsMap()) {
-      *error = path + ": a config file is a map of option: value";
-      return false;
-    }
-    return Flatten(root, path, cmd, tokens, error);
-  } catch (const YAML::Exception& e) {
-    *error = path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg;
-    return false;
-  }
 }
 
 std::string ConfigYaml(const CLI::App& cmd, bool defaults_only) {
@@ -112,11 +68,9 @@ std::string ConfigYaml(const CLI::App& cmd, bool defaults_only) {
     by_section[key].push_back(o);
   }
   // The pipeline's order: input, each detection stage, tracking, mapping, outputs.
-  static const std::vector<std::string> kOrder = {"",        "run",        "camera",  "voxel",
-                                                  "ground",  "clustering", "person",  "hog",
-                                                  "tracker", "map",        "control", "output"};
-  auto rank = [](const std::string& k) {
-    return std::find(kOrder.begin(), kOrder.end(), k) - kOrder.begin();
+  const std::vector<std::string>& order = SettingSections();
+  auto rank = [&order](const std::string& k) {
+    return k.empty() ? -1 : std::find(order.begin(), order.end(), k) - order.begin();
   };
   std::stable_sort(sections.begin(), sections.end(),
                    [&](const std::string& a, const std::string& b) { return rank(a) < rank(b); });

@@ -1,7 +1,8 @@
 #pragma once
-/// @file One YAML file for a subcommand's options: keys are the options' long names (without
-/// "--"), optionally grouped in one level of sections for readability; flags on the command line
-/// override the file.
+/// @file `--config FILE` for a subcommand: the file is read by the library
+/// (pipeline/settings.hpp, ReadConfigEntries: sections = stages, keys = the settings' names) and
+/// its entries become the command's flags, placed before the user's own so that those win; the
+/// command's own keys (input, outputs) ride along the same way.
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(args);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help: 0; a bad flag or value: 2, the usage error every subcommand returns.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   return exit_code;
 }

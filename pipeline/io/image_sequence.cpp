@@ -10,33 +10,29 @@
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
+#include "pipeline/text_lines.hpp"
+
 namespace fs = std::filesystem;
 
 namespace pptrack {
 
 bool ReadGroundTruthRects(const std::string& path, std::vector<ImageBox>* boxes,
                           std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot open";
-    return false;
-  }
   boxes->clear();
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
+  auto box = [&](int line_no, std::string line) {
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream ss(line);
     double v[4];
     std::string rest;
     if (!(ss >> v[0] >> v[1] >> v[2] >> v[3]) || (ss >> rest) ||
         !std::all_of(v, v + 4, [](double x) { return std::isfinite(x) && std::fabs(x) < 1e6; })) {
-      *error = path + ":" + std::to_string(line_no) + ": expected x,y,w,h (4 numbers)";
+      *error = LineError(path, line_no, "expected x,y,w,h (4 numbers)");
       return false;
     }
     boxes->push_back({float(v[0]), float(v[1]), float(v[2]), float(v[3])});
-  }
-  return true;
+    return true;
+  };
+  return ReadLines(path, box, error);
 }
 
 bool WriteGroundTruthRects(const std::string& path, const std::vector<ImageBox>& boxes,

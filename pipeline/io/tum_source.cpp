@@ -9,33 +9,28 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "pipeline/text_lines.hpp"
+
 namespace fs = std::filesystem;
 
 namespace pptrack {
 
 bool ReadTumImageList(const std::string& path, std::vector<TumImage>* images, std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot open";
-    return false;
-  }
   images->clear();
-  int n = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
+  auto image = [&](int n, const std::string& line) {
+    if (line.empty() || line[0] == '#') return true;
     std::istringstream ss(line);
     TumImage im;
     std::string rest;
     if (!(ss >> im.t >> im.file) || (ss >> rest) || !std::isfinite(im.t) ||
         (!images->empty() && !(im.t > images->back().t))) {
-      *error = path + ":" + std::to_string(n) +
-               ": expected 'timestamp filename' with increasing timestamps";
+      *error = LineError(path, n, "expected 'timestamp filename' with increasing timestamps");
       return false;
     }
     images->push_back(im);
-  }
+    return true;
+  };
+  if (!ReadLines(path, image, error)) return false;
   if (images->empty()) {
     *error = path + ": lists no image";
     return false;
@@ -160,16 +155,9 @@ std::string TumPoseLine(double t, const Eigen::Isometry3f& T) {
 
 bool ReadTumPoses(const std::string& path, std::vector<std::pair<double, Eigen::Isometry3f>>* poses,
                   std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot open";
-    return false;
-  }
   poses->clear();
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (line.empty() || line[0] == '#') continue;
+  auto pose = [&](int line_no, const std::string& line) {
+    if (line.empty() || line[0] == '#') return true;
     std::istringstream ss(line);
     double v[8];
     for (double& x : v) ss >> x;
@@ -177,20 +165,21 @@ bool ReadTumPoses(const std::string& path, std::vector<std::pair<double, Eigen::
     // Finite, and within float range once stored (found by fuzzing: 1e50 became inf).
     const bool in_range = std::all_of(v, v + 8, [](double x) { return std::fabs(x) < 1e30; });
     if (ss.fail() || (ss >> rest) || !in_range) {
-      *error = path + ":" + std::to_string(line_no) +
-               ": expected 't tx ty tz qx qy qz qw' (finite numbers)";
+      *error = LineError(path, line_no, "expected 't tx ty tz qx qy qz qw' (finite numbers)");
       return false;
     }
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (!std::isfinite(q.norm()) || std::fabs(q.norm() - 1.0) > 1e-3) {
-      *error = path + ":" + std::to_string(line_no) + ": quaternion is not of unit length";
+      *error = LineError(path, line_no, "quaternion is not of unit length");
       return false;
     }
     Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
     T.linear() = q.normalized().toRotationMatrix().cast<float>();
     T.translation() = Eigen::Vector3f(float(v[1]), float(v[2]), float(v[3]));
     poses->push_back({v[0], T});
-  }
+    return true;
+  };
+  if (!ReadLines(path, pose, error)) return false;
   return true;
 }
 

@@ -14,7 +14,7 @@ bool ReadCalibration(const std::string& path, std::vector<CameraCalibration>* ca
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    *error = path + ": cannot read";
+    *error = path + ": cannot open";
     return false;
   } catch (const YAML::Exception& e) {
     *error = path + ": not YAML (" + e.msg + ", line " + std::to_string(e.mark.line + 1) + ")";

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "pipeline/text_lines.hpp"
+
 namespace pptrack {
 namespace {
 
@@ -30,28 +32,26 @@ bool Integer(double v) { return v == std::floor(v); }
 
 /// Reads rows whose header starts with `header`; `row` turns the fields of one line into objects.
 template <typename Row>
-bool ReadCsv(const std::string& path, const std::string& header, std::size_t min_fields, Row row,
-             std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot open";
-    return false;
-  }
-  std::string line;
-  if (!std::getline(in, line) || line.rfind(header, 0) != 0) {
-    *error = path + ":1: expected the header '" + header + "...'";
-    return false;
-  }
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    const auto f = Split(line);
+bool ReadCsv(const std::string& path, const std::string& header_text, std::size_t min_fields,
+             Row row, std::string* error) {
+  bool read = false, header = false;
+  auto line = [&](int n, const std::string& text) {
+    read = true;
+    if (n == 1) return header = text.rfind(header_text, 0) == 0;
+    if (text.empty()) return true;
+    const auto f = Split(text);
     std::vector<double> v(min_fields);
     bool ok = f.size() >= min_fields;
     for (std::size_t i = 0; ok && i < min_fields; ++i) ok = Number(f[i], &v[i]);
-    if (!ok || !row(f, v)) {
-      *error = path + ":" + std::to_string(n) + ": malformed row '" + line + "'";
-      return false;
-    }
+    if (ok && row(f, v)) return true;
+    *error = LineError(path, n, "malformed row '" + text + "'");
+    return false;
+  };
+  const bool ok = ReadLines(path, line, error);
+  if (!ok && (!read || header)) return false;  // cannot open, or a malformed row
+  if (!header) {
+    *error = LineError(path, 1, "expected the header '" + header_text + "...'");
+    return false;
   }
   return true;
 }
@@ -99,37 +99,31 @@ bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::st
 
 bool ReadMotChallengeBoxes(const std::string& path, std::map<int, std::vector<ImageBox>>* truth,
                            std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot read";
-    return false;
-  }
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (line.empty()) continue;
+  auto row = [&](int line_no, std::string line) {
+    if (line.empty()) return true;
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream ss(line);
     double v[9];
     int got = 0;
     while (got < 9 && ss >> v[got]) ++got;
     if (got < 6) {
-      *error =
-          path + ":" + std::to_string(line_no) + ": expected frame,id,x,y,w,h[,conf,class,vis]";
+      *error = LineError(path, line_no, "expected frame,id,x,y,w,h[,conf,class,vis]");
       return false;
     }
     if (!(v[0] >= 0 && v[0] <= 1e8 && v[0] == std::floor(v[0])) ||
         !std::all_of(v + 1, v + got,
                      [](double x) { return std::isfinite(x) && std::abs(x) < 1e7; })) {
-      *error = path + ":" + std::to_string(line_no) +
-               ": a frame number that is not a whole number in [0, 1e8], or a field out of range";
+      *error = LineError(path, line_no,
+                         "a frame number that is not a whole number in [0, 1e8], or a field out "
+                         "of range");
       return false;
     }
     const bool considered = got < 8 || (v[6] == 1 && v[7] == 1);
     if (considered)  // MOT boxes are 1-based
       (*truth)[int(v[0])].push_back({float(v[2] - 1), float(v[3] - 1), float(v[4]), float(v[5])});
-  }
-  return true;
+    return true;
+  };
+  return ReadLines(path, row, error);
 }
 
 }  // namespace pptrack

@@ -7,18 +7,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "pipeline/text_lines.hpp"
+
 namespace pptrack {
 
 bool ReadTagStream(const std::string& path, std::vector<TagFix>* fixes, std::string* error) {
   fixes->clear();
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot read";
-    return false;
-  }
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
+  auto fix = [&](int line_no, std::string line) {
     const std::size_t hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
     std::replace(line.begin(), line.end(), ',', ' ');
@@ -26,24 +21,25 @@ bool ReadTagStream(const std::string& path, std::vector<TagFix>* fixes, std::str
     TagFix f;
     std::string rest;
     if (!(ss >> f.t)) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank
-      *error = path + ":" + std::to_string(line_no) + ": expected t, tag, x, y";
+      if (line.find_first_not_of(" \t\r") == std::string::npos) return true;  // blank
+      *error = LineError(path, line_no, "expected t, tag, x, y");
       return false;
     }
     float x = 0, y = 0;
     if (!(ss >> f.tag >> x >> y) || (ss >> rest) || !std::isfinite(f.t) || !std::isfinite(x) ||
         !std::isfinite(y)) {
-      *error = path + ":" + std::to_string(line_no) + ": expected t, tag, x, y";
+      *error = LineError(path, line_no, "expected t, tag, x, y");
       return false;
     }
     if (!fixes->empty() && f.t < fixes->back().t) {
-      *error = path + ":" + std::to_string(line_no) + ": time goes back";
+      *error = LineError(path, line_no, "time goes back");
       return false;
     }
     f.xy = {x, y};
     fixes->push_back(f);
-  }
-  return true;
+    return true;
+  };
+  return ReadLines(path, fix, error);
 }
 
 std::vector<TagFix> TagsAt(const std::vector<TagFix>& fixes, double t, double max_age) {

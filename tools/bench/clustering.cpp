@@ -27,7 +27,7 @@ struct ClusteringArgs {
   std::string out = "out/bench_clustering";
   bool pcl = true;
   ClusteringMeasureOptions measure;
-  DetectorOptions detector;
+  Settings settings;  // the detector's sections
 };
 
 std::vector<int> ParseInts(const std::string& text, std::string* error, const char* what) {
@@ -47,41 +47,31 @@ std::vector<int> ParseInts(const std::string& text, std::string* error, const ch
   return v;
 }
 
-/// `--sweep name=v1,v2`: the detector options of each setting.
-bool SweepSettings(const ClusteringArgs& a,
-                   std::vector<std::pair<std::string, DetectorOptions>>* settings,
+/// `--sweep name=v1,v2`: the settings of each run (any setting of the detector's sections).
+bool SweepSettings(const ClusteringArgs& a, std::vector<std::pair<std::string, Settings>>* settings,
                    std::string* error) {
   if (a.sweep.empty()) {
-    settings->push_back({"default", a.detector});
+    settings->push_back({"default", a.settings});
     return true;
   }
   const auto eq = a.sweep.find('=');
   const std::string name = a.sweep.substr(0, eq);
+  const SettingField* field = FindSetting(name);
+  const auto& sections = DetectorSections();
+  if (!field || field->flag ||
+      std::find(sections.begin(), sections.end(), field->section) == sections.end()) {
+    *error = "--sweep: cannot sweep '" + name +
+             "' (a detector setting with a value: voxel, cluster-tolerance, min-confidence, "
+             "heads-min-distance, min-height, max-depth, ...)";
+    return false;
+  }
   std::stringstream ss(eq == std::string::npos ? "" : a.sweep.substr(eq + 1));
   for (std::string item; std::getline(ss, item, ',');) {
-    char* end = nullptr;
-    const float v = std::strtof(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v)) {
-      *error = "--sweep: '" + item + "' is not a number";
-      return false;
-    }
-    DetectorOptions o = a.detector;
-    if (name == "voxel")
-      o.voxel = v;
-    else if (name == "cluster-tolerance")
-      o.cluster_tolerance = v;
-    else if (name == "min-confidence")
-      o.min_confidence = v;
-    else if (name == "heads-min-distance")
-      o.person.heads_min_distance_m = v;
-    else if (name == "min-height")
-      o.min_height = v;
-    else if (name == "max-depth")
-      o.max_depth = v;
-    else {
-      *error = "--sweep: cannot sweep '" + name +
-               "' (voxel, cluster-tolerance, min-confidence, heads-min-distance, min-height, "
-               "max-depth)";
+    Settings o = a.settings;
+    std::string why;
+    if (item.empty() || !field->set(o, item, &why)) {
+      *error = "--sweep: '" + item + "' is not a value of " + name +
+               (why.empty() ? std::string() : " (" + why + ")");
       return false;
     }
     settings->push_back({name + "=" + item, o});
@@ -99,11 +89,12 @@ int RunClusteringBench(ClusteringArgs a) {
     return 2;
   }
   const std::string data = DataDir();
-  DetectorOptions& opt = a.detector;
-  if (opt.svm_path.empty() && opt.classifier != "opencv" && opt.classifier != "none")
-    opt.svm_path = data + "/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+  Settings& opt = a.settings;
+  std::string& svm = opt.tracking.detection.hog.svm_path;
+  if (svm.empty() && opt.classifier != "opencv" && opt.classifier != "none")
+    svm = data + "/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
   std::string error;
-  std::vector<std::pair<std::string, DetectorOptions>> settings;
+  std::vector<std::pair<std::string, Settings>> settings;
   if (!SweepSettings(a, &settings, &error)) {
     std::cerr << "pptrack bench clustering: " << error << "\n";
     return 2;
@@ -143,7 +134,7 @@ int RunClusteringBench(ClusteringArgs a) {
       "plane%s\n",
       inputs.size(), settings.size(), a.measure.repeats,
       opt.classifier == "opencv" ? "OpenCV's people detector"
-      : opt.svm_path.empty()     ? "none"
+      : svm.empty()              ? "none"
                                  : "PCL's SVM (as PCL's app)",
       a.pcl ? "" : " (off: --no-pcl)");
   std::printf("%s", ClusteringTableHeader().c_str());
@@ -154,15 +145,15 @@ int RunClusteringBench(ClusteringArgs a) {
     for (const ClusteringInput& in : inputs) {
       ClusteringRow row;
       const CameraIntrinsics& k = in.frame.intrinsics;
-      DetectorOptions oi = o;
+      Settings oi = o;  // the frame's own camera
       char text[128];
       std::snprintf(text, sizeof(text), "%g,%g,%g,%g", k.fx, k.fy, k.cx, k.cy);
-      oi.intrinsics_text = text;
-      PipelineConfig config;
-      if (!oi.ToConfig(&config, &error)) {
+      TrackingConfig resolved;
+      if (!FindSetting("intrinsics")->set(oi, text, &error) || !oi.Resolve(&resolved, &error)) {
         std::cerr << "pptrack bench clustering: " << error << "\n";
         return 1;
       }
+      const PipelineConfig& config = resolved.detection;
       std::unique_ptr<PclReferenceDetector> reference;
       if (a.pcl) {
         reference =
@@ -227,12 +218,12 @@ void AddClusteringBench(CLI::App* bench, int* exit_code) {
                   "simulated people count from this visible fraction")
       ->capture_default_str();
   cmd->add_option("--sweep", args->sweep,
-                  "name=v1,v2,...: one run per value (voxel, cluster-tolerance, min-confidence, "
-                  "heads-min-distance, min-height, max-depth)");
+                  "name=v1,v2,...: one run per value of a detector setting (voxel, "
+                  "cluster-tolerance, min-confidence, heads-min-distance, min-height, ...)");
   cmd->add_option("--out", args->out, "directory of clustering.csv and clustering.png")
       ->capture_default_str();
   cmd->add_flag("!--no-pcl", args->pcl, "without PCL's app");
-  args->detector.AddTo(cmd);
+  AddSettings(cmd, &args->settings, DetectorSections());
   cmd->callback([args, exit_code] { *exit_code = RunClusteringBench(*args); });
 }
 

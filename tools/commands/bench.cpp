@@ -20,15 +20,15 @@ struct BenchArgs {
   std::vector<std::string> clouds;
   int repeats = 20;
   double match_m = 0.10;
-  DetectorOptions detector;
+  Settings settings;  // the detector's sections
 };
 
 int RunBench(BenchArgs args) {
   const std::string data = DataDir();
   if (args.clouds.empty()) args.clouds.push_back(data + "/pcl/five_people.pcd");
-  DetectorOptions& opt = args.detector;
-  if (opt.svm_path.empty())
-    opt.svm_path = data + "/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+  Settings& opt = args.settings;
+  std::string& svm = opt.tracking.detection.hog.svm_path;
+  if (svm.empty()) svm = data + "/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
   if (opt.classifier == "none") {
     std::cerr << "pptrack bench detect: both detectors confirm with HOG; --classifier none does "
                  "not compare like with like\n";
@@ -38,13 +38,14 @@ int RunBench(BenchArgs args) {
     std::cerr << "pptrack bench detect: --repeats must be >= 1\n";
     return 2;
   }
-  PipelineConfig config;
+  TrackingConfig resolved;
   std::string error;
-  if (!opt.ToConfig(&config, &error)) {
+  if (!opt.Resolve(&resolved, &error)) {
     std::cerr << "pptrack bench detect: " << error << "\n";
     return 2;
   }
-  const ReferenceConfig rc = ReferenceConfigFor(config, config.intrinsics, opt.svm_path);
+  const PipelineConfig& config = resolved.detection;
+  const ReferenceConfig rc = ReferenceConfigFor(config, config.intrinsics, svm);
   auto reference = PclReferenceDetector::Create(rc, &error);
   if (!reference) {
     std::cerr << "pptrack bench detect: " << error << "\n";
@@ -141,7 +142,7 @@ void AddBenchCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--match", args->match_m, "feet closer than this are the same person [m]")
       ->capture_default_str();
-  args->detector.AddTo(cmd);
+  AddSettings(cmd, &args->settings, DetectorSections());
   cmd->callback([args, exit_code] { *exit_code = RunBench(*args); });
   AddRenderBench(bench, exit_code);
   AddTrackerBench(bench, exit_code);

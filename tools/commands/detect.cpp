@@ -26,16 +26,17 @@ struct DetectArgs {
   std::string json_path;
   std::string image_path;
   double fps = 30.0;
-  DetectorOptions detector;
+  Settings settings;  // the detector's sections
 };
 
 int RunDetect(const DetectArgs& args) {
-  PipelineConfig config;
+  TrackingConfig resolved;
   std::string error;
-  if (!args.detector.ToConfig(&config, &error)) {
+  if (!args.settings.Resolve(&resolved, &error)) {
     std::cerr << "pptrack detect: " << error << "\n";
     return 2;
   }
+  const PipelineConfig& config = resolved.detection;
   if (!(args.fps > 0)) {
     std::cerr << "pptrack detect: --fps: must be > 0\n";
     return 2;
@@ -103,7 +104,7 @@ void AddDetectCommand(CLI::App* app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--fps", args->fps, "stamps = index / fps for files without a grabber time")
       ->capture_default_str();
-  args->detector.AddTo(cmd);
+  AddSettings(cmd, &args->settings, DetectorSections());
   cmd->callback([args, exit_code] { *exit_code = RunDetect(*args); });
 }
 

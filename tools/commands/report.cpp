@@ -1,9 +1,10 @@
 // `pptrack report DIR`: a tracking run's outputs as one self-contained HTML page.
+#include "pipeline/report/report.hpp"
+
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
-#include "pipeline/report/report.hpp"
 #include "tools/cli_common.hpp"
 
 namespace pptrack::cli {

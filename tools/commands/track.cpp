@@ -33,26 +33,20 @@ struct TrackArgs {
   std::string input = "sim:normal";
   std::string out = "out/track";
   std::string poses;
-  int target = -1;
-  std::uint32_t seed = 1;
-  int particles = 100;
   double fps = 30.0;
   double stall_timeout_s = 10.0;  // 0: wait for ever
-  TrackerConfig tracker;  // thresholds; target, seed and particles come from the fields above
-  float body_offset_m = TrackingConfig{}.body_offset_m;
-  DetectorOptions detector;
-  std::string config_path;  // read before parsing (ExpandConfig); declared for --help
-  std::string config_yaml;  // every option's value in use, written to the results
-  bool map = false;         // map.bt, map.png, commands.jsonl
-  bool drive = true;        // the simulator executes the commands
-  bool realtime = false;    // play back at the recorded speed
-  bool live = false;        // play a recording as a live sensor: newest frame wins
-  bool progress = true;     // a progress line on a terminal
-  std::string video;        // --video FILE
-  int snapshots = 12;       // annotated frames kept in frames/ for `pptrack report`
-  bool view = false;        // a live PCLVisualizer window
-  std::string view_shot;    // the window's last view, saved at the end
-  NavigationConfig navigation;
+  Settings settings;              // every stage's settings (pipeline/settings.hpp)
+  std::string config_path;        // read before parsing (ExpandConfig); declared for --help
+  std::string config_yaml;        // every option's value in use, written to the results
+  bool map = false;               // map.bt, map.png, commands.jsonl
+  bool drive = true;              // the simulator executes the commands
+  bool realtime = false;          // play back at the recorded speed
+  bool live = false;              // play a recording as a live sensor: newest frame wins
+  bool progress = true;           // a progress line on a terminal
+  std::string video;              // --video FILE
+  int snapshots = 12;             // annotated frames kept in frames/ for `pptrack report`
+  bool view = false;              // a live PCLVisualizer window
+  std::string view_shot;          // the window's last view, saved at the end
 };
 
 // SIGINT / SIGTERM end a run after the frame in hand; its summary files are still written.
@@ -85,12 +79,7 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   };
   TrackingConfig cfg;
   std::string error;
-  if (!a.detector.ToConfig(&cfg.detection, &error)) return fail(2, error);
-  cfg.tracker = a.tracker;
-  cfg.body_offset_m = a.body_offset_m;
-  cfg.tracker.target_id = a.target;
-  cfg.tracker.seed = a.seed;
-  cfg.tracker.filter.particles = a.particles;
+  if (!a.settings.Resolve(&cfg, &error)) return fail(2, error);
   auto tracking = PeopleTracking::Create(cfg, &error);
   if (!tracking) return fail(2, error);
   if (!(a.stall_timeout_s >= 0)) return fail(2, "--stall-timeout must be >= 0 s (0: no timeout)");
@@ -115,7 +104,7 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   }
   std::unique_ptr<Navigator> navigator;
   if (a.map) {
-    navigator = Navigator::Create(a.navigation, &error);
+    navigator = Navigator::Create(a.settings.navigation, &error);
     if (!navigator) return fail(2, error);
   }
   TrackOutputOptions files;
@@ -154,9 +143,10 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   if (s.sink_stopped)
     std::cerr << "pptrack track: the viewer window was closed after " << s.frames
               << " frames; the results are complete up to there\n";
-  if (a.target > 0 && !tracking->TrackExisted(a.target))
-    return fail(1, "--target " + std::to_string(a.target) + ": no track " +
-                       std::to_string(a.target) + " was ever created");
+  const int target = cfg.tracker.target_id;
+  if (target > 0 && !tracking->TrackExisted(target))
+    return fail(1, "--target " + std::to_string(target) + ": no track " + std::to_string(target) +
+                       " was ever created");
   std::cerr << "pptrack track: " << s.frames << " frames, " << failed
             << " failed, target tracked in " << s.target_frames << "; results in " << a.out << ": "
             << written << "\n";
@@ -332,43 +322,11 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
       "--poses", args->poses,
       "T_world_camera per frame (TUM: t tx ty tz qx qy qz qw); default: the frame's own "
       "pose, else a floor frame fixed at the first frame");
-  cmd->add_option("--target", args->target,
-                  "track id of the target (default: the first confirmed)");
-  cmd->add_option("--seed", args->seed, "particle filter seed")->capture_default_str();
-  cmd->add_option("--particles", args->particles, "particles per person")->capture_default_str();
   cmd->add_option("--fps", args->fps, "stamps = index / fps for files without a grabber time")
       ->capture_default_str();
   cmd->add_option("--stall-timeout", args->stall_timeout_s,
                   "end the run when the input delivers no frame for this long [s]; 0: wait")
       ->capture_default_str();
-  TrackerConfig& t = args->tracker;
-  cmd->add_option("--gamma", t.gamma, "Eq. 20 weight of motion")->capture_default_str();
-  cmd->add_option("--alpha", t.alpha, "Eq. 20 weight of colour")->capture_default_str();
-  cmd->add_option("--beta", t.beta, "Eq. 20 weight of HOG")->capture_default_str();
-  cmd->add_option("--gate", t.gate_chi2, "Mahalanobis gate (chi2, 2 dof)")->capture_default_str();
-  cmd->add_option("--body-sigma", t.body_sigma_m, "sigma_b added to Eq. 7 [m]")
-      ->capture_default_str();
-  cmd->add_option("--body-offset", args->body_offset_m,
-                  "a body's centre lies this far beyond its visible side, along the ray [m]")
-      ->capture_default_str();
-  cmd->add_option("--confirm-hits", t.confirm_hits, "tentative -> confirmed after this many hits")
-      ->capture_default_str();
-  cmd->add_option("--confirm-window", t.confirm_window, "... within this many frames")
-      ->capture_default_str();
-  cmd->add_option("--lost-after", t.lost_after_s, "unseen (not occluded) this long: lost [s]")
-      ->capture_default_str();
-  cmd->add_option("--delete-after", t.delete_after_s, "others unseen this long: deleted [s]")
-      ->capture_default_str();
-  cmd->add_option("--forget-target-after", t.target_forget_s,
-                  "the target lost this long: deleted [s]")
-      ->capture_default_str();
-  cmd->add_option("--merge-distance", t.merge_distance_m,
-                  "two live tracks this close with similar colour are one person [m]; 0: off")
-      ->capture_default_str();
-  cmd->add_option("--alert-after", t.search_alert_s,
-                  "target lost this long: search failed, alert [s]")
-      ->capture_default_str();
-  NavigationConfig& n = args->navigation;
   cmd->add_flag("--map", args->map,
                 "build the OctoMap and drive: also writes map.bt, map.png, commands.jsonl");
   cmd->add_option("--video", args->video,
@@ -393,125 +351,13 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
                 "no progress line (shown only when stderr is a terminal)");
   cmd->add_flag("!--no-drive", args->drive,
                 "with --map on sim: write the commands but keep the scripted robot path");
-  cmd->add_option("--follow-distance", n.control.follow_distance_m, "kept from the target [m]")
-      ->capture_default_str();
-  cmd->add_option("--action-frames", n.control.action_frames,
-                  "alpha: frames that must agree before a turn / move changes")
-      ->capture_default_str();
-  cmd->add_option("--map-every", n.map_every, "every n-th frame goes into the map")
-      ->capture_default_str();
-  cmd->add_option("--threads", n.threads,
-                  "1: one core (the reference); 2+: the map is inserted on a thread of its own")
-      ->capture_default_str();
-  cmd->add_flag("!--map-at-once", n.map_spread,
-                "insert a map frame whole, not spread over the frames until the next one");
-  cmd->add_option("--map-resolution", n.map.resolution_m, "octree leaf [m]")->capture_default_str();
-  cmd->add_option("--max-range", n.map.max_range_m, "rays beyond this mark nothing [m]")
-      ->capture_default_str();
-  cmd->add_option("--robot-radius", n.traversability.robot_radius_m, "obstacle inflation [m]")
-      ->capture_default_str();
-  cmd->add_option("--robot-height", n.map.robot_height_m, "obstacles below this height [m]")
-      ->capture_default_str();
-  cmd->add_flag("--unknown-free", n.traversability.unknown_traversable,
-                "unknown cells are traversable");
-  ParticleFilterConfig& pf = t.filter;
-  cmd->add_option("--sigma-accel", pf.sigma_accel,
-                  "Eqs. 3-4: sigma of the constant-velocity model's acceleration [m/s^2]")
-      ->capture_default_str();
-  cmd->add_option("--init-speed-sigma", pf.init_speed_sigma,
-                  "spread of a new track's initial velocity [m/s]")
-      ->capture_default_str();
-  cmd->add_option("--model-rate", t.model_rate,
-                  "colour model adaptation per confident match (0: fixed model)")
-      ->capture_default_str();
-  cmd->add_option("--model-min-rho", t.model_min_rho,
-                  "adapt the colour model only when rho_color is at least this")
-      ->capture_default_str();
-  cmd->add_option("--recover-max-color-distance", t.recover_max_color_distance,
-                  "a lost track takes back only a detection this similar in colour "
-                  "(Bhattacharyya distance) ...")
-      ->capture_default_str();
-  cmd->add_option("--recover-min-rho-hog", t.recover_min_rho_hog,
-                  "... that looks like a person at least this much (rho_HOG, Eq. 18)")
-      ->capture_default_str();
-  cmd->add_flag("!--no-appearance", t.use_appearance,
-                "motion only (alpha = beta = 0), the paper's particle-filter "
-                "baseline");
-  ControlConfig& c = n.control;
-  cmd->add_option("--v-max", c.v_max, "forward speed limit [m/s]")->capture_default_str();
-  cmd->add_option("--w-max", c.w_max, "turn rate limit [rad/s]")->capture_default_str();
-  cmd->add_option("--a-max", c.a_max, "linear acceleration limit [m/s^2]")->capture_default_str();
-  cmd->add_option("--dw-max", c.dw_max, "angular acceleration limit [rad/s^2]")
-      ->capture_default_str();
-  cmd->add_option("--k-v", c.k_v, "proportional gain on the distance error [1/s]")
-      ->capture_default_str();
-  cmd->add_option("--k-w", c.k_w, "proportional gain on the bearing [1/s]")->capture_default_str();
-  cmd->add_option("--turn-deadband", c.turn_deadband_rad,
-                  "a bearing below this judges 'no turn' [rad]")
-      ->capture_default_str();
-  cmd->add_option("--move-deadband", c.move_deadband_m,
-                  "a distance error below this judges 'no move' [m]")
-      ->capture_default_str();
-  cmd->add_option("--turn-in-place", c.turn_in_place_rad,
-                  "a waypoint further off than this: turn before moving [rad]")
-      ->capture_default_str();
-  cmd->add_option("--lookahead", c.lookahead_m,
-                  "driving a path: steer at the point this far along it [m]")
-      ->capture_default_str();
-  cmd->add_option("--goal-reached", c.goal_reached_m,
-                  "a path's goal counts as reached this close [m]")
-      ->capture_default_str();
-  cmd->add_option("--clearance", n.traversability.clearance_m,
-                  "paths keep this much clear of inflated obstacles [m]")
-      ->capture_default_str();
-  cmd->add_option("--floor-margin", n.map.floor_margin_m,
-                  "obstacles start this far above the floor [m]")
-      ->capture_default_str();
-  cmd->add_option("--person-radius", n.map.person_radius_m,
-                  "points this close to a tracked person stay out of the map [m]")
-      ->capture_default_str();
-  cmd->add_option("--replan-every", n.replan_every,
-                  "search / go-to paths are planned again this often [frames]")
-      ->capture_default_str();
-  cmd->add_option("--search-view-distance", n.search_view_distance_m,
-                  "a search point is looked at from this far, not driven to [m]")
-      ->capture_default_str();
-  args->detector.AddTo(cmd);
-  // Sections of the config file (and of --help); the detector's own options group themselves.
+  AddSettings(cmd, &args->settings, SettingSections());
+  // Sections of the config file (and of --help) of the command's own options; the settings'
+  // options are in their sections already.
   const std::vector<std::pair<const char*, std::vector<const char*>>> groups = {
-      {kRunGroup,
-       {"input", "out", "poses", "seed", "fps", "stall-timeout", "realtime", "live", "threads"}},
+      {kRunGroup, {"input", "out", "poses", "fps", "stall-timeout", "realtime", "live"}},
       {kOutputGroup, {"video", "snapshots", "view", "view-shot", "no-progress"}},
-      {kTrackerGroup,
-       {"target",
-        "particles",
-        "sigma-accel",
-        "init-speed-sigma",
-        "gamma",
-        "alpha",
-        "beta",
-        "gate",
-        "body-sigma",
-        "body-offset",
-        "confirm-hits",
-        "confirm-window",
-        "lost-after",
-        "delete-after",
-        "forget-target-after",
-        "merge-distance",
-        "alert-after",
-        "model-rate",
-        "model-min-rho",
-        "recover-max-color-distance",
-        "recover-min-rho-hog",
-        "no-appearance"}},
-      {kMapGroup,
-       {"map", "no-drive", "map-every", "map-at-once", "map-resolution", "max-range",
-        "robot-radius", "robot-height", "unknown-free", "clearance", "floor-margin",
-        "person-radius", "replan-every", "search-view-distance"}},
-      {kControlGroup,
-       {"follow-distance", "action-frames", "v-max", "w-max", "a-max", "dw-max", "k-v", "k-w",
-        "turn-deadband", "move-deadband", "turn-in-place", "lookahead", "goal-reached"}},
+      {kMapGroup, {"map", "no-drive"}},
   };
   for (const auto& [group, names] : groups)
     for (const char* name : names)
