@@ -1,7 +1,6 @@
 #include "pipeline/people_detector.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "people/euclidean_clustering.hpp"
@@ -9,8 +8,6 @@
 
 namespace pptrack {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 /// True when the image's top edge cuts the candidate: one of its points projects within a voxel's
 /// size (at its depth) of row 0, so what lies above it was outside the view.
@@ -83,105 +80,139 @@ void PeopleDetector::ResetGround() {
     ground_ = anchor_ = p;
 }
 
+struct PeopleDetector::Candidates {
+  std::vector<PersonCandidate> people;  // the sub-clusters tall enough to be whole people
+};
+
 DetectionResult PeopleDetector::Detect(const Frame& frame) {
   DetectionResult r;
-  const auto t_start = Clock::now();
-  r.points_in = frame.cloud ? frame.cloud->size() : 0;
-  if (!frame.cloud || frame.cloud->empty()) {
-    r.error = "empty cloud";
-    return r;
+  {
+    const ScopedTimer total(&r.times.total_ms);
+    std::vector<int> above;
+    if (!Filter(frame, &r) || !RemoveGround(&r, &above)) return r;
+    const std::vector<std::vector<int>> clusters = Cluster(above, &r);
+    Candidates candidates;
+    Subcluster(frame, clusters, &r, &candidates);
+    Confirm(frame, clusters, &r, &candidates);
   }
+  r.ok = true;
+  return r;
+}
 
-  auto t = Clock::now();
-  VoxelGridResult voxel = voxel_grid_->Filter(*frame.cloud);
-  r.times.voxel_ms = MsSince(t);
-  if (!voxel.error.empty()) {
-    r.error = voxel.error;
-    return r;
+// Voxel grid and range crop.
+bool PeopleDetector::Filter(const Frame& frame, DetectionResult* r) {
+  r->points_in = frame.cloud ? frame.cloud->size() : 0;
+  if (!frame.cloud || frame.cloud->empty()) {
+    r->error = "empty cloud";
+    return false;
   }
-  r.filtered = pcl::make_shared<Cloud>(std::move(voxel.cloud));
-  r.points_filtered = r.filtered->size();
-  if (r.filtered->empty() &&
+  VoxelGridResult voxel;
+  {
+    const ScopedTimer timer(&r->times.voxel_ms);
+    voxel = voxel_grid_->Filter(*frame.cloud);
+  }
+  if (!voxel.error.empty()) {
+    r->error = voxel.error;
+    return false;
+  }
+  r->filtered = pcl::make_shared<Cloud>(std::move(voxel.cloud));
+  r->points_filtered = r->filtered->size();
+  if (r->filtered->empty() &&
       std::none_of(frame.cloud->begin(), frame.cloud->end(), [](const PointT& p) {
         return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
       })) {  // a blinded sensor is a failed frame; points only out of range are an empty view
-    r.error = "no finite point (all " + std::to_string(frame.cloud->size()) + " points are NaN)";
-    return r;
+    r->error = "no finite point (all " + std::to_string(frame.cloud->size()) + " points are NaN)";
+    return false;
   }
-  const Cloud& cloud = *r.filtered;
+  return true;
+}
 
-  t = Clock::now();
+// The ground plane (estimated once, then carried and refit), and the points above it.
+bool PeopleDetector::RemoveGround(DetectionResult* r, std::vector<int>* above) {
+  const ScopedTimer timer(&r->times.ground_ms);
+  const Cloud& cloud = *r->filtered;
   if (!ground_) {
     const GroundEstimate est = EstimateGroundRansac(cloud, config_.ground);
     if (!est.found) {
-      r.times.ground_ms = MsSince(t);
-      r.error = "no ground plane found (no roughly horizontal plane with " +
-                std::to_string(config_.ground.min_inliers) + " inliers; give --ground a,b,c,d)";
-      return r;
+      r->error = "no ground plane found (no roughly horizontal plane with " +
+                 std::to_string(config_.ground.min_inliers) + " inliers; give --ground a,b,c,d)";
+      return false;
     }
     ground_ = anchor_ = est.plane;
   }
   // Ground removed with the previous plane, then the plane refit on its inliers (PCL's order).
-  const std::vector<int> above = AboveGroundIndices(cloud, *ground_, config_.ground.inlier_band_m);
+  *above = AboveGroundIndices(cloud, *ground_, config_.ground.inlier_band_m);
   const GroundEstimate refit = RefitGround(cloud, *ground_, config_.ground, &*anchor_);
   ground_ = refit.plane;
-  r.ground = *ground_;
-  r.ground_refit = refit.found;
-  r.points_above_ground = above.size();
-  r.times.ground_ms = MsSince(t);
+  r->ground = *ground_;
+  r->ground_refit = refit.found;
+  r->points_above_ground = above->size();
+  return true;
+}
 
-  t = Clock::now();
-  const auto clusters = EuclideanClusters(cloud, above, config_.cluster);
-  r.clusters = int(clusters.size());
-  r.times.cluster_ms = MsSince(t);
+// Euclidean clustering of the points above the ground.
+std::vector<std::vector<int>> PeopleDetector::Cluster(const std::vector<int>& above,
+                                                      DetectionResult* r) {
+  const ScopedTimer timer(&r->times.cluster_ms);
+  auto clusters = EuclideanClusters(*r->filtered, above, config_.cluster);
+  r->clusters = int(clusters.size());
+  return clusters;
+}
 
-  t = Clock::now();
+bool PeopleDetector::TakePartial(const Frame& frame, const std::vector<std::vector<int>>& clusters,
+                                 PersonCandidate& p, DetectionResult* r) {
+  const Cloud& cloud = *r->filtered;
+  if (!config_.person.partial_views || p.indices.empty() || cluster_of_[p.indices[0]] < 0)
+    return false;
+  if (!CutByTopEdge(cloud, p, frame.intrinsics, config_.voxel.leaf_size_m) ||
+      !AsPartialPerson(cloud, *ground_, config_.person, clusters[cluster_of_[p.indices[0]]], &p))
+    return false;
+  ProjectCandidate(frame.intrinsics, &p);
+  r->partial.push_back(std::move(p));
+  return true;
+}
+
+// Head sub-clustering into person candidates, projected into the image; the low ones that the
+// top edge cuts are partial views.
+void PeopleDetector::Subcluster(const Frame& frame, const std::vector<std::vector<int>>& clusters,
+                                DetectionResult* r, Candidates* candidates) {
+  const ScopedTimer timer(&r->times.subcluster_ms);
+  const Cloud& cloud = *r->filtered;
   SubclusterResult sub = SubclusterPeople(cloud, clusters, *ground_, config_.person);
   for (auto& p : sub.people) ProjectCandidate(frame.intrinsics, &p);
   // A person nearer than the camera can see whole (at 0.8 m a camera 1 m up sees 0.7–1.3 m of
   // them): a cluster the top edge cuts. HOG cannot confirm such a view, so it is reported apart,
   // as partial; the tracker lets it update someone already tracked and never start a track.
-  const float leaf = config_.voxel.leaf_size_m;
   // The Euclidean cluster each point belongs to, for the partial views' width test.
   if (config_.person.partial_views) {
     cluster_of_.assign(cloud.size(), -1);
     for (std::size_t c = 0; c < clusters.size(); ++c)
       for (int i : clusters[c]) cluster_of_[i] = int(c);
   }
-  // Leaves `p` as it was unless it is taken (moved into r.partial).
-  const auto take_partial = [&](PersonCandidate& p) {
-    if (!config_.person.partial_views || p.indices.empty() || cluster_of_[p.indices[0]] < 0)
-      return false;
-    if (!CutByTopEdge(cloud, p, frame.intrinsics, leaf) ||
-        !AsPartialPerson(cloud, *ground_, config_.person, clusters[cluster_of_[p.indices[0]]], &p))
-      return false;
-    ProjectCandidate(frame.intrinsics, &p);
-    r.partial.push_back(std::move(p));
-    return true;
-  };
-  for (auto& p : sub.low) take_partial(p);
-  r.times.subcluster_ms = MsSince(t);
+  for (auto& p : sub.low) TakePartial(frame, clusters, p, r);
+  candidates->people = std::move(sub.people);
+}
 
-  t = Clock::now();
-  r.hog_applied = hog_ && frame.has_color && !frame.image.empty();
+// HOG confirmation on the image patches the candidates project to (Eq. 18).
+void PeopleDetector::Confirm(const Frame& frame, const std::vector<std::vector<int>>& clusters,
+                             DetectionResult* r, Candidates* candidates) {
+  const ScopedTimer timer(&r->times.hog_ms);
+  std::vector<PersonCandidate>& people = candidates->people;
+  r->hog_applied = hog_ && frame.has_color && !frame.image.empty();
   const std::vector<double> scores =
-      r.hog_applied ? hog_->ScoreAll(frame.image, sub.people) : std::vector<double>();
-  for (std::size_t i = 0; i < sub.people.size(); ++i) {
-    PersonCandidate& p = sub.people[i];
-    if (r.hog_applied) {
+      r->hog_applied ? hog_->ScoreAll(frame.image, people) : std::vector<double>();
+  for (std::size_t i = 0; i < people.size(); ++i) {
+    PersonCandidate& p = people[i];
+    if (r->hog_applied) {
       p.confidence = scores[i];
       p.rho_hog = HogSimilarity(p.confidence, bounds_);  // Eq. (18)
       if (!(p.confidence > min_confidence_)) {
-        if (!take_partial(p)) r.rejected.push_back(std::move(p));
+        if (!TakePartial(frame, clusters, p, r)) r->rejected.push_back(std::move(p));
         continue;
       }
     }
-    r.people.push_back(std::move(p));
+    r->people.push_back(std::move(p));
   }
-  r.times.hog_ms = MsSince(t);
-  r.times.total_ms = MsSince(t_start);
-  r.ok = true;
-  return r;
 }
 
 }  // namespace pptrack

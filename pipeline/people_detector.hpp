@@ -47,6 +47,19 @@ class PeopleDetector {
   HogBounds hog_bounds() const { return bounds_; }
 
  private:
+  // The stages of Detect, each timed into r->times by a ScopedTimer; false: r->error is set.
+  bool Filter(const Frame& frame, DetectionResult* r);
+  bool RemoveGround(DetectionResult* r, std::vector<int>* above);
+  std::vector<std::vector<int>> Cluster(const std::vector<int>& above, DetectionResult* r);
+  struct Candidates;
+  void Subcluster(const Frame& frame, const std::vector<std::vector<int>>& clusters,
+                  DetectionResult* r, Candidates* candidates);
+  void Confirm(const Frame& frame, const std::vector<std::vector<int>>& clusters,
+               DetectionResult* r, Candidates* candidates);
+  /// @brief Moves `p` into r->partial when it is a partial view (cut by the image's top edge).
+  bool TakePartial(const Frame& frame, const std::vector<std::vector<int>>& clusters,
+                   PersonCandidate& p, DetectionResult* r);
+
   PipelineConfig config_;
   std::unique_ptr<VoxelGrid> voxel_grid_;
   std::unique_ptr<HogClassifier> hog_;

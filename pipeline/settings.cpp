@@ -24,7 +24,6 @@ std::string Format(const T& v) {
   return out.str();
 }
 std::string Format(bool v) { return v ? "true" : "false"; }
-std::string Format(const std::string& v) { return v; }
 template <typename T>
 std::string Format(const std::optional<T>& v) {
   return v ? Format(*v) : std::string();

@@ -87,23 +87,23 @@ TEST(Settings, BadFilesAndValuesNameTheFileTheLineAndTheKey) {
 TEST(Settings, ResolveChoosesTheClassifierAndRefusesWhatNoStageTakes) {
   TrackingConfig t;
   std::string error;
-  Settings s;
-  s.tracking.detection.hog.svm_path = "model.yaml";
-  ASSERT_TRUE(s.Resolve(&t, &error)) << error;
+  Settings with_svm;
+  with_svm.tracking.detection.hog.svm_path = "model.yaml";
+  ASSERT_TRUE(with_svm.Resolve(&t, &error)) << error;
   EXPECT_EQ(t.detection.hog.kind, HogClassifierKind::kPcl);  // auto with an SVM file
-  s = Settings{};
-  s.classifier = "pcl";
-  EXPECT_FALSE(s.Resolve(&t, &error));
+  Settings pcl;
+  pcl.classifier = "pcl";
+  EXPECT_FALSE(pcl.Resolve(&t, &error));
   EXPECT_NE(error.find("--svm FILE"), std::string::npos) << error;
-  s.classifier = "none";
-  ASSERT_TRUE(s.Resolve(&t, &error)) << error;
+  pcl.classifier = "none";
+  ASSERT_TRUE(pcl.Resolve(&t, &error)) << error;
   EXPECT_FALSE(t.detection.use_hog);
-  s.voxel_m = -1;
-  EXPECT_FALSE(s.Resolve(&t, &error));
+  pcl.voxel_m = -1;
+  EXPECT_FALSE(pcl.Resolve(&t, &error));
   EXPECT_NE(error.find("--voxel"), std::string::npos);
-  s = Settings{};
-  s.tracking.detection.person.max_height_m = 1.0f;  // below min-height
-  EXPECT_FALSE(s.Resolve(&t, &error));
+  Settings limits;
+  limits.tracking.detection.person.max_height_m = 1.0f;  // below min-height
+  EXPECT_FALSE(limits.Resolve(&t, &error));
 }
 
 TEST(Settings, EntriesThatAreNoSettingAreHandedBackToTheCaller) {
