@@ -151,4 +151,22 @@ Command Controller::Stop(double t, const std::string& reason) {
   return Shape(t, 0.0f, 0.0f, 0, 0, DriveMode::kStop, reason);
 }
 
+BoolGrid BodyGrid(const Grid2D& floor, const TraversabilityConfig& traversability) {
+  TraversabilityConfig body = traversability;
+  body.clearance_m = 0.0f;
+  body.unknown_traversable = false;
+  return Traversable(floor, body);
+}
+
+bool ClearAhead(const BoolGrid& body, const BasePose& robot, float distance) {
+  if (body.free.empty()) return false;  // no map yet: nothing is known to be clear
+  const Eigen::Vector2f dir(std::cos(robot.yaw), std::sin(robot.yaw));
+  const float step = 0.5f * body.geometry.resolution;
+  for (float s = 0.0f; s <= std::abs(distance); s += step) {
+    const Eigen::Vector2i c = body.geometry.CellOf(robot.position + dir * (distance < 0 ? -s : s));
+    if (!body.Free(c) && c != body.geometry.CellOf(robot.position)) return false;
+  }
+  return true;
+}
+
 }  // namespace pptrack

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "mapping/bfs.hpp"
+#include "mapping/grid.hpp"
 
 namespace pptrack {
 
@@ -92,5 +93,15 @@ class Controller {
   double last_t_ = -1;
   bool block_fwd_ = false, block_back_ = false;
 };
+
+/// @brief The grid of the stop check: occupied cells inflated by the robot's radius only (no
+/// path clearance), unknown cells blocked.
+BoolGrid BodyGrid(const Grid2D& floor, const TraversabilityConfig& traversability);
+
+/// @brief Whether the robot may move `distance` metres forward (+) or backward (−) in a straight
+/// line on `body` (BodyGrid) without touching an obstacle or entering unknown space; the cell it
+/// stands in does not count, and with no grid nothing is known to be clear. The one stop check
+/// of the RGB-D robot's Navigator and the surveillance robot.
+bool ClearAhead(const BoolGrid& body, const BasePose& robot, float distance);
 
 }  // namespace pptrack

@@ -54,10 +54,7 @@ const Grid2D& Navigator::Floor() {
     const ScopedTimer timer(&grid_ms_);
     floor_ = map_.Project();
     free_ = Traversable(floor_, config_.traversability);
-    TraversabilityConfig body = config_.traversability;
-    body.clearance_m = 0.0f;
-    body.unknown_traversable = false;
-    safe_ = Traversable(floor_, body);
+    safe_ = BodyGrid(floor_, config_.traversability);
     stale_ = false;
   }
   return floor_;
@@ -70,14 +67,7 @@ const BoolGrid& Navigator::Traversability() {
 
 bool Navigator::ClearAhead(const BasePose& robot, float distance) {
   Floor();
-  if (safe_.free.empty()) return false;  // no map yet: nothing is known to be clear
-  const Eigen::Vector2f dir(std::cos(robot.yaw), std::sin(robot.yaw));
-  const float step = 0.5f * safe_.geometry.resolution;
-  for (float s = 0.0f; s <= std::abs(distance); s += step) {
-    const Eigen::Vector2i c = safe_.geometry.CellOf(robot.position + dir * (distance < 0 ? -s : s));
-    if (!safe_.Free(c) && c != safe_.geometry.CellOf(robot.position)) return false;
-  }
-  return true;
+  return pptrack::ClearAhead(safe_, robot, distance);
 }
 
 NavigationStep Navigator::Step(const TrackingResult& r) {

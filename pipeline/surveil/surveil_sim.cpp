@@ -394,6 +394,7 @@ SurveilRobot::SurveilRobot(const RobotConfig& config, const Grid2D& floor, std::
     : config_(config),
       floor_(floor),
       free_(Traversable(floor, config.traversability)),
+      body_(BodyGrid(floor, config.traversability)),
       controller_(config.control),
       filter_(config.filter),
       decider_(config.decider),
@@ -502,16 +503,6 @@ bool SurveilRobot::SetGoal(const Eigen::Vector2f& from) {
   return true;
 }
 
-bool SurveilRobot::ClearAhead(const BasePose& pose, float distance) const {
-  const Eigen::Vector2f dir(std::cos(pose.yaw), std::sin(pose.yaw));
-  const float r = config_.traversability.robot_radius_m;
-  for (float s = 0.05f; s <= std::abs(distance) + r; s += 0.05f) {
-    const Eigen::Vector2i c = floor_.geometry.CellOf(pose.position + dir * (distance > 0 ? s : -s));
-    if (!floor_.geometry.Contains(c) || floor_.at(c) == Cell::kOccupied) return false;
-  }
-  return true;
-}
-
 RobotStep SurveilRobot::Step(double t, const BasePose& pose, const RgbImage& image) {
   RobotStep out;
   if (new_handoff_ && phase_ != RobotPhase::kFollowing) {
@@ -539,8 +530,9 @@ RobotStep SurveilRobot::Step(double t, const BasePose& pose, const RgbImage& ima
     cmd = Searching(t, pose, image, &out);
   else if (phase_ == RobotPhase::kFollowing && !out.found_now)
     cmd = Following(t, pose, image, &out);
-  // Never into a wall: the plan's cells are safe, the decisions' moves are checked.
-  if (cmd.v != 0 && !ClearAhead(pose, float(cmd.v * config_.frame_s * 3))) cmd.v = 0;
+  // Never into a wall: the plan's cells are safe, the decisions' moves are checked (the
+  // Navigator's stop check, on the body grid of the building's plan).
+  if (cmd.v != 0 && !ClearAhead(body_, pose, float(cmd.v * config_.frame_s * 3))) cmd.v = 0;
   out.phase = phase_;
   out.v = cmd.v;
   out.w = cmd.w;

@@ -201,7 +201,6 @@ class SurveilRobot {
 
  private:
   SurveilRobot(const RobotConfig& config, const Grid2D& floor, std::uint32_t seed);
-  bool ClearAhead(const BasePose& pose, float distance) const;
   // One handler per phase (Step runs the search in the frame the robot comes to face the
   // hand-off, and the filter from the frame after the find).
   Command Going(double t, const BasePose& pose);
@@ -214,6 +213,7 @@ class SurveilRobot {
   RobotConfig config_;
   Grid2D floor_;
   BoolGrid free_;
+  BoolGrid body_;  // the stop check's grid (BodyGrid)
   Controller controller_;
   ColourParticleFilter filter_;
   MotionDecider decider_;
