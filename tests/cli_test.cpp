@@ -84,22 +84,13 @@ TEST_F(CliTest, BuiltInDefaultIsTheSimulatorAndRuns) {
   EXPECT_FALSE(fs::exists(Path("d_000030.png")));
 }
 
-TEST_F(CliTest, SimulateWritesFramesPosesGroundTruthAndScene) {
-  const RunResult r = Pptrack("simulate occlusion --seed 3 --frames 4 --out " + Path("sim"));
+TEST_F(CliTest, SimulateWritesARecordingThatDetectReads) {
+  // What the files hold is tested in-process (bench_test, Recording); here: the command.
+  const RunResult r = Pptrack("simulate occlusion --seed 3 --frames 2 --out " + Path("sim"));
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* f :
-       {"frame_000000.pcd", "frame_000003.pcd", "poses.txt", "gt.csv", "scene.json"})
-    EXPECT_TRUE(fs::exists(dir_ / "sim" / f)) << f;
-  EXPECT_FALSE(fs::exists(dir_ / "sim" / "frame_000004.pcd"));
-  std::ifstream gt(Path("sim/gt.csv"));
-  std::stringstream all;
-  all << gt.rdbuf();
-  EXPECT_EQ(CountLines(all.str(), ","), 1 + 4 * 3) << "header + 4 frames x 3 people";
-  EXPECT_EQ(all.str().rfind("frame,t,id,x,y,height,visible,u,v,w,h", 0), 0u);
-  // The written frames are ordinary PCD files that `detect` reads.
   const RunResult d = Pptrack("detect " + Path("sim") + " --classifier none");
   EXPECT_EQ(d.code, 0) << d.out;
-  EXPECT_EQ(CountLines(d.out, "\"people\":["), 4);
+  EXPECT_EQ(CountLines(d.out, "\"people\":["), 2);
 }
 
 TEST_F(CliTest, SimulateRejectsBadScenariosAndParameters) {
@@ -572,30 +563,15 @@ TEST_F(CliTest, ViewShowsTheCloudAndTheTargetsBoxUnderXvfb) {
   EXPECT_GT(lit, img.total() / 3);
 }
 
-TEST_F(CliTest, ClusteringBenchComparesWithPclOnCloudsAndCrowds) {
-  PPTRACK_REQUIRE_DATA(five, "pcl/five_people.pcd");
-  PPTRACK_REQUIRE_DATA(svm, "pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml");
-  RunResult r = Pptrack("bench clustering " + five + " --svm " + svm +
-                        " --crowds 1,5 --sizes 320x240 --repeats 2 --out " + Path("b"));
-  ASSERT_EQ(r.code, 0) << r.out;
-  std::ifstream csv(Path("b/clustering.csv"));
-  std::vector<std::string> rows;
-  for (std::string line; std::getline(csv, line);) rows.push_back(line);
-  ASSERT_EQ(rows.size(), 4u) << r.out;
-  // PCL's test cloud: five people for both, the same five (no ground truth: -1).
-  EXPECT_NE(rows[1].find(",-1,-1,5,5,5,"), std::string::npos) << rows[1];
-  // The lone simulated person is found by both detectors, where the ground truth has it.
-  EXPECT_NE(rows[2].find("\"crowd 1 @ 320x240\",default,76800,"), std::string::npos) << rows[2];
-  EXPECT_NE(rows[2].find(",1,1,1,1,1,"), std::string::npos) << rows[2];
-  EXPECT_NE(rows[2].find(",1.000,1.000,1.000,1.000"), std::string::npos) << rows[2];
-  const cv::Mat plot = cv::imread(Path("b/clustering.png"));
-  EXPECT_EQ(plot.cols, 2 * 560);
-  r = Pptrack(
+TEST_F(CliTest, ClusteringBenchSweepsASettingAndRefusesBadArguments) {
+  // The measurement is tested in-process (bench_test, ClusteringMeasure); here: the flags.
+  const RunResult r = Pptrack(
       "bench clustering --crowds 1 --sizes 320x240 --repeats 1 --no-pcl --sweep "
       "voxel=0.06,0.09 --out " +
       Path("s"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(CountLines(r.out, "voxel=0.0"), 2) << r.out;
+  EXPECT_TRUE(fs::exists(Path("s/clustering.csv")));
   EXPECT_EQ(Pptrack("bench clustering --sweep colour=1 --out " + Path("x")).code, 2);
   EXPECT_EQ(Pptrack("bench clustering --crowds 1,zero --out " + Path("x")).code, 1);
 }
@@ -671,29 +647,9 @@ std::string FileText(const std::string& path) {
   return all.str();
 }
 
-// commands.jsonl without its timings (they differ from run to run).
-std::string WithoutTimes(std::string text) {
-  for (const char* key : {"\"grid_ms\":", "\"map_ms\":"})
-    for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at))
-      text.erase(at, text.find(',', at) + 1 - at);
-  return text;
-}
-
-TEST_F(CliTest, TheMapOnItsOwnThreadGivesTheSameRunAsOneCore) {
-  const std::string run = "track 'sim:follow?frames=40' --map --no-progress --snapshots 0 --out ";
-  ASSERT_EQ(Pptrack(run + Path("one")).code, 0);
-  const RunResult two = Pptrack(run + Path("two") + " --threads 2");
-  ASSERT_EQ(two.code, 0) << two.out;
-  for (const char* f : {"tracks_mot.csv", "map.bt"})
-    EXPECT_TRUE(FileText(Path(std::string("one/") + f)) == FileText(Path(std::string("two/") + f)))
-        << f;
-  const std::string one_cmds = WithoutTimes(FileText(Path("one/commands.jsonl")));
-  EXPECT_EQ(CountLines(one_cmds, "\"map_updated\":true"), 40) << "every frame takes a part";
-  EXPECT_EQ(one_cmds, WithoutTimes(FileText(Path("two/commands.jsonl"))));
-  // At once: every 5th frame is a map frame.
-  ASSERT_EQ(Pptrack(run + Path("once") + " --map-at-once").code, 0);
-  EXPECT_EQ(CountLines(FileText(Path("once/commands.jsonl")), "\"map_updated\":true"), 8);
-  EXPECT_EQ(Pptrack(run + Path("bad") + " --threads 0").code, 2);
+TEST_F(CliTest, ABadThreadCountIsAUsageError) {
+  // One thread against two is tested in-process (bench_test, RunTracking).
+  EXPECT_EQ(Pptrack("track 'sim:follow?frames=5' --map --threads 0 --out " + Path("bad")).code, 2);
 }
 
 TEST_F(CliTest, ThermalSynthTrackAndEvalAndTheirBadInputs) {
@@ -856,13 +812,8 @@ TEST_F(CliTest, ThermalPosesAndDetectionAndTheirBadInputs) {
         "neither a directory of images nor a video file", 1);
 }
 
-TEST_F(CliTest, BenchThermalPrintsEveryTrackerOnEveryCondition) {
-  const RunResult r = Pptrack("bench thermal --seeds 1 --frames 12 --repeats 1");
-  ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* s : {"S1 ", "S2 ", "S3 "})
-    for (const char* t : {"pptrack mean shift, multi-feature", "cv::meanShift, single-feature",
-                          "cv::CamShift, multi-feature"})
-      EXPECT_NE(r.out.find(std::string(s) + "  " + t), std::string::npos) << s << t << r.out;
+TEST_F(CliTest, BenchThermalRefusesTooShortASequence) {
+  // The comparison is tested in-process (bench_test, ThermalTrackers).
   EXPECT_EQ(Pptrack("bench thermal --frames 1").code, 2);
 }
 

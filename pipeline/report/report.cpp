@@ -171,33 +171,27 @@ double Percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5))];
 }
 
-}  // namespace
+/// What the report is made of: the summary and the paths read from a run's files.
+struct RunData {
+  RunSummary s;
+  std::map<int, TrackPath> paths;     // confirmed tracks on the floor
+  std::vector<Point> robot;           // the robot's poses (commands.jsonl of a --map run)
+  std::optional<std::string> config;  // config.yaml
+};
 
-bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSummary* summary,
-                    std::string* error) {
-  const fs::path dir(dir_name);
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    *error = dir_name + ": no such directory (the output directory of pptrack track)";
-    return false;
-  }
+// tracks.jsonl: frames, failures, the target, tracks' paths, stage times and latency.
+bool ReadTracksJsonl(const fs::path& dir, RunData* d, std::string* error) {
   std::ifstream jsonl(dir / "tracks.jsonl");
   if (!jsonl) {
     *error = (dir / "tracks.jsonl").string() +
              ": cannot be read (is this the output directory of pptrack track?)";
     return false;
   }
-  RunSummary s;
-  const std::optional<std::string> config = ReadBytes(dir / "config.yaml");
-  if (config) {
-    std::istringstream in(*config);
-    for (std::string line; std::getline(in, line);)
-      if (line.rfind("# input: ", 0) == 0) s.input = line.substr(9, line.find("  (") - 9);
-  }
+  RunSummary& s = d->s;
+  std::map<int, TrackPath>& paths = d->paths;
   static const char* kStages[] = {"voxel",     "ground",   "cluster", "subcluster", "hog",
                                   "detection", "tracking", "map",     "total"};
   std::map<std::string, std::vector<double>> times;
-  std::map<int, TrackPath> paths;
   std::set<int> confirmed;
   double first_t = NAN, last_t = NAN;
   long detections = 0;
@@ -255,19 +249,6 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     *error = (dir / "tracks.jsonl").string() + ": no frame in it";
     return false;
   }
-  std::vector<Point> robot;  // commands.jsonl of a --map run: the robot's pose per frame
-  if (std::ifstream commands(dir / "commands.jsonl"); commands) {
-    for (std::string line; std::getline(commands, line);) {
-      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_discarded() || !j.is_object() || !j.contains("robot") || !j["robot"].is_array() ||
-          j["robot"].size() < 2 || !j["robot"][0].is_number() || !j["robot"][1].is_number())
-        continue;
-      const Point q{j["robot"][0].get<float>(), j["robot"][1].get<float>()};
-      if (std::isfinite(q.x) && std::isfinite(q.y) &&
-          (robot.empty() || std::hypot(q.x - robot.back().x, q.y - robot.back().y) > 0.05f))
-        robot.push_back(q);
-    }
-  }
   s.people = int(confirmed.size());
   if (std::isfinite(first_t)) s.duration_s = last_t - first_t;
   if (s.target_chosen_frame >= 0)
@@ -287,6 +268,30 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     s.latency = StageSummary{"latency", Percentile(it->second, 0.5), Percentile(it->second, 0.95),
                              sum / double(it->second.size())};
   }
+  return true;
+}
+
+// commands.jsonl of a --map run: the robot's pose per frame (moves under 5 cm left out).
+std::vector<Point> ReadRobotPath(const fs::path& dir) {
+  std::vector<Point> robot;
+  if (std::ifstream commands(dir / "commands.jsonl"); commands) {
+    for (std::string line; std::getline(commands, line);) {
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_discarded() || !j.is_object() || !j.contains("robot") || !j["robot"].is_array() ||
+          j["robot"].size() < 2 || !j["robot"][0].is_number() || !j["robot"][1].is_number())
+        continue;
+      const Point q{j["robot"][0].get<float>(), j["robot"][1].get<float>()};
+      if (std::isfinite(q.x) && std::isfinite(q.y) &&
+          (robot.empty() || std::hypot(q.x - robot.back().x, q.y - robot.back().y) > 0.05f))
+        robot.push_back(q);
+    }
+  }
+  return robot;
+}
+
+// CLEAR MOT / IDF1 when the run has ground truth (as `pptrack eval`).
+void Evaluate(const fs::path& dir, RunSummary* summary) {
+  RunSummary& s = *summary;
   if (fs::exists(dir / "gt.csv") && fs::exists(dir / "tracks_mot.csv")) {
     std::vector<MotObject> gt, hyp;
     std::string e;
@@ -296,9 +301,12 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     else
       s.missing.push_back("evaluation (" + e + ")");
   }
+}
 
-  // ---- the page
-  std::string h;
+// The page's head, the summary figures.
+void AddSummary(const std::string& dir_name, const fs::path& dir, const RunSummary& s,
+                std::string* page) {
+  std::string& h = *page;
   h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">";
   h += "<title>pptrack run: " + Escape(s.input.empty() ? dir_name : s.input) + "</title>";
   h += "<style>body{font:14px/1.4 sans-serif;margin:24px;color:#222;max-width:1400px}"
@@ -340,6 +348,11 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     kpi("frames dropped (live)", std::to_string(s.dropped_frames));
   }
   h += "</div>";
+}
+
+// The evaluation and the time per stage, side by side.
+void AddTables(const RunSummary& s, std::string* page) {
+  std::string& h = *page;
   h += "<div class=\"figs\">";  // evaluation and timings side by side
   if (s.mot) {
     const MotMetrics& m = *s.mot;
@@ -375,15 +388,21 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     h += "</table><p>Wall time on the machine that ran it.</p></div>";
   }
   h += "</div>";
+}
+
+// The target's similarity, the trajectories and the map.
+void AddPlots(const fs::path& dir, RunData* d, std::string* page) {
+  std::string& h = *page;
+  RunSummary& s = d->s;
   h += "<h2 id=\"plots\">Similarity and trajectories</h2><div class=\"figs\">";
   const std::string sim = ImageTag(dir / "similarity.png", "similarity plot", &s.images);
   if (sim.empty()) s.missing.push_back("similarity.png");
   h += "<div class=\"fig\">" + (sim.empty() ? "<p>No similarity.png.</p>" : sim) +
        "<figcaption>The target's joint similarity (Eq. 19) and its motion, colour and HOG "
        "terms.</figcaption></div>";
-  h += "<div class=\"fig\">" + TrajectorySvg(paths, robot) +
+  h += "<div class=\"fig\">" + TrajectorySvg(d->paths, d->robot) +
        "<figcaption>Confirmed tracks on the floor (world frame); the target thick magenta" +
-       (robot.empty() ? "" : ", the robot dashed blue") + ".</figcaption></div>";
+       (d->robot.empty() ? "" : ", the robot dashed blue") + ".</figcaption></div>";
   const std::string map = ImageTag(dir / "map.png", "floor map", &s.images);
   if (!map.empty())
     h += "<div class=\"fig\">" + map +
@@ -392,6 +411,13 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
   else
     s.missing.push_back("map.png (run with --map)");
   h += "</div>";
+}
+
+// The annotated frames of --snapshots, and the configuration.
+void AddFramesAndConfig(const fs::path& dir, RunData* d, std::string* page) {
+  std::string& h = *page;
+  RunSummary& s = d->s;
+  std::error_code ec;
   std::vector<fs::path> shots;
   if (fs::is_directory(dir / "frames", ec))
     for (const auto& e : fs::directory_iterator(dir / "frames", ec))
@@ -412,17 +438,43 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
     }
     h += "</div>";
   }
-  if (config)
+  if (d->config)
     h += "<h2 id=\"config\">Configuration</h2><details><summary>config.yaml (repeat the run with "
          "<code>pptrack track INPUT --config config.yaml</code>)</summary><pre>" +
-         Escape(*config) + "</pre></details>";
+         Escape(*d->config) + "</pre></details>";
   // The page records how many of its images the browser decoded (a test reads it).
   h += "\n<script>window.addEventListener('load',function(){var im=document.images,n=0;"
        "for(var i=0;i<im.length;i++)if(im[i].complete&&im[i].naturalWidth>0)n++;"
        "document.body.setAttribute('data-images',im.length);"
        "document.body.setAttribute('data-images-loaded',n);});</script>\n";
   h += "</body></html>\n";
+}
 
+}  // namespace
+
+bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSummary* summary,
+                    std::string* error) {
+  const fs::path dir(dir_name);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    *error = dir_name + ": no such directory (the output directory of pptrack track)";
+    return false;
+  }
+  RunData d;
+  d.config = ReadBytes(dir / "config.yaml");
+  if (d.config) {
+    std::istringstream in(*d.config);
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("# input: ", 0) == 0) d.s.input = line.substr(9, line.find("  (") - 9);
+  }
+  if (!ReadTracksJsonl(dir, &d, error)) return false;
+  d.robot = ReadRobotPath(dir);
+  Evaluate(dir, &d.s);
+  std::string h;
+  AddSummary(dir_name, dir, d.s, &h);
+  AddTables(d.s, &h);
+  AddPlots(dir, &d, &h);
+  AddFramesAndConfig(dir, &d, &h);
   if (!WriteAtomically(
           html,
           [&](const std::string& tmp, std::string* e) {
@@ -433,7 +485,7 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
           },
           error))
     return false;
-  *summary = std::move(s);
+  *summary = std::move(d.s);
   return true;
 }
 

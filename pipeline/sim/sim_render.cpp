@@ -278,33 +278,70 @@ Eigen::Isometry3f CameraOnBase(const Eigen::Isometry3f& T_world_base, float heig
   return T_world_base * T_base_camera;
 }
 
-SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
-                      const Eigen::Isometry3f& T_world_camera, std::uint64_t noise_seed) {
-  return SimRenderer().Render(world, sensor, T_world_camera, noise_seed);
-}
+namespace {
 
-SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
-                              const Eigen::Isometry3f& T_world_camera, std::uint64_t noise_seed) {
-  const CameraIntrinsics& K = sensor.intrinsics;
-  const int W = K.width, H = K.height;
-  const std::size_t N = std::size_t(W) * H;
-  const Eigen::Isometry3f T_camera_world = T_world_camera.inverse();
-  const Eigen::Matrix3f R = T_world_camera.linear();
-  const Eigen::Vector3f origin = T_world_camera.translation();
-  const Eigen::Vector3f light =
-      (Eigen::Vector3f(0, 0, 1) - 0.6f * R.col(2) + 0.3f * R.col(0)).normalized();
-  const float cos_max_incidence = std::cos(sensor.max_incidence_deg * float(M_PI) / 180.0f);
-
+/// One frame being rendered: the camera, what it sees where, and the buffers the passes fill.
+struct RenderFrame {
+  RenderFrame(const SimWorld& w, const SensorModel& s, const Eigen::Isometry3f& T)
+      : world(w),
+        sensor(s),
+        K(s.intrinsics),
+        W(K.width),
+        H(K.height),
+        N(std::size_t(W) * H),
+        T_camera_world(T.inverse()),
+        R(T.linear()),
+        origin(T.translation()),
+        light((Eigen::Vector3f(0, 0, 1) - 0.6f * R.col(2) + 0.3f * R.col(0)).normalized()),
+        cos_max_incidence(std::cos(s.max_incidence_deg * float(M_PI) / 180.0f)),
+        depth(N, kInf),
+        valid(N, 0),
+        color(N, Rgb{0, 0, 0}),
+        shade(N, 1.0f),
+        xs(W),
+        ys(H) {
+    // Ray directions in the camera frame: (xs[u], ys[v], 1).
+    for (int u = 0; u < W; ++u) xs[u] = (u - K.cx) / K.fx;
+    for (int v = 0; v < H; ++v) ys[v] = (v - K.cy) / K.fy;
+  }
+  const SimWorld& world;
+  const SensorModel& sensor;
+  const CameraIntrinsics& K;
+  const int W, H;
+  const std::size_t N;
+  const Eigen::Isometry3f T_camera_world;
+  const Eigen::Matrix3f R;
+  const Eigen::Vector3f origin, light;
+  const float cos_max_incidence;
   // Screen boxes of everything, and the people's bodies in their own frames.
   std::vector<ScreenBox> box_screen;
   std::vector<float> box_near;  // distance from the camera to the box's closest point
+  std::vector<Body> bodies;
+  std::vector<ScreenBox> person_screen;
+  std::vector<Eigen::Matrix3f> R_world_person;
+  std::vector<float> depth;  // true depth z of the nearest surface
+  std::vector<char> valid;   // 1: the sensor returns depth there
+  std::vector<Rgb> color;
+  std::vector<float> shade;
+  std::vector<float> xs, ys;
+};
+
+// Where each box and each person lands on the screen, and the people's bodies.
+void ProjectScene(RenderFrame& f) {
+  const SimWorld& world = f.world;
+  const CameraIntrinsics& K = f.K;
+  const Eigen::Isometry3f& T_camera_world = f.T_camera_world;
+  const Eigen::Vector3f& origin = f.origin;
+  auto& box_screen = f.box_screen;
+  auto& box_near = f.box_near;
+  auto& bodies = f.bodies;
+  auto& person_screen = f.person_screen;
+  auto& R_world_person = f.R_world_person;
+  // Screen boxes of everything, and the people's bodies in their own frames.
   for (const auto& b : world.boxes) {
     box_screen.push_back(Project(Corners(b.min, b.max), T_camera_world, K));
     box_near.push_back((origin.cwiseMax(b.min).cwiseMin(b.max) - origin).norm());
   }
-  std::vector<Body> bodies;
-  std::vector<ScreenBox> person_screen;
-  std::vector<Eigen::Matrix3f> R_world_person;
   for (const auto& p : world.people) {
     bodies.emplace_back(p);
     R_world_person.push_back(Eigen::AngleAxisf(p.yaw, Eigen::Vector3f::UnitZ()).matrix());
@@ -314,21 +351,28 @@ SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
       q = R_world_person.back() * q + Eigen::Vector3f(p.position.x(), p.position.y(), 0);
     person_screen.push_back(Project(c, T_camera_world, K));
   }
+}
 
-  SimRender out;
-  out.labels.assign(N, -1);
-  out.people.resize(world.people.size());
-  for (std::size_t k = 0; k < world.people.size(); ++k) out.people[k].id = world.people[k].id;
-  std::vector<float> depth(N, kInf);  // true depth z of the nearest surface
-  std::vector<char> valid(N, 0);      // 1: the sensor returns depth there
-  std::vector<Rgb> color(N, Rgb{0, 0, 0});
-  std::vector<float> shade(N, 1.0f);
-
-  // Ray directions in the camera frame: (xs[u], ys[v], 1).
-  std::vector<float> xs(W), ys(H);
-  for (int u = 0; u < W; ++u) xs[u] = (u - K.cx) / K.fx;
-  for (int v = 0; v < H; ++v) ys[v] = (v - K.cy) / K.fy;
-
+// Pass 1: ray casting, a row at a time.
+void CastRays(RenderFrame& f, SimRender& out) {
+  const SimWorld& world = f.world;
+  const int W = f.W;
+  const int H = f.H;
+  const Eigen::Matrix3f& R = f.R;
+  const Eigen::Vector3f& origin = f.origin;
+  const Eigen::Vector3f& light = f.light;
+  const float cos_max_incidence = f.cos_max_incidence;
+  auto& box_screen = f.box_screen;
+  auto& box_near = f.box_near;
+  auto& bodies = f.bodies;
+  auto& person_screen = f.person_screen;
+  auto& R_world_person = f.R_world_person;
+  auto& depth = f.depth;
+  auto& valid = f.valid;
+  auto& color = f.color;
+  auto& shade = f.shade;
+  const auto& xs = f.xs;
+  const auto& ys = f.ys;
   // Pass 1: ray casting, a row at a time: the floor for every pixel, then each box and each
   // procedural person over its own pixel span only.
   struct PixelHit {
@@ -419,9 +463,22 @@ SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
       out.labels[k] = std::int16_t(px.who);
     }
   }
+}
 
+// Pass 2: real people as point splats.
+void SplatRecordedPeople(RenderFrame& f, std::vector<std::int16_t>& stamp, SimRender& out) {
+  const SimWorld& world = f.world;
+  const CameraIntrinsics& K = f.K;
+  const int W = f.W;
+  const int H = f.H;
+  const std::size_t N = f.N;
+  const Eigen::Isometry3f& T_camera_world = f.T_camera_world;
+  auto& R_world_person = f.R_world_person;
+  auto& depth = f.depth;
+  auto& valid = f.valid;
+  auto& color = f.color;
+  auto& shade = f.shade;
   // Pass 2: real people as point splats, z-tested against pass 1.
-  auto& stamp = stamp_;
   if (std::any_of(world.people.begin(), world.people.end(),
                   [](const SimPerson& p) { return p.model; }))
     stamp.assign(N, -1);
@@ -449,7 +506,21 @@ SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
       }
     }
   }
+}
 
+// Pass 3: the sensor.
+void ApplySensor(const RenderFrame& f, std::uint64_t noise_seed, SimRender& out) {
+  const SimWorld& world = f.world;
+  const SensorModel& sensor = f.sensor;
+  const int W = f.W;
+  const int H = f.H;
+  const std::size_t N = f.N;
+  auto& depth = f.depth;
+  auto& valid = f.valid;
+  auto& color = f.color;
+  auto& shade = f.shade;
+  const auto& xs = f.xs;
+  const auto& ys = f.ys;
   // Pass 3: the sensor — range limit, noise σ = coeff·z², disparity quantisation; lighting on RGB.
   const auto& gauss = GaussianTable();
   std::uint64_t state = noise_seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull;
@@ -484,10 +555,12 @@ SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
       pt.z = z;
     }
   }
+}
 
-  out.cloud.width = W;
-  out.cloud.height = H;
-  out.cloud.is_dense = false;
+// Each person's visible pixels and their box on the screen.
+void CountPersonPixels(const RenderFrame& f, SimRender& out) {
+  const int W = f.W;
+  const std::size_t N = f.N;
   for (std::size_t k = 0; k < N; ++k) {
     const int who = out.labels[k];
     if (who < 0) continue;
@@ -497,6 +570,30 @@ SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
     pp.u0 = std::min(pp.u0, u), pp.u1 = std::max(pp.u1, u);
     pp.v0 = std::min(pp.v0, v), pp.v1 = std::max(pp.v1, v);
   }
+}
+
+}  // namespace
+
+SimRender RenderWorld(const SimWorld& world, const SensorModel& sensor,
+                      const Eigen::Isometry3f& T_world_camera, std::uint64_t noise_seed) {
+  return SimRenderer().Render(world, sensor, T_world_camera, noise_seed);
+}
+
+SimRender SimRenderer::Render(const SimWorld& world, const SensorModel& sensor,
+                              const Eigen::Isometry3f& T_world_camera, std::uint64_t noise_seed) {
+  RenderFrame f(world, sensor, T_world_camera);
+  ProjectScene(f);
+  SimRender out;
+  out.labels.assign(f.N, -1);
+  out.people.resize(world.people.size());
+  for (std::size_t k = 0; k < world.people.size(); ++k) out.people[k].id = world.people[k].id;
+  CastRays(f, out);
+  SplatRecordedPeople(f, stamp_, out);
+  ApplySensor(f, noise_seed, out);
+  out.cloud.width = f.W;
+  out.cloud.height = f.H;
+  out.cloud.is_dense = false;
+  CountPersonPixels(f, out);
   return out;
 }
 
