@@ -6,6 +6,7 @@
 
 #include "mapping/navigation.hpp"
 #include "pipeline/thinned_series.hpp"
+#include "pipeline/timing.hpp"
 
 namespace pptrack {
 namespace {
@@ -106,7 +107,7 @@ class Run {
     record.sequence = sequence;
     record.frame = frame;
     record.result = &r;
-    record.process_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    record.process_ms = MsSince(t0);
     if (!r.detection.ok) {
       ++summary_.failed;
       NoteError(r.detection.error);
@@ -118,8 +119,7 @@ class Run {
       record.navigation = &*step;
     }
     if (frame->received) {  // a live source: sensor → result
-      const double latency =
-          std::chrono::duration<double, std::milli>(Clock::now() - *frame->received).count();
+      const double latency = MsSince(*frame->received);
       record.latency_ms = latency;
       record.dropped = source_.dropped();
       latencies_.Add(latency);

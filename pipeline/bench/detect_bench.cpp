@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "pipeline/stats.hpp"
+#include "pipeline/timing.hpp"
 
 namespace pptrack {
 
@@ -24,7 +25,7 @@ bool MeasureDetectors(const Frame& frame, PeopleDetector& detector, PclReference
     auto t0 = Clock::now();
     Frame copy = frame;
     copy.image = ImageFromCloud(*frame.cloud, frame.intrinsics);
-    const double img_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    const double img_ms = MsSince(t0);
     f.result = detector.Detect(copy);
     const StageTimes& s = f.result.times;
     t_img.push_back(img_ms);
@@ -37,7 +38,7 @@ bool MeasureDetectors(const Frame& frame, PeopleDetector& detector, PclReference
 
     t0 = Clock::now();
     reference.Detect(frame.cloud, *ground, &f.theirs);
-    t_pcl.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    t_pcl.push_back(MsSince(t0));
   }
   f.image = Median(t_img), f.voxel = Median(t_vox), f.ground = Median(t_gnd);
   f.cluster = Median(t_clu), f.subcluster = Median(t_sub), f.hog = Median(t_hog);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pipeline/sim/simulator.hpp"
+#include "pipeline/timing.hpp"
 
 namespace pptrack {
 
@@ -22,8 +23,7 @@ bool MeasureRendering(const std::string& scenario, int frames, const std::string
   while (true) {
     const auto t0 = std::chrono::steady_clock::now();
     if (!sim->Next(&frame, &truth)) break;
-    ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ms.push_back(MsSince(t0));
     in_view.push_back(int(
         std::count_if(truth.begin(), truth.end(), [](const GroundTruth& g) { return g.has_box; })));
   }

@@ -7,6 +7,7 @@
 
 #include "people/tracker.hpp"
 #include "pipeline/people_tracking.hpp"
+#include "pipeline/timing.hpp"
 
 namespace pptrack {
 
@@ -45,8 +46,7 @@ TrackerBenchFigures MeasureTrackerUpdates(int people, int particles, int frames)
     }
     const auto t0 = std::chrono::steady_clock::now();
     const TrackerFrame tf = tracker.Update(t, dets, no, yes);
-    ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ms.push_back(MsSince(t0));
     f.live_tracks = tf.tracks.size();
     if (k == 1000) f.rss_mb_at_1000 = ResidentMb();
   }
