@@ -16,7 +16,8 @@ option(PPTRACK_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz) instead o
 # The tests that run the pptrack executable (cli_test) or several processes and whole simulated
 # trials (surveil_sim_test). The sanitized suite leaves them out: it holds what sanitizers find
 # (unit, parser, fuzz-corpus and fault tests) and does not run the long trials a second time.
-option(PPTRACK_PROCESS_TESTS "Build the tests that spawn pptrack processes" ON)
+option(PPTRACK_PROCESS_TESTS
+  "Build the tests that spawn pptrack processes, and the benches' measurement tests" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

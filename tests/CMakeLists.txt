@@ -37,7 +37,6 @@ pptrack_test(tum_source_test pptrack_run pptrack_io pptrack_sim opencv_core open
 pptrack_test(live_source_test pptrack_run pptrack_sim)
 pptrack_test(run_test pptrack_run pptrack_report pptrack_sim)
 pptrack_test(settings_test pptrack_run)
-pptrack_test(bench_test pptrack_bench)
 pptrack_test(mean_shift_test pptrack_sim opencv_core opencv_imgproc opencv_video)
 pptrack_test(thermal_detect_test pptrack_sim opencv_core opencv_imgcodecs)
 pptrack_test(pose_test pptrack_sim opencv_core opencv_imgproc)
@@ -48,6 +47,9 @@ pptrack_test(surveillance_test pptrack_surveil)
 pptrack_test(mqtt_test pptrack_surveil)
 
 if(PPTRACK_PROCESS_TESTS)
+  # The benches' measurements (PCL's app, whole simulated runs): what sanitizers look for is in
+  # the unit and parser tests already, and under ASan these take minutes.
+  pptrack_test(bench_test pptrack_bench)
   pptrack_test(cli_test pptrack_sim ${PCL_IO_LIBRARIES} nlohmann_json::nlohmann_json
     opencv_core opencv_imgproc opencv_videoio opencv_imgcodecs)
   add_dependencies(cli_test pptrack)

@@ -60,6 +60,18 @@ std::vector<Candidate> Candidates() {
 
 }  // namespace
 
+std::vector<double> TrackErrors(const std::vector<ImageBox>& truth, const TrackerRun& run,
+                                double* mean) {
+  std::vector<double> errors;
+  double sum = 0;
+  for (std::size_t i = 1; i < run.frames.size() && i < truth.size(); ++i) {
+    errors.push_back(BoxError(truth[i], run.frames[i].box));
+    sum += errors.back();
+  }
+  *mean = sum / double(std::max<std::size_t>(1, errors.size()));
+  return errors;
+}
+
 bool TrackWithEach(ImageSequence& seq, const std::vector<MeanShiftConfig>& configs,
                    const ImageBox& init, std::vector<TrackerRun>* out, std::string* error) {
   std::vector<MeanShiftTracker> trackers(configs.begin(), configs.end());

@@ -19,6 +19,11 @@ struct TrackerRun {
   double ms_per_frame = 0;
 };
 
+/// @brief Eq. (31)'s error of each frame after the first against `truth` ([k] is frame k + 1),
+/// and their mean (0 for a single frame) [px].
+std::vector<double> TrackErrors(const std::vector<ImageBox>& truth, const TrackerRun& run,
+                                double* mean);
+
 /// @brief One mean-shift tracker per config over `seq`, started on `init`, each frame read once.
 bool TrackWithEach(ImageSequence& seq, const std::vector<MeanShiftConfig>& configs,
                    const ImageBox& init, std::vector<TrackerRun>* runs, std::string* error);

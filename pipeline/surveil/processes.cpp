@@ -9,6 +9,8 @@
 #include <map>
 #include <thread>
 
+#include "pipeline/image_run.hpp"
+
 namespace pptrack {
 
 bool ParseSurveilSpec(const std::string& spec, std::uint32_t* seed, std::string* error) {
@@ -228,28 +230,91 @@ RobotProcessSummary RunRobotProcess(RobotRun& run, const SurveilScene& scene, In
   return s;
 }
 
+namespace {
+
+/// The corner camera's view of the simulated room, frame by frame at the pacer's time.
+class SceneCameraImages final : public ImageSource {
+ public:
+  SceneCameraImages(const SurveilScene& scene, const Pacer& pacer, std::size_t frames)
+      : scene_(scene), pacer_(pacer), frames_(frames) {}
+  std::size_t size() const override { return frames_; }
+  bool Read(std::size_t i, ImageFrame* frame, std::string*) override {
+    frame->stamp = double(i) / scene_.fps;
+    frame->image = RenderFixedCamera(scene_, frame->stamp);
+    pacer_.WaitFor(frame->stamp);
+    return true;
+  }
+
+ private:
+  const SurveilScene& scene_;
+  const Pacer& pacer_;
+  std::size_t frames_;
+};
+
+/// The camera station as an image plugin: its sightings (floor position and colour model) are
+/// the frame's detections, and kept for the publisher.
+class StationPlugin final : public ImagePlugin {
+ public:
+  explicit StationPlugin(CameraStation& station) : station_(station) {}
+  std::string name() const override { return "fixedcam " + station_.name(); }
+  const std::vector<CameraSighting>& sightings() const { return sightings_; }
+
+ protected:
+  bool DoProcess(const ImageFrame& frame, ImageResult* result, std::string* error) override {
+    if (!station_.Process(frame.stamp, frame.image, &sightings_, error)) return false;
+    for (const CameraSighting& s : sightings_) {
+      ImageDetection d;
+      d.box = s.box;
+      d.map = s.xy;
+      result->detections.push_back(d);
+    }
+    return true;
+  }
+
+ private:
+  CameraStation& station_;
+  std::vector<CameraSighting> sightings_;
+};
+
+/// Each frame's sightings on the detections topic (QoS 0), when there is a link.
+class SightingsPublisher final : public ImageSink {
+ public:
+  SightingsPublisher(const StationPlugin& station, const std::string& camera, MqttLink* link,
+                     FixedCamProcessSummary* summary)
+      : station_(station), camera_(camera), link_(link), summary_(*summary) {}
+  bool Add(std::size_t i, const ImageFrame& frame, const ImageResult&, double,
+           std::string*) override {
+    const std::vector<CameraSighting>& sightings = station_.sightings();
+    summary_.sightings += int(sightings.size());
+    if (link_) {
+      SightingsMessage m{camera_, int(i), frame.stamp, sightings};
+      std::string e;
+      summary_.unsent += !link_->Publish(MqttTopics::kDetections, SightingsToJson(m), 0, &e);
+    }
+    return true;
+  }
+
+ private:
+  const StationPlugin& station_;
+  const std::string& camera_;
+  MqttLink* link_;
+  FixedCamProcessSummary& summary_;
+};
+
+}  // namespace
+
 bool RunFixedCamProcess(const SurveilScene& scene, CameraStation& camera, MqttLink* link,
                         const Pacer& pacer, int frames, FixedCamProcessSummary* summary,
                         std::string* error) {
-  std::vector<CameraSighting> sightings;
   const int n = frames ? std::min(frames, scene.frames) : scene.frames;
   summary->frames = n;
-  for (int f = 0; f < n; ++f) {
-    const double t = f / scene.fps;
-    const cv::Mat view = RenderFixedCamera(scene, t);
-    pacer.WaitFor(t);
-    if (!camera.Process(t, view, &sightings, error)) {
-      *error = "frame " + std::to_string(f) + ": " + *error;
-      return false;
-    }
-    summary->sightings += int(sightings.size());
-    if (link) {
-      SightingsMessage m{camera.name(), f, t, sightings};
-      std::string e;
-      summary->unsent += !link->Publish(MqttTopics::kDetections, SightingsToJson(m), 0, &e);
-    }
-  }
-  return true;
+  SceneCameraImages images(scene, pacer, std::size_t(n));
+  StationPlugin station(camera);
+  SightingsPublisher publisher(station, camera.name(), link, summary);
+  const ImageRunSummary run = RunImageBranch(images, station, {&publisher});
+  if (run.ok()) return true;
+  *error = "frame " + std::to_string(run.failed_at) + ": " + run.error;
+  return false;
 }
 
 std::string SurveilTrialJson(const SurveilTrial& r) {

@@ -202,16 +202,13 @@ int RunEval(const ThermalArgs& a) {
               a.seq.c_str(), seq->size());
   std::printf("%7s %14s %15s\n", "frame", "multi-feature", "single-feature");
   double mae_m = 0, mae_s = 0;
+  const std::vector<double> em = TrackErrors(seq->truth(), multi, &mae_m);
+  const std::vector<double> es = TrackErrors(seq->truth(), single, &mae_s);
   const std::size_t step = std::max<std::size_t>(1, seq->size() / 20);
-  for (std::size_t i = 1; i < seq->size(); ++i) {
-    const double em = BoxError(seq->truth()[i], multi.frames[i].box);
-    const double es = BoxError(seq->truth()[i], single.frames[i].box);
-    mae_m += em, mae_s += es;
-    if (i % step == 0) std::printf("%7zu %14.2f %15.2f\n", i + 1, em, es);
-  }
-  const double n = double(std::max<std::size_t>(1, seq->size() - 1));
-  std::printf("%7s %14.2f %15.2f   (mean absolute error; ms per frame %.3f / %.3f)\n", "MAE",
-              mae_m / n, mae_s / n, multi.ms_per_frame, single.ms_per_frame);
+  for (std::size_t k = 0; k < em.size(); ++k)
+    if ((k + 1) % step == 0) std::printf("%7zu %14.2f %15.2f\n", k + 2, em[k], es[k]);
+  std::printf("%7s %14.2f %15.2f   (mean absolute error; ms per frame %.3f / %.3f)\n", "MAE", mae_m,
+              mae_s, multi.ms_per_frame, single.ms_per_frame);
   return 0;
 }
 
