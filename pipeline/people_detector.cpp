@@ -80,10 +80,6 @@ void PeopleDetector::ResetGround() {
     ground_ = anchor_ = p;
 }
 
-struct PeopleDetector::Candidates {
-  std::vector<PersonCandidate> people;  // the sub-clusters tall enough to be whole people
-};
-
 DetectionResult PeopleDetector::Detect(const Frame& frame) {
   DetectionResult r;
   {
@@ -91,9 +87,7 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
     std::vector<int> above;
     if (!Filter(frame, &r) || !RemoveGround(&r, &above)) return r;
     const std::vector<std::vector<int>> clusters = Cluster(above, &r);
-    Candidates candidates;
-    Subcluster(frame, clusters, &r, &candidates);
-    Confirm(frame, clusters, &r, &candidates);
+    Confirm(frame, clusters, Subcluster(frame, clusters, &r), &r);
   }
   r.ok = true;
   return r;
@@ -174,8 +168,8 @@ bool PeopleDetector::TakePartial(const Frame& frame, const std::vector<std::vect
 
 // Head sub-clustering into person candidates, projected into the image; the low ones that the
 // top edge cuts are partial views.
-void PeopleDetector::Subcluster(const Frame& frame, const std::vector<std::vector<int>>& clusters,
-                                DetectionResult* r, Candidates* candidates) {
+std::vector<PersonCandidate> PeopleDetector::Subcluster(
+    const Frame& frame, const std::vector<std::vector<int>>& clusters, DetectionResult* r) {
   const ScopedTimer timer(&r->times.subcluster_ms);
   const Cloud& cloud = *r->filtered;
   SubclusterResult sub = SubclusterPeople(cloud, clusters, *ground_, config_.person);
@@ -190,14 +184,13 @@ void PeopleDetector::Subcluster(const Frame& frame, const std::vector<std::vecto
       for (int i : clusters[c]) cluster_of_[i] = int(c);
   }
   for (auto& p : sub.low) TakePartial(frame, clusters, p, r);
-  candidates->people = std::move(sub.people);
+  return std::move(sub.people);
 }
 
 // HOG confirmation on the image patches the candidates project to (Eq. 18).
 void PeopleDetector::Confirm(const Frame& frame, const std::vector<std::vector<int>>& clusters,
-                             DetectionResult* r, Candidates* candidates) {
+                             std::vector<PersonCandidate> people, DetectionResult* r) {
   const ScopedTimer timer(&r->times.hog_ms);
-  std::vector<PersonCandidate>& people = candidates->people;
   r->hog_applied = hog_ && frame.has_color && !frame.image.empty();
   const std::vector<double> scores =
       r->hog_applied ? hog_->ScoreAll(frame.image, people) : std::vector<double>();

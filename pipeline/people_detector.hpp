@@ -51,11 +51,13 @@ class PeopleDetector {
   bool Filter(const Frame& frame, DetectionResult* r);
   bool RemoveGround(DetectionResult* r, std::vector<int>* above);
   std::vector<std::vector<int>> Cluster(const std::vector<int>& above, DetectionResult* r);
-  struct Candidates;
-  void Subcluster(const Frame& frame, const std::vector<std::vector<int>>& clusters,
-                  DetectionResult* r, Candidates* candidates);
+  /// @brief The sub-clusters tall enough to be whole people (the low ones cut by the image's top
+  /// edge go to r->partial).
+  std::vector<PersonCandidate> Subcluster(const Frame& frame,
+                                          const std::vector<std::vector<int>>& clusters,
+                                          DetectionResult* r);
   void Confirm(const Frame& frame, const std::vector<std::vector<int>>& clusters,
-               DetectionResult* r, Candidates* candidates);
+               std::vector<PersonCandidate> people, DetectionResult* r);
   /// @brief Moves `p` into r->partial when it is a partial view (cut by the image's top edge).
   bool TakePartial(const Frame& frame, const std::vector<std::vector<int>>& clusters,
                    PersonCandidate& p, DetectionResult* r);

@@ -99,21 +99,6 @@ const char* Expected(const T*) {
   return Expected<T>();
 }
 
-/// "a,b,c" → exactly `count` finite numbers (any count when 0); nullopt otherwise.
-std::optional<std::vector<float>> NumberList(const std::string& text, std::size_t count) {
-  std::vector<float> values;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
-    float v = 0;
-    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
-    if (!Parse(item, &v) || !std::isfinite(v)) return std::nullopt;
-    values.push_back(v);
-  }
-  if (values.empty() || (count && values.size() != count) || (!text.empty() && text.back() == ','))
-    return std::nullopt;
-  return values;
-}
-
 // ---- the table ----------------------------------------------------------------------------
 
 /// A setting held in one field of Settings, reached by `ref` (a plain number, a flag, or an
@@ -185,7 +170,7 @@ std::vector<SettingField> MakeFields() {
         return Format(k.fx) + "," + Format(k.fy) + "," + Format(k.cx) + "," + Format(k.cy);
       },
       [](Settings& s, const std::string& text, std::string* error) {
-        const auto k = NumberList(text, 4);
+        const auto k = ParseNumberList(text, 4);
         if (!k) {
           *error =
               "--intrinsics: expected four comma-separated numbers fx,fy,cx,cy, got '" + text + "'";
@@ -200,7 +185,7 @@ std::vector<SettingField> MakeFields() {
       "voxel", "voxel",
       "voxel size [m]; also sets ground band, cluster tolerance and sizes, "
       "height-map bin",
-      [](Settings & s) -> auto& { return s.voxel_m; }));
+      [](Settings & s) -> auto& { return s.tracking.detection.voxel.leaf_size_m; }));
   v.push_back(Value(
       "voxel", "min-depth", "range crop: nearest z kept [m]", [det](Settings & s) -> auto& {
         return det(s).voxel.min_depth_m;
@@ -219,7 +204,7 @@ std::vector<SettingField> MakeFields() {
                Format((*g)[3]);
       },
       [](Settings& s, const std::string& text, std::string* error) {
-        const auto g = NumberList(text, 4);
+        const auto g = ParseNumberList(text, 4);
         if (!g) {
           *error = "--ground: expected four comma-separated numbers a,b,c,d, got '" + text + "'";
           return false;
@@ -368,7 +353,7 @@ std::vector<SettingField> MakeFields() {
         return t;
       },
       [](Settings& s, const std::string& text, std::string* error) {
-        const auto sc = NumberList(text, 0);
+        const auto sc = ParseNumberList(text, 0);
         if (!sc || std::any_of(sc->begin(), sc->end(), [](float x) { return !(x > 0); })) {
           *error = "--hog-scales: expected comma-separated numbers > 0, got '" + text + "'";
           return false;
@@ -603,7 +588,22 @@ std::vector<SettingField> MakeFields() {
 
 }  // namespace
 
+std::optional<std::vector<float>> ParseNumberList(const std::string& text, std::size_t count) {
+  std::vector<float> values;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    float v = 0;
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    if (!Parse(item, &v) || !std::isfinite(v)) return std::nullopt;
+    values.push_back(v);
+  }
+  if (values.empty() || (count && values.size() != count) || (!text.empty() && text.back() == ','))
+    return std::nullopt;
+  return values;
+}
+
 bool Settings::Resolve(TrackingConfig* out, std::string* error) const {
+  const float voxel_m = tracking.detection.voxel.leaf_size_m;
   if (!(voxel_m > 0.0f) || !std::isfinite(voxel_m)) {
     *error = "--voxel: must be a number > 0";
     return false;

@@ -4,6 +4,7 @@
 /// names) by library code. `pptrack` binds its flags to the same table, so a flag, a config-file
 /// key and a ROS parameter of one setting are one name with one parser.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,12 +13,12 @@
 
 namespace pptrack {
 
-/// @brief Everything a tracking run is configured by, as a user gives it: the stages' configs,
-/// the voxel size the derived settings follow, and the HOG classifier's choice.
+/// @brief Everything a tracking run is configured by, as a user gives it: the stages' configs
+/// (the voxel grid's leaf is the voxel size the derived settings follow) and the HOG
+/// classifier's choice.
 struct Settings {
   TrackingConfig tracking;  ///< detection (PipelineConfig), tracker, world-frame settings
   NavigationConfig navigation;
-  float voxel_m = 0.06f;  ///< the voxel grid's leaf; PipelineConfig::DeriveFromVoxel follows it
   /// auto: PCL's classifier when an SVM file is given, else OpenCV's; opencv | pcl | none.
   std::string classifier = "auto";
 
@@ -26,6 +27,11 @@ struct Settings {
   /// *error naming the first bad setting.
   bool Resolve(TrackingConfig* tracking, std::string* error) const;
 };
+
+/// @brief "a,b,c" → exactly `count` finite numbers (any number of them when `count` is 0);
+/// nullopt otherwise. The parser of every list-valued setting and flag (intrinsics, ground
+/// plane, HOG scales, `--from x,y`, `--init x,y,w,h`).
+std::optional<std::vector<float>> ParseNumberList(const std::string& text, std::size_t count);
 
 /// @brief One setting: where it lives (its section, a stage), its name and meaning, how it
 /// reads and writes its value as text.

@@ -98,7 +98,7 @@ TEST(Settings, ResolveChoosesTheClassifierAndRefusesWhatNoStageTakes) {
   pcl.classifier = "none";
   ASSERT_TRUE(pcl.Resolve(&t, &error)) << error;
   EXPECT_FALSE(t.detection.use_hog);
-  pcl.voxel_m = -1;
+  pcl.tracking.detection.voxel.leaf_size_m = -1;
   EXPECT_FALSE(pcl.Resolve(&t, &error));
   EXPECT_NE(error.find("--voxel"), std::string::npos);
   Settings limits;

@@ -7,21 +7,6 @@
 
 namespace pptrack::cli {
 
-std::optional<std::vector<float>> ParseNumberList(const std::string& text, std::size_t count) {
-  std::vector<float> values;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
-    char* end = nullptr;
-    const float v = std::strtof(item.c_str(), &end);
-    while (end && *end == ' ') ++end;
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v))
-      return std::nullopt;
-    values.push_back(v);
-  }
-  if (values.size() != count || (!text.empty() && text.back() == ',')) return std::nullopt;
-  return values;
-}
-
 std::string DataDir() {
   if (const char* env = std::getenv("PPTRACK_DATA"); env && *env) return env;
   return PPTRACK_DEFAULT_DATA_DIR;

@@ -13,9 +13,6 @@
 
 namespace pptrack::cli {
 
-/// @brief "a,b,c,d" (or other counts) → numbers; nullopt unless exactly `count` finite numbers.
-std::optional<std::vector<float>> ParseNumberList(const std::string& text, std::size_t count);
-
 /// @brief `$PPTRACK_DATA`, else `../shared/data` beside the source tree (set at build time).
 std::string DataDir();
 

@@ -12,6 +12,19 @@
 #include "pipeline/stats.hpp"
 
 namespace pptrack {
+namespace {
+
+/// The tiles side by side as one PNG; nothing when there are none.
+bool WriteStrip(const std::vector<cv::Mat>& tiles, const std::string& path, std::string* error) {
+  if (tiles.empty()) return true;
+  cv::Mat strip;
+  cv::hconcat(tiles, strip);
+  if (cv::imwrite(path, strip)) return true;
+  *error = path + ": cannot write";
+  return false;
+}
+
+}  // namespace
 
 bool DetectionsCsvSink::Open(const std::string& path, std::string* error) {
   path_ = path;
@@ -71,12 +84,7 @@ bool DetectionStripSink::Add(std::size_t i, const ImageFrame& frame, const Image
 }
 
 bool DetectionStripSink::Write(const std::string& path, std::string* error) const {
-  if (kept_.empty()) return true;
-  cv::Mat strip;
-  cv::hconcat(kept_, strip);
-  if (cv::imwrite(path, strip)) return true;
-  *error = path + ": cannot write";
-  return false;
+  return WriteStrip(kept_, path, error);
 }
 
 bool DetectionCountSink::Add(std::size_t, const ImageFrame&, const ImageResult& r, double plugin_ms,
@@ -138,12 +146,7 @@ bool TrackStripSink::Add(std::size_t i, const ImageFrame& frame, const ImageResu
 }
 
 bool TrackStripSink::Write(const std::string& path, std::string* error) const {
-  if (kept_.empty()) return true;
-  cv::Mat strip;
-  cv::hconcat(kept_, strip);
-  if (cv::imwrite(path, strip)) return true;
-  *error = path + ": cannot write";
-  return false;
+  return WriteStrip(kept_, path, error);
 }
 
 bool WriteTrackBoxes(const std::string& path, const std::vector<ImageResult>& results,

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <string>
 
+#include "pipeline/settings.hpp"
 #include "pipeline/sim/simulator.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
-#include "tools/cli_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     pptrack::fuzz::Broken("false without an error message");
   }
   for (std::size_t count : {2, 4}) {
-    const auto v = pptrack::cli::ParseNumberList(text, count);
+    const auto v = pptrack::ParseNumberList(text, count);
     if (v && v->size() != count) pptrack::fuzz::Broken("a number list of the wrong length");
     if (v)
       for (float x : *v)
