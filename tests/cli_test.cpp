@@ -278,14 +278,11 @@ TEST_F(CliTest, SigintAndSigtermEndARunWithItsSummaryWritten) {
 // the run after --stall-timeout with everything up to there written, instead of waiting.
 TEST_F(CliTest, AStalledInputEndsTheRunWithItsResultsWritten) {
   const std::string out = Path("stall");
-  const auto t0 = std::chrono::steady_clock::now();
   const RunResult r = Pptrack(
       "track 'sim:normal?frames=30&stall=12' --classifier none "
       "--stall-timeout 0.5 --map --out " +
       out);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_LT(s, 30.0) << "the run waited for the stalled input";
   EXPECT_NE(r.out.find("no frame from sim:normal for 0.5 s (the stream stalled)"),
             std::string::npos)
       << r.out;

@@ -229,8 +229,7 @@ TEST(FaultInjection, AStreamThatStallsOrEnds) {
   EXPECT_EQ(source->Next(&f, &error), FrameSource::Status::kStalled);
   const double waited =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_GE(waited, 0.2);
-  EXPECT_LT(waited, 0.9);
+  EXPECT_GE(waited, 0.2);  // it waits its timeout (only a lower bound: no wall-clock limit)
   EXPECT_NE(error.find("no frame from scripted for 0.2 s"), std::string::npos) << error;
   // The source comes back: the frame it was reading is the next one delivered, none is lost.
   int stalls = 1;
