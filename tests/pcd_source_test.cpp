@@ -97,6 +97,41 @@ TEST_F(PcdSourceTest, CorruptHeaderAndGarbage) {
   EXPECT_NE(e.find("c.pcd"), std::string::npos) << e;
 }
 
+// PCL's reader takes an ASCII body with words, short lines or a cut last line and fills in
+// zeros; a header without its DATA line it reads as points. Each is a corrupt file, named.
+TEST_F(PcdSourceTest, AsciiBodiesThatAreNotWholeAreCorrupt) {
+  const std::string head =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\n"
+      "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\n";
+  const auto load = [&](const std::string& name, const std::string& body) {
+    std::ofstream(Path(name)) << head << body;
+    return Load(Path(name));
+  };
+  EXPECT_EQ(load("whole.pcd", "DATA ascii\n1 2 3\nnan nan nan\n4 5 6e-1\n\n"), "");
+  EXPECT_EQ(load("no_newline.pcd", "DATA ascii\n1 2 3\n1 2 3\n4 5 6"), "");
+  std::string e = load("word.pcd", "DATA ascii\n1 2 3\n1 abc 3\n4 5 6\n");
+  EXPECT_NE(e.find("word.pcd: corrupt PCD data (ASCII point 1: 'abc 3' is not a number)"),
+            std::string::npos)
+      << e;
+  e = load("short.pcd", "DATA ascii\n1 2 3\n1 3\n4 5 6\n");
+  EXPECT_NE(e.find("short.pcd: corrupt PCD data (ASCII point 1: 2 of 3 values)"), std::string::npos)
+      << e;
+  e = load("cut.pcd", "DATA ascii\n1 2 3\n1 2 3\n4 5");
+  EXPECT_NE(e.find("cut.pcd: corrupt PCD data (ASCII point 2: 2 of 3 values)"), std::string::npos)
+      << e;
+  e = load("few.pcd", "DATA ascii\n1 2 3\n1 2 3\n");
+  EXPECT_NE(e.find("the file ends; the header says 3 points"), std::string::npos) << e;
+  e = load("long.pcd", "DATA ascii\n1 2 3 4\n1 2 3\n1 2 3\n");
+  EXPECT_NE(e.find("(ASCII point 0: more than 3 values)"), std::string::npos) << e;
+  e = load("nodata.pcd", "1 2 3\n1 2 3\n4 5 6\n");
+  EXPECT_NE(e.find("nodata.pcd: not a PCD file or corrupt PCD header (no DATA line)"),
+            std::string::npos)
+      << e;
+  // PCL's own ASCII writer is read as it is.
+  pcl::io::savePCDFileASCII(Path("pcl.pcd"), scene_);
+  EXPECT_EQ(Load(Path("pcl.pcd")), "");
+}
+
 // Found by fuzzing (tests/fuzz/corpus/pcd/finding-c65f18a14a23): a SIZE of 0 gave a field
 // of no type that PCL's conversion then read past the end of the point.
 TEST_F(PcdSourceTest, FieldsThatDoNotFitAPointAreACorruptHeader) {

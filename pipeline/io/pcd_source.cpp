@@ -93,6 +93,9 @@ bool LoadCheckedPcd(const std::string& path, const CameraIntrinsics& intrinsics,
 /// allocates the whole body the header claims (a 300-byte file with COUNT 10^50 took 1.9 GB and
 /// 10 s: found by fuzzing). A binary body holds every byte of every point; a compressed one at
 /// most ~100 × its size (LZF's best ratio is below that); an ASCII one at least 2 bytes a value.
+bool CheckAsciiBody(const std::string& path, std::istream& in, std::uint64_t points,
+                    std::uint64_t values, std::string* error);
+
 bool CheckHeaderClaims(const std::string& path, std::string* error) {
   std::error_code ec;
   const std::uint64_t file_size = fs::file_size(path, ec);
@@ -133,7 +136,10 @@ bool CheckHeaderClaims(const std::string& path, std::string* error) {
       data = tokens.empty() ? "?" : tokens[0];
     }
   }
-  if (data.empty()) return true;  // PCL's parser names what is missing
+  if (data.empty()) {
+    *error = path + ": not a PCD file or corrupt PCD header (no DATA line)";
+    return false;
+  }
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     const std::uint64_t c = i < counts.size() ? counts[i] : 1;
     step += sizes[i] * c;
@@ -158,6 +164,42 @@ bool CheckHeaderClaims(const std::string& path, std::string* error) {
   if (!fits)
     return bad(count.str() + " points of " + std::to_string(step) +
                " bytes cannot be in a file of " + std::to_string(file_size) + " bytes");
+  if (data == "ascii") return CheckAsciiBody(path, in, std::uint64_t(n), values, error);
+  return true;
+}
+
+/// An ASCII body holds one line of `values` numbers per point, `points` lines (PCL's reader
+/// accepts words, short lines and a missing last line, and fills in zeros: a cut recording
+/// would pass as a whole one).
+bool CheckAsciiBody(const std::string& path, std::istream& in, std::uint64_t points,
+                    std::uint64_t values, std::string* error) {
+  std::string line;
+  std::uint64_t rows = 0;
+  const auto bad = [&](const std::string& what) {
+    *error = path + ": corrupt PCD data (ASCII point " + std::to_string(rows) + ": " + what + ")";
+    return false;
+  };
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (rows == points) return bad("more lines than the header's " + std::to_string(points));
+    const char* s = line.c_str();
+    for (std::uint64_t v = 0; v < values; ++v) {
+      char* end = nullptr;
+      std::strtod(s, &end);
+      if (end == s) {
+        while (*s == ' ' || *s == '\t') ++s;
+        return *s == '\0' || *s == '\r'
+                   ? bad(std::to_string(v) + " of " + std::to_string(values) + " values")
+                   : bad("'" + std::string(s).substr(0, 16) + "' is not a number");
+      }
+      s = end;
+    }
+    while (*s == ' ' || *s == '\t' || *s == '\r') ++s;
+    if (*s != '\0') return bad("more than " + std::to_string(values) + " values");
+    ++rows;
+  }
+  if (rows < points)
+    return bad("the file ends; the header says " + std::to_string(points) + " points");
   return true;
 }
 
