@@ -10,7 +10,7 @@
 #                    of every stage's settings, the YAML config file)
 #   pptrack_bench    the trials and measurements behind `pptrack bench`, PCL's detector as peer
 add_library(pptrack_core STATIC frame.cpp config.cpp people_detector.cpp people_tracking.cpp
-  source.cpp image_plugin.cpp image_run.cpp)
+  source.cpp image_plugin.cpp image_run.cpp files.cpp stop.cpp)
 target_link_libraries(pptrack_core PUBLIC pptrack_people pptrack_filters Threads::Threads
   opencv_core PRIVATE opencv_calib3d opencv_imgproc)
 target_include_directories(pptrack_core PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "pipeline/stop.hpp"
 #include "pipeline/timing.hpp"
 
 namespace pptrack {
@@ -15,9 +16,12 @@ ImageRunSummary RunImageBranch(ImageSource& source, ImagePlugin& plugin,
     s.failed_at = i;
     return s;
   };
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n && !(s.stopped = StopRequested()); ++i) {
     ImageFrame frame;
-    if (!source.Read(i, &frame, &s.error)) return fail(ImageRunSummary::Failure::kRead, i);
+    if (!source.Read(i, &frame, &s.error)) {
+      if ((s.stopped = StopRequested())) break;  // a read ended by the stop
+      return fail(ImageRunSummary::Failure::kRead, i);
+    }
     ImageResult r;
     const auto t0 = std::chrono::steady_clock::now();
     if (!plugin.Process(frame, &r, &s.error)) return fail(ImageRunSummary::Failure::kPlugin, i);

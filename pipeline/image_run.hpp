@@ -41,12 +41,13 @@ struct ImageRunSummary {
   Failure failure = Failure::kNone;
   std::size_t failed_at = 0;
   std::string error;
+  bool stopped = false;  ///< ended early by a stop (StopRequested): the frames before are whole
   bool ok() const { return failure == Failure::kNone; }
 };
 
 /// @brief Frames 0 .. min(max_frames, size) − 1 (max_frames 0: all) of `source` through
-/// `plugin` and into every sink, in order; the first failure ends the run (the frames before
-/// it are in the sinks).
+/// `plugin` and into every sink, in order; the first failure or a stop (StopRequested) ends
+/// the run (the frames before it are in the sinks).
 ImageRunSummary RunImageBranch(ImageSource& source, ImagePlugin& plugin,
                                const std::vector<ImageSink*>& sinks, std::size_t max_frames = 0);
 

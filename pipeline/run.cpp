@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "mapping/navigation.hpp"
+#include "pipeline/stop.hpp"
 #include "pipeline/thinned_series.hpp"
 #include "pipeline/timing.hpp"
 
@@ -33,7 +34,10 @@ class Run {
       Frame frame;
       std::string error;
       const auto status = source_.Next(&frame, &error);
-      if (status == FrameSource::Status::kEnd) break;
+      if (status == FrameSource::Status::kEnd) {
+        summary_.stopped = pptrack::StopRequested();  // a read that hung, ended by the stop
+        break;
+      }
       if (status == FrameSource::Status::kStalled) {  // the run ends; what it has is written
         summary_.stalled = error;
         SourceFailed(i, error);
@@ -54,7 +58,9 @@ class Run {
 
  private:
   bool StopRequested() {
-    if (options_.stop_requested && options_.stop_requested()) return summary_.stopped = true;
+    if (!summary_.write_errors.empty()) return true;  // the rest could not be kept either
+    if (pptrack::StopRequested() || (options_.stop_requested && options_.stop_requested()))
+      return summary_.stopped = true;
     for (const RunSink* s : sinks_)
       if (s->StopRequested()) return summary_.sink_stopped = true;
     return false;
@@ -67,7 +73,7 @@ class Run {
     const auto due = start_ + std::chrono::duration_cast<Clock::duration>(
                                   std::chrono::duration<double>(stamp_s - *first_stamp_));
     while (Clock::now() < due) {
-      if (options_.stop_requested && options_.stop_requested()) {
+      if (pptrack::StopRequested() || (options_.stop_requested && options_.stop_requested())) {
         summary_.stopped = true;
         return false;
       }
@@ -95,7 +101,7 @@ class Run {
 
   void SinkFailed(const std::string& error) {
     Log(error);
-    ++summary_.failed;
+    summary_.write_errors.push_back(error);
   }
 
   void Process(int sequence, Frame* frame) {
@@ -190,7 +196,7 @@ DetectionRunSummary RunDetection(FrameSource& source, PeopleDetector& detector,
                                  const std::function<void(const std::string&)>& log) {
   DetectionRunSummary s;
   bool warned_no_color = false;
-  for (int i = 0;; ++i) {
+  for (int i = 0; s.write_errors.empty() && !(s.stopped = StopRequested()); ++i) {
     Frame frame;
     std::string error;
     const std::string name = source.NextName();
@@ -201,7 +207,10 @@ DetectionRunSummary RunDetection(FrameSource& source, PeopleDetector& detector,
       log("error: " + error);
       for (DetectionSink* sink : sinks) {
         std::string e;
-        if (!sink->Failed(i, name, error, &e)) log("error: " + e);
+        if (!sink->Failed(i, name, error, &e)) {
+          log("error: " + e);
+          s.write_errors.push_back(e);
+        }
       }
       ++s.failed;
       continue;
@@ -212,12 +221,11 @@ DetectionRunSummary RunDetection(FrameSource& source, PeopleDetector& detector,
       warned_no_color = true;
     }
     const DetectionResult r = detector.Detect(frame);
-    bool written = true;
     for (DetectionSink* sink : sinks) {
       std::string e;
       if (!sink->Add(frame, r, &e)) {
         log("error: " + e);
-        written = false;
+        s.write_errors.push_back(e);
       }
     }
     if (!r.ok) {
@@ -226,7 +234,13 @@ DetectionRunSummary RunDetection(FrameSource& source, PeopleDetector& detector,
       continue;
     }
     s.people += int(r.people.size());
-    s.failed += !written;
+  }
+  for (DetectionSink* sink : sinks) {
+    std::string e;
+    if (!sink->Finish(&e)) {
+      log("error: " + e);
+      s.write_errors.push_back(e);
+    }
   }
   return s;
 }

@@ -36,8 +36,8 @@ struct RunSummary;
 class RunSink {
  public:
   virtual ~RunSink() = default;
-  /// @brief One processed frame; false + *error when this sink failed on it (the run goes on,
-  /// the failure is counted).
+  /// @brief One processed frame; false + *error when this sink could not keep it (a write that
+  /// failed: the run ends after this frame, RunSummary::write_errors).
   virtual bool Add(const RunFrame& frame, std::string* error) = 0;
   /// @brief A frame the source could not deliver (kError) or the stall that ends the run.
   virtual bool Failed(int /*sequence*/, const std::string& /*why*/, std::string* /*error*/) {
@@ -62,7 +62,8 @@ struct RunOptions {
   std::vector<std::pair<double, Eigen::Isometry3f>> poses;
   /// Further trackers fed the same detections (the benches' baselines): TrackingResult::also.
   std::vector<Tracker*> also;
-  /// Polled before each frame and during waits: true ends the run after the frame in hand.
+  /// Polled before each frame and during waits, beside the process-wide StopRequested: true
+  /// ends the run after the frame in hand.
   std::function<bool()> stop_requested;
   /// Errors as they happen (a frame that failed, a sink that failed), one line each.
   std::function<void(const std::string&)> log;
@@ -71,16 +72,19 @@ struct RunOptions {
 /// @brief What a run did.
 struct RunSummary {
   int frames = 0;             ///< frames the source delivered or failed to (stall excluded)
-  int failed = 0;             ///< frames that failed, and results that could not be written
+  int failed = 0;             ///< frames that failed (the source's or the detector's error)
   int target_frames = 0;      ///< frames with a confirmed / occluded target
   std::string stalled;        ///< non-empty: the input stalled, this is why (the run ended there)
-  bool stopped = false;       ///< ended by stop_requested
+  bool stopped = false;       ///< ended by a stop (StopRequested, stop_requested)
   bool sink_stopped = false;  ///< ended by a sink (a viewer window closed)
   std::size_t dropped = 0;    ///< frames a live source dropped
   /// Latencies of a live source [ms]: median, 95th percentile, max (all 0 otherwise).
   bool live = false;
   double latency_median_ms = 0, latency_p95_ms = 0, latency_max_ms = 0;
   std::vector<std::string> first_errors;  ///< the first few reasons a frame failed
+  /// Results that could not be written (a full disk), each naming its file: the first one
+  /// ends the run after the frame in hand; the files keep their whole records before it.
+  std::vector<std::string> write_errors;
 };
 
 /// @brief Reads `source` to its end (or a stall, a stop, a sink's stop): each frame through
@@ -95,20 +99,26 @@ class DetectionSink {
  public:
   virtual ~DetectionSink() = default;
   /// @brief One detected frame (`result.ok` false: the detector failed on it); false + *error
-  /// when this sink failed on it (counted as a failure, the run goes on).
+  /// when this sink could not keep it (the run ends after this frame).
   virtual bool Add(const Frame& frame, const DetectionResult& result, std::string* error) = 0;
   /// @brief A frame the source could not deliver: its index in the run, the name it would have.
   virtual bool Failed(int /*sequence*/, const std::string& /*name*/, const std::string& /*why*/,
                       std::string* /*error*/) {
     return true;
   }
+  /// @brief After the last frame: close the files; false + *error when one failed.
+  virtual bool Finish(std::string* /*error*/) { return true; }
+  /// @brief What it wrote, for the run's closing line; empty: nothing.
+  virtual std::string Written() const { return {}; }
 };
 
 /// @brief What a detection-only run did.
 struct DetectionRunSummary {
-  int frames = 0;  ///< frames the source delivered or failed to
-  int failed = 0;  ///< frames that failed (source, detector) and results that were not written
-  int people = 0;  ///< people found over all frames
+  int frames = 0;                         ///< frames the source delivered or failed to
+  int failed = 0;                         ///< frames that failed (source, detector)
+  int people = 0;                         ///< people found over all frames
+  bool stopped = false;                   ///< ended by a stop (StopRequested)
+  std::vector<std::string> write_errors;  ///< as RunSummary::write_errors
 };
 
 /// @brief Reads `source` to its end, each frame through `detector` then every sink; `log` gets

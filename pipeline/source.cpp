@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "pipeline/latest_queue.hpp"
+#include "pipeline/stop.hpp"
 
 namespace pptrack {
 namespace {
@@ -34,8 +35,18 @@ class StallGuardSource final : public FrameSource {
       shared_->requested = true;
       shared_->cv.notify_all();
     }
-    const auto timeout = std::chrono::duration<double>(timeout_s_);
-    if (!shared_->cv.wait_for(lock, timeout, [&] { return shared_->done; })) {
+    // In slices, so that a stop (StopRequested) ends a read that hangs within 0.1 s.
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(timeout_s_ > 0 ? timeout_s_ : 1e9));
+    while (!shared_->done && !StopRequested() && std::chrono::steady_clock::now() < until)
+      shared_->cv.wait_until(
+          lock, std::min(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)));
+    if (!shared_->done && StopRequested()) {
+      waiting_ = true;
+      return Status::kEnd;  // the run ends here; the caller sees StopRequested
+    }
+    if (!shared_->done) {
       waiting_ = true;  // the read goes on; the next call waits for it again
       char s[32];
       std::snprintf(s, sizeof(s), "%g", timeout_s_);

@@ -39,6 +39,8 @@ class FrameSource {
 /// NAME for S s" when `source` takes longer than `timeout_s`; the frame it was reading is then
 /// the next one delivered, so nothing is lost. Calls are still one at a time and in order (a
 /// closed-loop simulator sees its velocity commands exactly as without the wrapper).
+/// `timeout_s` 0: no timeout. Either way a stop (StopRequested) ends a read that hangs: Next
+/// then returns kEnd within 0.1 s.
 std::unique_ptr<FrameSource> WithStallTimeout(std::unique_ptr<FrameSource> source,
                                               double timeout_s);
 

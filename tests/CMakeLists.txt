@@ -37,6 +37,7 @@ pptrack_test(tum_source_test pptrack_run pptrack_io pptrack_sim opencv_core open
 pptrack_test(live_source_test pptrack_run pptrack_sim)
 pptrack_test(run_test pptrack_run pptrack_report pptrack_sim)
 pptrack_test(settings_test pptrack_run)
+pptrack_test(files_test pptrack_core)
 pptrack_test(mean_shift_test pptrack_sim opencv_core opencv_imgproc opencv_video)
 pptrack_test(thermal_detect_test pptrack_sim opencv_core opencv_imgcodecs)
 pptrack_test(pose_test pptrack_sim opencv_core opencv_imgproc)

@@ -70,7 +70,8 @@ TEST(Recording, ASimulatedRunIsWrittenAsFramesPosesGroundTruthAndSceneThatReadBa
   // A directory that cannot be made is refused before anything is read.
   const RecordingSummary bad = WriteRecording(source, "/proc/pptrack/x", "");
   EXPECT_FALSE(bad.opened);
-  EXPECT_NE(bad.error.find("cannot write there"), std::string::npos) << bad.error;
+  EXPECT_NE(bad.error.find("/proc/pptrack/x: cannot create the folder"), std::string::npos)
+      << bad.error;
 }
 
 TEST(ClusteringMeasure, PclsAppAndPptrackFindTheSamePeopleOnTheRecordingAndTheSimulatedOne) {

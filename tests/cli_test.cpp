@@ -274,6 +274,138 @@ TEST_F(CliTest, SigintAndSigtermEndARunWithItsSummaryWritten) {
   }
 }
 
+/// Waits for `pid` to end; its exit code, or -1 when a signal ended it.
+int ExitCode(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Every command that writes files ends on SIGHUP as on SIGINT / SIGTERM: a stop after the item
+// in hand, its files whole, exit 128 + the signal. Also when the input hangs (a stalled read,
+// with or without --stall-timeout): the stop does not wait for it.
+TEST_F(CliTest, EveryWritingCommandStopsOnASignalWithItsFilesWhole) {
+  struct Case {
+    const char* name;
+    std::string args, wait_for;
+    int sig;
+  };
+  const std::vector<Case> cases = {
+      {"hup", "track sim:follow --classifier none --out " + Path("hup"), Path("hup/tracks.jsonl"),
+       SIGHUP},
+      {"stalled", "track 'sim:normal?frames=30&stall=5' --classifier none --out " + Path("stalled"),
+       Path("stalled/tracks.jsonl"), SIGINT},
+      {"no_timeout",
+       "track 'sim:normal?frames=30&stall=5' --classifier none --stall-timeout 0 --out " +
+           Path("no_timeout"),
+       Path("no_timeout/tracks.jsonl"), SIGTERM},
+      {"simulate", "simulate normal --frames 300 --out " + Path("simulate"),
+       Path("simulate/gt.csv"), SIGINT},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string log = Path(std::string(c.name) + ".log");
+    const pid_t pid = SpawnPptrack(c.args, log);
+    WaitForLines(c.wait_for, 5);
+    ASSERT_EQ(kill(pid, c.sig), 0);
+    EXPECT_EQ(ExitCode(pid), 128 + c.sig) << ReadAll(log);
+    const std::string text = ReadAll(log);
+    EXPECT_NE(text.find(std::string("stopped by ") + (c.sig == SIGHUP   ? "SIGHUP"
+                                                      : c.sig == SIGINT ? "SIGINT"
+                                                                        : "SIGTERM")),
+              std::string::npos)
+        << text;
+  }
+  // The tracks written are whole lines, and the summaries are there.
+  for (const char* run : {"hup", "stalled", "no_timeout"}) {
+    const auto lines = Lines(Path(std::string(run) + "/tracks.jsonl"));
+    ASSERT_GE(lines.size(), 5u) << run;
+    for (const auto& l : lines)
+      EXPECT_FALSE(nlohmann::json::parse(l, nullptr, false).is_discarded());
+    EXPECT_TRUE(fs::exists(Path(std::string(run) + "/similarity.png"))) << run;
+  }
+  // simulate: poses.txt and gt.csv match the frames on disk, line for frame.
+  int pcd = 0;
+  for (const auto& e : fs::directory_iterator(Path("simulate")))
+    pcd += e.path().extension() == ".pcd";
+  EXPECT_GT(pcd, 0);
+  EXPECT_LT(pcd, 300);
+  EXPECT_EQ(Lines(Path("simulate/poses.txt")).size(), std::size_t(pcd) + 1);
+  EXPECT_TRUE(fs::exists(Path("simulate/scene.json")));
+}
+
+// A disk that fills (here a file-size limit: writes past it fail as on a full disk): the run
+// ends with exit 1 and an error naming the file and the reason; every line written is whole,
+// and the closing line does not list the file that failed.
+TEST_F(CliTest, AFullDiskIsAnErrorAndTheFilesStayValid) {
+  const auto limited = [&](const std::string& args) {
+    return Shell("ulimit -f 40; trap '' XFSZ; " + std::string(PPTRACK_BIN) + " " + args + " 2>&1");
+  };
+  const RunResult t =
+      limited("track 'sim:normal?frames=90' --classifier none --snapshots 0 --out " + Path("t"));
+  EXPECT_EQ(t.code, 1) << t.out;
+  EXPECT_NE(t.out.find(Path("t") + "/tracks.jsonl: cannot write (File too large)"),
+            std::string::npos)
+      << t.out;
+  EXPECT_EQ(t.out.find("tracks.jsonl, "), std::string::npos) << "listed as written: " << t.out;
+  const auto frames = Lines(Path("t/tracks.jsonl"));
+  ASSERT_GT(frames.size(), 10u);
+  EXPECT_LT(frames.size(), 90u);
+  for (const auto& l : frames)
+    ASSERT_FALSE(nlohmann::json::parse(l, nullptr, false).is_discarded());
+  EXPECT_EQ(ReadAll(Path("t/tracks.jsonl")).back(), '\n');
+
+  const RunResult d =
+      limited("detect 'sim:normal?frames=200' --classifier none --json " + Path("d/d.jsonl"));
+  EXPECT_EQ(d.code, 1) << d.out;
+  EXPECT_NE(d.out.find(Path("d/d.jsonl") + ": cannot write (File too large)"), std::string::npos)
+      << d.out;
+  const auto lines = Lines(Path("d/d.jsonl"));
+  ASSERT_GT(lines.size(), 5u);
+  for (const auto& l : lines) ASSERT_FALSE(nlohmann::json::parse(l, nullptr, false).is_discarded());
+}
+
+// An output that is one of the inputs is refused before anything is written; a second run
+// into a folder another run is writing is refused and told the holder's pid.
+TEST_F(CliTest, AnOutputThatIsTheInputOrInUseIsRefused) {
+  const std::string scene = Scene();
+  const auto before = fs::file_size(scene);
+  const RunResult same = Pptrack("detect " + scene + " --json " + scene);
+  EXPECT_EQ(same.code, 2) << same.out;
+  EXPECT_NE(same.out.find(scene + " is the input " + scene + ": refusing to overwrite it"),
+            std::string::npos)
+      << same.out;
+  EXPECT_EQ(fs::file_size(scene), before);
+  EXPECT_EQ(Pptrack("detect " + scene + " --image " + scene).code, 2);
+  fs::create_directories(Path("seq"));
+  fs::copy_file(scene, Path("seq/a.pcd"));
+  EXPECT_EQ(Pptrack("detect " + Path("seq") + " --json " + Path("seq/b.pcd")).code, 2);
+
+  const pid_t pid =
+      SpawnPptrack("track sim:follow --classifier none --out " + Path("busy"), Path("busy.log"));
+  WaitForLines(Path("busy/tracks.jsonl"), 3);
+  const RunResult second =
+      Pptrack("track 'sim:normal?frames=5' --classifier none --out " + Path("busy"));
+  EXPECT_EQ(second.code, 1) << second.out;
+  EXPECT_NE(second.out.find(Path("busy") + ": in use by another pptrack run (pid " +
+                            std::to_string(pid) + ")"),
+            std::string::npos)
+      << second.out;
+  kill(pid, SIGINT);
+  EXPECT_EQ(ExitCode(pid), 130);
+  for (const auto& l : Lines(Path("busy/tracks.jsonl")))
+    ASSERT_FALSE(nlohmann::json::parse(l, nullptr, false).is_discarded());
+  EXPECT_EQ(Pptrack("track 'sim:normal?frames=5' --classifier none --out " + Path("busy")).code, 0)
+      << "free again once the first run ended";
+}
+
 // A live input that stops delivering (fault injection: the simulator hangs at frame 12) ends
 // the run after --stall-timeout with everything up to there written, instead of waiting.
 TEST_F(CliTest, AStalledInputEndsTheRunWithItsResultsWritten) {

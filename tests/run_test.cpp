@@ -204,7 +204,9 @@ TEST(RunTracking, StopsWhenAskedAndWhenASinkAsks) {
   EXPECT_EQ(s2.frames, 7);
 }
 
-TEST(RunTracking, ASinkThatFailsIsCountedAndTheOthersGoOn) {
+// A result that cannot be written (a full disk) ends the run after the frame in hand: the rest
+// could not be kept either. It is a write error, not a failed frame; every sink still finishes.
+TEST(RunTracking, ASinkThatCannotWriteEndsTheRunAfterTheFrameInHand) {
   ScriptedSource source("normal", 6);
   auto tracking = Tracking();
   RecordingSink failing, other;
@@ -213,9 +215,14 @@ TEST(RunTracking, ASinkThatFailsIsCountedAndTheOthersGoOn) {
   RunOptions o;
   o.log = [&](const std::string& line) { log.push_back(line); };
   const RunSummary s = RunTracking(source, *tracking, nullptr, {&failing, &other}, o);
-  EXPECT_EQ(s.failed, 1);
-  EXPECT_EQ(other.indices.size(), 6u);
-  EXPECT_EQ(failing.indices.size(), 6u);
+  EXPECT_EQ(s.failed, 0);
+  EXPECT_EQ(s.frames, 3);
+  ASSERT_EQ(s.write_errors.size(), 1u);
+  EXPECT_EQ(s.write_errors[0], "recording sink failed on purpose");
+  EXPECT_EQ(other.indices.size(), 3u);
+  EXPECT_EQ(failing.indices.size(), 3u);
+  EXPECT_EQ(other.finished, 1);
+  EXPECT_EQ(failing.finished, 1);
   ASSERT_EQ(log.size(), 1u);
   EXPECT_EQ(log[0], "recording sink failed on purpose");
 }
@@ -341,7 +348,7 @@ TEST(TrackOutputs, RefusesADirectoryItCannotWriteAndBadSettings) {
   o.dir = (file / "sub").string();
   std::string error;
   EXPECT_FALSE(TrackOutputs::Open(o, nullptr, &error));
-  EXPECT_EQ(error, o.dir + ": cannot write there");
+  EXPECT_EQ(error, o.dir + ": cannot create the folder (" + file.string() + " is a file)");
   o.dir = (fs::path(testing::TempDir()) / "run_test_ok").string();
   o.snapshots = -1;
   EXPECT_FALSE(TrackOutputs::Open(o, nullptr, &error));

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <iostream>
 
+#include "pipeline/stop.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/config_file.hpp"
 
@@ -33,11 +34,24 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
+  // SIGINT, SIGTERM, SIGHUP: every command ends its loop after the item in hand, with what it
+  // wrote complete, and exits 128 + the signal; a second signal ends the process at once.
+  const pptrack::StopOnSignals stop_on_signals;
+  const std::string command = args.empty() ? "" : args.back();
   try {
     app.parse(args);
   } catch (const CLI::ParseError& e) {
     // --help: 0; a bad flag or value: 2, the usage error every subcommand returns.
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::exception& e) {  // a defect: one line, not an abort
+    std::cerr << "pptrack " << command << ": internal error: " << e.what() << "\n";
+    return 1;
+  }
+  if (pptrack::StopRequested() && exit_code != 128 + pptrack::StopSignal()) {
+    std::cerr << "pptrack " << command << ": stopped by "
+              << pptrack::StopSignalName(pptrack::StopSignal())
+              << "; what it wrote is complete up to there\n";
+    return 128 + pptrack::StopSignal();
   }
   return exit_code;
 }

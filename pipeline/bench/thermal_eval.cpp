@@ -1,6 +1,7 @@
 #include "pipeline/bench/thermal_eval.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -8,7 +9,9 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
+#include "pipeline/files.hpp"
 #include "pipeline/sim/thermal_synth.hpp"
 #include "pipeline/stats.hpp"
 #include "pipeline/timing.hpp"
@@ -98,7 +101,7 @@ bool TrackWithEach(ImageSequence& seq, const std::vector<MeanShiftConfig>& confi
 bool RunThermalDetectors(ImageSequence& seq, const ThermalDetectOptions& o,
                          const std::string& csv_path, const std::string& strip_path,
                          ThermalDetectResult* result, std::string* error) {
-  std::ofstream csv(csv_path);
+  std::ostringstream csv;
   csv << "frame,detector,x,y,w,h\n";
   ThermalDetectResult& r = *result;
   const bool scored = !o.annotations_dir.empty();
@@ -142,8 +145,10 @@ bool RunThermalDetectors(ImageSequence& seq, const ThermalDetectOptions& o,
   }
   cv::Mat strip;
   cv::hconcat(tiles, strip);
-  if (!csv.flush() || !cv::imwrite(strip_path, strip)) {
-    *error = fs::path(csv_path).parent_path().string() + ": cannot write";
+  if (!WriteTextFile(csv_path, csv.str(), error)) return false;
+  errno = 0;
+  if (!cv::imwrite(strip_path, strip)) {
+    *error = WriteError(strip_path, errno);
     return false;
   }
   return true;

@@ -10,6 +10,7 @@
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
+#include "pipeline/files.hpp"
 #include "pipeline/text_lines.hpp"
 
 namespace fs = std::filesystem;
@@ -37,11 +38,10 @@ bool ReadGroundTruthRects(const std::string& path, std::vector<ImageBox>* boxes,
 
 bool WriteGroundTruthRects(const std::string& path, const std::vector<ImageBox>& boxes,
                            std::string* error) {
-  std::ofstream out(path);
+  std::ostringstream out;
   for (const ImageBox& b : boxes)
     out << b.x << ',' << b.y << ',' << b.width << ',' << b.height << '\n';
-  if (!out) *error = path + ": cannot write";
-  return bool(out);
+  return WriteTextFile(path, out.str(), error);
 }
 
 bool WriteImageSequence(const std::string& dir, const std::vector<cv::Mat>& frames,

@@ -15,6 +15,8 @@
 #include <sstream>
 #include <vector>
 
+#include "pipeline/files.hpp"
+
 namespace fs = std::filesystem;
 
 namespace pptrack {
@@ -338,9 +340,24 @@ bool PcdSource::Read(std::size_t i, Frame* frame, std::string* error) const {
 }
 
 bool WritePcdFile(const std::string& path, const Cloud& cloud, std::string* error) {
-  if (pcl::io::savePCDFileBinaryCompressed(path, cloud) == 0) return true;
-  *error = path + ": cannot write";
-  return false;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    *error = path + ": cannot write (it is a folder)";
+    return false;
+  }
+  return WriteAtomically(
+      path,
+      [&](const std::string& tmp, std::string* e) {
+        try {  // PCL throws when it cannot open the file
+          if (pcl::io::savePCDFileBinaryCompressed(tmp, cloud) == 0 && fs::file_size(tmp, ec) > 0 &&
+              !ec)
+            return true;
+        } catch (const std::exception&) {
+        }
+        *e = WriteError(path, errno);
+        return false;
+      },
+      error);
 }
 
 }  // namespace pptrack

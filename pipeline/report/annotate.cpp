@@ -1,5 +1,6 @@
 // The one translation unit of pipeline/ that includes OpenCV (drawing, image and video writing).
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -60,8 +61,9 @@ cv::Mat TrackingBgr(const Frame& frame, const TrackingResult& r) {
 
 bool WriteImage(const std::string& path, const cv::Mat& bgr, std::string* error) {
   try {
+    errno = 0;
     if (!cv::imwrite(path, bgr)) {
-      *error = path + ": cannot write image";
+      *error = WriteError(path, errno);
       return false;
     }
   } catch (const cv::Exception& e) {
@@ -258,11 +260,12 @@ bool WriteSimilarityPlot(const std::string& path, const std::vector<SimilaritySa
     cv::putText(img, curves[c].name, {left + 46 + 190 * c, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 cv::Scalar::all(30), 1, cv::LINE_AA);
   }
+  errno = 0;
   try {
     if (cv::imwrite(path, img)) return true;
   } catch (const cv::Exception&) {
   }
-  *error = path + ": cannot write image";
+  *error = WriteError(path, errno);
   return false;
 }
 

@@ -1,11 +1,13 @@
 #include "pipeline/report/image_outputs.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "people/mean_shift.hpp"
 #include "people/thermal_detect.hpp"
@@ -19,43 +21,35 @@ bool WriteStrip(const std::vector<cv::Mat>& tiles, const std::string& path, std:
   if (tiles.empty()) return true;
   cv::Mat strip;
   cv::hconcat(tiles, strip);
+  errno = 0;
   if (cv::imwrite(path, strip)) return true;
-  *error = path + ": cannot write";
+  *error = WriteError(path, errno);
   return false;
 }
 
 }  // namespace
 
 bool DetectionsCsvSink::Open(const std::string& path, std::string* error) {
-  path_ = path;
-  out_.open(path);
-  out_ << "frame,x,y,w,h,contact_u,contact_v,map_x,map_y\n";
-  if (out_) return true;
-  *error = path + ": cannot write";
-  return false;
+  return out_.Open(path, error) &&
+         out_.Write("frame,x,y,w,h,contact_u,contact_v,map_x,map_y\n", error);
 }
 
 bool DetectionsCsvSink::Add(std::size_t i, const ImageFrame&, const ImageResult& r, double,
                             std::string* error) {
+  std::ostringstream rows;
   for (const ImageDetection& d : r.detections) {
-    out_ << i + 1 << ',' << d.box.x << ',' << d.box.y << ',' << d.box.width << ',' << d.box.height
+    rows << i + 1 << ',' << d.box.x << ',' << d.box.y << ',' << d.box.width << ',' << d.box.height
          << ',' << d.box.cx() << ',' << d.box.y + d.box.height << ',';
     if (d.map)
-      out_ << d.map->x() << ',' << d.map->y();
+      rows << d.map->x() << ',' << d.map->y();
     else
-      out_ << ',';
-    out_ << '\n';
+      rows << ',';
+    rows << '\n';
   }
-  if (out_) return true;
-  *error = path_ + ": cannot write";
-  return false;
+  return out_.Write(rows.str(), error);  // a frame at a time
 }
 
-bool DetectionsCsvSink::Close(std::string* error) {
-  if (out_.flush()) return true;
-  *error = path_ + ": cannot write";
-  return false;
-}
+bool DetectionsCsvSink::Close(std::string* error) { return out_.Close(error); }
 
 DetectionStripSink::DetectionStripSink(std::size_t frames, std::size_t tiles)
     : every_(std::max<std::size_t>(1, frames / tiles)), tiles_(tiles) {}
@@ -151,7 +145,7 @@ bool TrackStripSink::Write(const std::string& path, std::string* error) const {
 
 bool WriteTrackBoxes(const std::string& path, const std::vector<ImageResult>& results,
                      const std::vector<ImageBox>& truth, TrackBoxStats* stats, std::string* error) {
-  std::ofstream csv(path);
+  std::ostringstream csv;
   csv << "frame,x,y,w,h,distance,lost,state\n";
   TrackBoxStats s;
   double error_sum = 0;
@@ -175,9 +169,7 @@ bool WriteTrackBoxes(const std::string& path, const std::vector<ImageResult>& re
   }
   s.mae_px = s.tracked ? error_sum / s.tracked : 0;
   *stats = s;
-  if (csv.flush()) return true;
-  *error = path + ": cannot write";
-  return false;
+  return WriteTextFile(path, csv.str(), error);
 }
 
 }  // namespace pptrack

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/files.hpp"
 #include "pipeline/image_run.hpp"
 
 namespace pptrack {
@@ -22,7 +23,7 @@ class DetectionsCsvSink final : public ImageSink {
 
  private:
   std::string path_;
-  std::ofstream out_;
+  RecordFile out_;
 };
 
 /// @brief strip.png: up to `tiles` frames spread over `frames`, each with its detections' boxes

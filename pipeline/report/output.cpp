@@ -31,27 +31,6 @@ nlohmann::json PersonJson(const PersonCandidate& p, const GroundPlane& g) {
 
 }  // namespace
 
-bool WriteAtomically(const std::string& path_name,
-                     const std::function<bool(const std::string& tmp, std::string* error)>& write,
-                     std::string* error) {
-  namespace fs = std::filesystem;
-  const fs::path path(path_name);
-  const fs::path tmp =
-      path.parent_path() / (path.stem().string() + ".partial" + path.extension().string());
-  std::error_code ec;
-  if (!write(tmp.string(), error)) {
-    fs::remove(tmp, ec);
-    return false;
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    *error = path.string() + ": cannot rename from " + tmp.string() + " (" + ec.message() + ")";
-    fs::remove(tmp, ec);
-    return false;
-  }
-  return true;
-}
-
 std::string DetectionJson(const Frame& frame, const DetectionResult& r) {
   nlohmann::json j;
   j["frame"] = frame.index;

@@ -7,19 +7,12 @@
 #include <vector>
 
 #include "mapping/bfs.hpp"
+#include "pipeline/files.hpp"
 #include "pipeline/frame.hpp"
 #include "pipeline/people_detector.hpp"
 #include "pipeline/people_tracking.hpp"
 
 namespace pptrack {
-
-/// @brief Writes a result file under a temporary name beside it (`NAME.partial.EXT`) with
-/// `write(tmp, error)` and renames it, so a run killed while writing leaves the previous file or
-/// none, never a truncated one. False + *error (naming the file) when writing or renaming fails;
-/// the temporary file is then removed.
-bool WriteAtomically(const std::string& path,
-                     const std::function<bool(const std::string& tmp, std::string* error)>& write,
-                     std::string* error);
 
 /// @brief One frame's result as a single-line JSON object: frame, stamp, source, ground [a,b,c,d],
 /// people (camera-frame centroid, foot point, ground-plane position, height, width, confidence,

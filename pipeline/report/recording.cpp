@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "pipeline/files.hpp"
 #include "pipeline/io/pcd_source.hpp"
 #include "pipeline/io/tum_source.hpp"
 #include "pipeline/report/mot_io.hpp"
+#include "pipeline/stop.hpp"
 
 namespace fs = std::filesystem;
 
@@ -15,18 +17,17 @@ namespace pptrack {
 RecordingSummary WriteRecording(FrameSource& source, const std::string& dir,
                                 const std::string& scene_json) {
   RecordingSummary s;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  std::ofstream poses(fs::path(dir) / "poses.txt"), gt(fs::path(dir) / "gt.csv");
-  if (ec || !poses || !gt) {
-    s.error = dir + ": cannot write there";
+  RecordFile poses, gt;  // a frame at a time: a stopped or killed run keeps whole lines
+  if (!MakeDirectories(dir, &s.error) ||
+      !poses.Open((fs::path(dir) / "poses.txt").string(), &s.error) ||
+      !gt.Open((fs::path(dir) / "gt.csv").string(), &s.error) ||
+      !poses.Write("# T_world_camera (optical frame) per frame: t tx ty tz qx qy qz qw\n",
+                   &s.error) ||
+      !gt.Write(GroundTruthCsvHeader() + "\n", &s.error))
     return s;
-  }
   s.opened = true;
-  poses << "# T_world_camera (optical frame) per frame: t tx ty tz qx qy qz qw\n";
-  gt << GroundTruthCsvHeader() << "\n";
   Frame frame;
-  for (;;) {
+  while (!(s.stopped = StopRequested())) {
     std::string error;
     const FrameSource::Status status = source.Next(&frame, &error);
     if (status == FrameSource::Status::kEnd) break;
@@ -37,13 +38,18 @@ RecordingSummary WriteRecording(FrameSource& source, const std::string& dir,
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%06d.pcd", frame.index);
     if (!WritePcdFile((fs::path(dir) / name).string(), *frame.cloud, &s.error)) return s;
-    if (frame.T_world_camera) poses << TumPoseLine(frame.stamp_s, *frame.T_world_camera) << "\n";
+    if (frame.T_world_camera &&
+        !poses.Write(TumPoseLine(frame.stamp_s, *frame.T_world_camera) + "\n", &s.error))
+      return s;
+    std::string rows;
     if (const auto* truth = source.truth())
-      for (const auto& g : *truth) gt << GroundTruthCsvRow(g) << "\n";
+      for (const auto& g : *truth) rows += GroundTruthCsvRow(g) + "\n";
+    if (!gt.Write(rows, &s.error)) return s;
     ++s.frames;
   }
-  if (!scene_json.empty()) std::ofstream(fs::path(dir) / "scene.json") << scene_json << "\n";
-  if (!poses.flush() || !gt.flush()) s.error = dir + ": cannot write poses.txt / gt.csv";
+  if (!poses.Close(&s.error) || !gt.Close(&s.error)) return s;
+  if (!scene_json.empty())
+    WriteTextFile((fs::path(dir) / "scene.json").string(), scene_json + "\n", &s.error);
   return s;
 }
 

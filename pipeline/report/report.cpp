@@ -475,16 +475,7 @@ bool WriteRunReport(const std::string& dir_name, const std::string& html, RunSum
   AddTables(d.s, &h);
   AddPlots(dir, &d, &h);
   AddFramesAndConfig(dir, &d, &h);
-  if (!WriteAtomically(
-          html,
-          [&](const std::string& tmp, std::string* e) {
-            std::ofstream f(tmp, std::ios::binary);
-            if (f << h && f.flush()) return true;
-            *e = tmp + ": cannot write";
-            return false;
-          },
-          error))
-    return false;
+  if (!WriteTextFile(html, h, error)) return false;
   *summary = std::move(d.s);
   return true;
 }

@@ -21,11 +21,6 @@ namespace {
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-/// "PATH: REASON" for a stream that failed, with the system's reason when it gave one.
-std::string WriteError(const std::string& path) {
-  return path + ": cannot write (" + (errno ? std::strerror(errno) : "stream error") + ")";
-}
-
 nlohmann::json CommandJson(const NavigationStep& s) {
   return {{"t", s.command.t},
           {"v", s.command.v},
@@ -83,31 +78,9 @@ nlohmann::json FrameJson(int index, const TrackingResult& r) {
   return j;
 }
 
-/// A text file written a line at a time and flushed after each, checked after every write.
-class LineFile {
- public:
-  bool Open(const std::string& path) {
-    path_ = path;
-    out_.open(path);
-    return bool(out_);
-  }
-  bool is_open() const { return out_.is_open(); }
-  bool Write(const std::string& text, std::string* error) {
-    errno = 0;
-    if (out_ << text && out_.flush()) return true;
-    *error = WriteError(path_);
-    return false;
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  std::ofstream out_;
-};
-
 class TracksJsonl final : public RunSink {
  public:
-  bool Open(const std::string& path) { return file_.Open(path); }
+  bool Open(const std::string& path, std::string* error) { return file_.Open(path, error); }
   bool Add(const RunFrame& f, std::string* error) override {
     nlohmann::json line = FrameJson(f.frame->index, *f.result);
     std::optional<double> map_ms;
@@ -122,17 +95,17 @@ class TracksJsonl final : public RunSink {
   bool Failed(int sequence, const std::string& why, std::string* error) override {
     return file_.Write(nlohmann::json{{"frame", sequence}, {"error", why}}.dump() + "\n", error);
   }
-  std::string Written() const override { return "tracks.jsonl"; }
+  bool Finish(const RunSummary&, std::string* error) override { return file_.Close(error); }
+  std::string Written() const override { return file_.failed() ? "" : "tracks.jsonl"; }
 
  private:
-  LineFile file_;
+  RecordFile file_;
 };
 
 class MotCsv final : public RunSink {
  public:
-  bool Open(const std::string& path) {
-    std::string error;
-    return file_.Open(path) && file_.Write("frame,id,x,y,is_target\n", &error);
+  bool Open(const std::string& path, std::string* error) {
+    return file_.Open(path, error) && file_.Write("frame,id,x,y,is_target\n", error);
   }
   bool Add(const RunFrame& f, std::string* error) override {
     std::string rows;
@@ -145,10 +118,11 @@ class MotCsv final : public RunSink {
     }
     return file_.Write(rows, error);  // a frame at a time: a killed run keeps every one
   }
-  std::string Written() const override { return "tracks_mot.csv"; }
+  bool Finish(const RunSummary&, std::string* error) override { return file_.Close(error); }
+  std::string Written() const override { return file_.failed() ? "" : "tracks_mot.csv"; }
 
  private:
-  LineFile file_;
+  RecordFile file_;
 };
 
 class GroundTruthCsv final : public RunSink {
@@ -158,33 +132,35 @@ class GroundTruthCsv final : public RunSink {
     if (!f.truth) return true;
     std::string rows;
     if (!file_.is_open()) {
-      if (!file_.Open(path_)) {
-        *error = WriteError(path_);
-        return false;
-      }
+      if (file_.failed() || !file_.Open(path_, error)) return false;
       rows = GroundTruthCsvHeader() + "\n";
     }
     for (const auto& g : *f.truth) rows += GroundTruthCsvRow(g) + "\n";
     return file_.Write(rows, error);
   }
-  std::string Written() const override { return file_.is_open() ? "gt.csv" : ""; }
+  bool Finish(const RunSummary&, std::string* error) override {
+    return !file_.is_open() || (written_ = file_.Close(error));
+  }
+  std::string Written() const override { return written_ ? "gt.csv" : ""; }
 
  private:
   std::string path_;
-  LineFile file_;
+  RecordFile file_;
+  bool written_ = false;
 };
 
 class CommandsJsonl final : public RunSink {
  public:
-  bool Open(const std::string& path) { return file_.Open(path); }
+  bool Open(const std::string& path, std::string* error) { return file_.Open(path, error); }
   bool Add(const RunFrame& f, std::string* error) override {
     if (!f.navigation) return true;
     return file_.Write(CommandJson(*f.navigation).dump() + "\n", error);
   }
-  std::string Written() const override { return "commands.jsonl"; }
+  bool Finish(const RunSummary&, std::string* error) override { return file_.Close(error); }
+  std::string Written() const override { return file_.failed() ? "" : "commands.jsonl"; }
 
  private:
-  LineFile file_;
+  RecordFile file_;
 };
 
 class SimilarityPlot final : public RunSink {
@@ -357,16 +333,12 @@ std::unique_ptr<RunSink> ProgressSink(const std::string& prefix, std::optional<s
 
 std::unique_ptr<RunSink> TracksJsonlSink(const std::string& path, std::string* error) {
   auto s = std::make_unique<TracksJsonl>();
-  if (s->Open(path)) return s;
-  *error = WriteError(path);
-  return nullptr;
+  return s->Open(path, error) ? std::move(s) : nullptr;
 }
 
 std::unique_ptr<RunSink> MotCsvSink(const std::string& path, std::string* error) {
   auto s = std::make_unique<MotCsv>();
-  if (s->Open(path)) return s;
-  *error = WriteError(path);
-  return nullptr;
+  return s->Open(path, error) ? std::move(s) : nullptr;
 }
 
 std::unique_ptr<RunSink> GroundTruthCsvSink(const std::string& path) {
@@ -375,9 +347,7 @@ std::unique_ptr<RunSink> GroundTruthCsvSink(const std::string& path) {
 
 std::unique_ptr<RunSink> CommandsJsonlSink(const std::string& path, std::string* error) {
   auto s = std::make_unique<CommandsJsonl>();
-  if (s->Open(path)) return s;
-  *error = WriteError(path);
-  return nullptr;
+  return s->Open(path, error) ? std::move(s) : nullptr;
 }
 
 std::unique_ptr<RunSink> SimilarityPlotSink(const std::string& path) {
@@ -411,25 +381,13 @@ std::unique_ptr<TrackOutputs> TrackOutputs::Open(const TrackOutputOptions& o, Na
   std::unique_ptr<TrackOutputs> out(new TrackOutputs);
   out->options_ = o;
   const fs::path dir(o.dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  std::string e;
-  auto jsonl = TracksJsonlSink((dir / "tracks.jsonl").string(), &e);
-  auto mot = MotCsvSink((dir / "tracks_mot.csv").string(), &e);
-  if (ec || !jsonl || !mot) {
-    *error = o.dir + ": cannot write there";
-    return nullptr;
-  }
-  if (!WriteAtomically(  // the run can be repeated
-          (dir / "config.yaml").string(),
-          [&](const std::string& tmp, std::string* err) {
-            std::ofstream f(tmp);
-            if (f << o.config_yaml && f.flush()) return true;
-            *err = tmp + ": cannot write";
-            return false;
-          },
-          error))
-    return nullptr;
+  out->lock_ = OutputLock::Acquire(o.dir, error);  // makes the folder
+  if (!out->lock_) return nullptr;
+  auto jsonl = TracksJsonlSink((dir / "tracks.jsonl").string(), error);
+  if (!jsonl) return nullptr;
+  auto mot = MotCsvSink((dir / "tracks_mot.csv").string(), error);
+  if (!mot) return nullptr;
+  if (!WriteTextFile((dir / "config.yaml").string(), o.config_yaml, error)) return nullptr;
   out->sinks_.push_back(std::move(jsonl));
   out->sinks_.push_back(std::move(mot));
   out->sinks_.push_back(SimilarityPlotSink((dir / "similarity.png").string()));
@@ -440,11 +398,8 @@ std::unique_ptr<TrackOutputs> TrackOutputs::Open(const TrackOutputOptions& o, Na
     out->sinks_.push_back(std::move(video));
   }
   if (o.navigation) {
-    auto commands = CommandsJsonlSink((dir / "commands.jsonl").string(), &e);
-    if (!commands) {
-      *error = o.dir + ": cannot write commands.jsonl there";
-      return nullptr;
-    }
+    auto commands = CommandsJsonlSink((dir / "commands.jsonl").string(), error);
+    if (!commands) return nullptr;
     out->sinks_.push_back(std::move(commands));
     out->sinks_.push_back(MapFilesSink(o.dir, *navigator));
   }
@@ -469,22 +424,29 @@ namespace {
 
 class DetectionJsonLines final : public DetectionSink {
  public:
-  explicit DetectionJsonLines(std::vector<std::ostream*> streams) : streams_(std::move(streams)) {}
-  bool Add(const Frame& frame, const DetectionResult& r, std::string*) override {
-    Emit(DetectionJson(frame, r));
-    return true;
+  explicit DetectionJsonLines(std::ostream* out) : out_(out) {}
+  bool Open(const std::string& path, std::string* error) {
+    return MakeParentDirectories(path, error) && file_.Open(path, error);
+  }
+  bool Add(const Frame& frame, const DetectionResult& r, std::string* error) override {
+    return Emit(DetectionJson(frame, r), error);
   }
   bool Failed(int sequence, const std::string& name, const std::string& why,
-              std::string*) override {
-    Emit(ErrorJson(sequence, name, why));
-    return true;
+              std::string* error) override {
+    return Emit(ErrorJson(sequence, name, why), error);
+  }
+  bool Finish(std::string* error) override { return !file_.is_open() || file_.Close(error); }
+  std::string Written() const override {
+    return file_.path().empty() || file_.failed() ? "" : file_.path();
   }
 
  private:
-  void Emit(const std::string& line) {
-    for (std::ostream* s : streams_) *s << line << std::endl;  // a line at a time, flushed
+  bool Emit(const std::string& line, std::string* error) {
+    if (out_) *out_ << line << std::endl;  // a line at a time, flushed
+    return file_.path().empty() || file_.Write(line + "\n", error);
   }
-  std::vector<std::ostream*> streams_;
+  std::ostream* out_;
+  RecordFile file_;
 };
 
 class AnnotatedImages final : public DetectionSink {
@@ -494,20 +456,33 @@ class AnnotatedImages final : public DetectionSink {
   bool Add(const Frame& frame, const DetectionResult& r, std::string* error) override {
     if (!r.ok || frame.index % every_ != 0) return true;
     const std::string path = ImagePathFor(base_, frame.index, several_);
-    if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
-    return WriteAnnotatedImage(path, frame, r, error);
+    if (!MakeParentDirectories(path, error) || !WriteAnnotatedImage(path, frame, r, error))
+      return false;
+    ++written_;
+    return true;
+  }
+  std::string Written() const override {
+    if (written_ == 0) return "";
+    if (!several_) return base_;
+    const fs::path p(base_);
+    return std::to_string(written_) + " image(s) at " +
+           (p.parent_path() / (p.stem().string() + "_NNNNNN" + p.extension().string())).string();
   }
 
  private:
   std::string base_;
   int every_;
   bool several_;
+  int written_ = 0;
 };
 
 }  // namespace
 
-std::unique_ptr<DetectionSink> DetectionJsonLinesSink(std::vector<std::ostream*> streams) {
-  return std::make_unique<DetectionJsonLines>(std::move(streams));
+std::unique_ptr<DetectionSink> DetectionJsonLinesSink(std::ostream* out, const std::string& path,
+                                                      std::string* error) {
+  auto s = std::make_unique<DetectionJsonLines>(out);
+  if (!path.empty() && !s->Open(path, error)) return nullptr;
+  return s;
 }
 
 std::unique_ptr<DetectionSink> AnnotatedImageSink(const std::string& base, int every,

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/files.hpp"
 #include "pipeline/run.hpp"
 
 namespace pptrack {
@@ -52,8 +53,9 @@ std::unique_ptr<RunSink> ProgressSink(const std::string& prefix, std::optional<s
 /// @brief Every result file of `pptrack track` in one directory, as sinks of a run.
 class TrackOutputs {
  public:
-  /// @brief Creates the directory, writes config.yaml and opens the files; nullptr + *error
-  /// (naming the file) when it cannot. `navigator` is required with options.navigation.
+  /// @brief Creates the directory, locks it for this run (OutputLock: a second run into it is
+  /// refused), writes config.yaml and opens the files; nullptr + *error (naming the file) when
+  /// it cannot. `navigator` is required with options.navigation.
   static std::unique_ptr<TrackOutputs> Open(const TrackOutputOptions& options, Navigator* navigator,
                                             std::string* error);
   /// @brief The sinks, for RunTracking (with any others of the caller's).
@@ -64,14 +66,18 @@ class TrackOutputs {
  private:
   TrackOutputs() = default;
   TrackOutputOptions options_;
+  std::unique_ptr<OutputLock> lock_;  // one run at a time in the folder
   std::vector<std::unique_ptr<RunSink>> sinks_;
 };
 
 // ---- a detection-only run (`pptrack detect`) ------------------------------------------------
 
 /// @brief The detections as JSON lines (DetectionJson; ErrorJson for a frame that failed), each
-/// written to every stream given and flushed, so a killed run keeps its frames.
-std::unique_ptr<DetectionSink> DetectionJsonLinesSink(std::vector<std::ostream*> streams);
+/// written to `out` (flushed; none: nullptr) and to the file `path` (a RecordFile, its folder
+/// made; none: empty), so a killed run keeps its frames. nullptr + *error when the file cannot
+/// be created.
+std::unique_ptr<DetectionSink> DetectionJsonLinesSink(std::ostream* out, const std::string& path,
+                                                      std::string* error);
 
 /// @brief The RGB frame with boxes and confidences (WriteAnnotatedImage) every `every` frames,
 /// at `base` for one frame, else at BASE_NNNNNN.EXT (`several`); parent folders created.

@@ -3,13 +3,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "pipeline/image_run.hpp"
+#include "pipeline/stop.hpp"
 
 namespace pptrack {
 
@@ -58,11 +61,14 @@ bool ParseBroker(const std::string& text, MqttConfig* config, std::string* error
   return config->IsValid(error);
 }
 
-void Pacer::WaitFor(double t_sim) const {
-  if (!(pace > 0)) return;
+bool Pacer::WaitFor(double t_sim) const {
+  if (!(pace > 0)) return !StopRequested();
   const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(t_sim / pace));
-  std::this_thread::sleep_until(due);
+  while (!StopRequested() && std::chrono::steady_clock::now() < due)  // a stop within 0.1 s
+    std::this_thread::sleep_until(
+        std::min(due, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)));
+  return !StopRequested();
 }
 
 Pacer Pacer::At(double start_at_unix_s, double pace) {
@@ -86,9 +92,13 @@ void Inbox::Push(const std::string& topic, const std::string& payload) {
 
 bool Inbox::Pop(std::pair<std::string, std::string>* item, double timeout_s) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (!cv_.wait_for(lock, std::chrono::duration<double>(timeout_s),
-                    [&] { return !items_.empty(); }))
-    return false;
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(timeout_s));
+  while (items_.empty() && !StopRequested() && std::chrono::steady_clock::now() < until)
+    cv_.wait_until(
+        lock, std::min(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)));
+  if (items_.empty()) return false;
   *item = std::move(items_.front());
   items_.pop_front();
   return true;
@@ -144,7 +154,25 @@ CentreProcessSummary RunCentreProcess(ControlCentre& centre, std::vector<TagFix>
     log(line);
   };
   std::pair<std::string, std::string> item;
-  while (inbox.Pop(&item, s.messages ? options.idle_s : options.first_wait_s)) {
+  std::set<std::string> reporting;  // cameras heard from
+  double newest_t = -1e300;
+  bool said_silent = false, said_outage = false;
+  for (;;) {
+    if (!inbox.Pop(&item, s.messages ? options.idle_s : options.first_wait_s)) {
+      if (StopRequested()) break;
+      // The idle time counts only while the broker is there: an outage is ridden out (the
+      // broker keeps this session's messages), the end of the cameras' stream is not.
+      if (!link.connected()) {
+        if (!said_outage) log("the broker is unreachable; waiting for it to come back");
+        said_outage = true;
+        continue;
+      }
+      break;
+    }
+    if (said_outage && link.connected()) {
+      log("the broker is back");
+      said_outage = false;
+    }
     std::string e;
     if (item.first == MqttTopics::kTags) {
       TagFix f;
@@ -165,16 +193,28 @@ CentreProcessSummary RunCentreProcess(ControlCentre& centre, std::vector<TagFix>
       continue;
     }
     ++s.messages;
+    reporting.insert(m.camera);
+    newest_t = std::max(newest_t, m.t);
     auto& slot = frames[m.frame];
     slot.first = m.t;
     slot.second.push_back(std::move(m));
-    // Complete frames, and older frames once a later one is complete, in order.
+    // Complete frames, older frames once a later one is complete, and frames that the silent
+    // cameras have let wait for options.late_s, in order: hand-offs go on with the cameras
+    // that report.
     while (!frames.empty()) {
       auto first = frames.begin();
       const bool complete = int(first->second.second.size()) >= options.cameras;
       const bool overtaken = frames.size() > 1 &&
                              int(std::prev(frames.end())->second.second.size()) >= options.cameras;
-      if (!complete && !overtaken) break;
+      const bool late = newest_t - first->second.first >= options.late_s;
+      if (!complete && !overtaken && !late) break;
+      if (!complete && !said_silent && int(reporting.size()) < options.cameras) {
+        std::string names;
+        for (const auto& c : reporting) names += (names.empty() ? "" : ", ") + c;
+        log(std::to_string(options.cameras - int(reporting.size())) + " of " +
+            std::to_string(options.cameras) + " cameras silent; handing off with " + names);
+        said_silent = true;
+      }
       decide(first->second.first, first->second.second);
       frames.erase(first);
     }
@@ -189,7 +229,7 @@ RobotProcessSummary RunRobotProcess(RobotRun& run, const SurveilScene& scene, In
   std::deque<HandOff> due;
   for (int f = 0; f < scene.frames; ++f) {
     const double t = f / scene.fps;
-    pacer.WaitFor(t);
+    if (!pacer.WaitFor(t)) break;  // stopped: the trial ends here, its files complete
     std::pair<std::string, std::string> item;
     while (inbox.Pop(&item, 0.0)) {
       HandOff h;
@@ -238,11 +278,12 @@ class SceneCameraImages final : public ImageSource {
   SceneCameraImages(const SurveilScene& scene, const Pacer& pacer, std::size_t frames)
       : scene_(scene), pacer_(pacer), frames_(frames) {}
   std::size_t size() const override { return frames_; }
-  bool Read(std::size_t i, ImageFrame* frame, std::string*) override {
+  bool Read(std::size_t i, ImageFrame* frame, std::string* error) override {
     frame->stamp = double(i) / scene_.fps;
     frame->image = RenderFixedCamera(scene_, frame->stamp);
-    pacer_.WaitFor(frame->stamp);
-    return true;
+    if (pacer_.WaitFor(frame->stamp)) return true;
+    *error = "stopped";
+    return false;
   }
 
  private:
@@ -318,16 +359,25 @@ bool RunFixedCamProcess(const SurveilScene& scene, CameraStation& camera, MqttLi
 }
 
 std::string SurveilTrialJson(const SurveilTrial& r) {
-  char buf[512];
+  // A number JSON can hold, else null (printf's "inf" / "nan" would make the file invalid).
+  const auto num = [](double v, int digits) {
+    if (!std::isfinite(v)) return std::string("null");
+    char s[64];
+    std::snprintf(s, sizeof(s), "%.*f", digits, v);
+    return std::string(s);
+  };
+  char buf[768];
   std::snprintf(buf, sizeof(buf),
-                "{\"version\": 1, \"seed\": %u, \"handoffs\": %d, \"handoff_error_m\": %.3f, "
-                "\"mean_handoff_error_m\": %.3f, \"first_handoff_t\": %.2f, \"found_t\": %.2f, "
-                "\"time_to_find_s\": %.2f, \"found_right\": %s, \"frames_after\": %d, "
-                "\"in_view\": %.3f, \"on_target\": %.3f, \"hidden_frames\": %d, "
-                "\"hidden_in_view\": %.3f}\n",
-                r.seed, r.handoffs, r.handoff_error_m, r.mean_handoff_error_m, r.first_handoff_t,
-                r.found_t, r.time_to_find_s, r.found_right ? "true" : "false", r.frames_after,
-                r.in_view, r.on_target, r.hidden_frames, r.hidden_in_view);
+                "{\"version\": 1, \"seed\": %u, \"handoffs\": %d, \"handoff_error_m\": %s, "
+                "\"mean_handoff_error_m\": %s, \"first_handoff_t\": %s, \"found_t\": %s, "
+                "\"time_to_find_s\": %s, \"found_right\": %s, \"frames_after\": %d, "
+                "\"in_view\": %s, \"on_target\": %s, \"hidden_frames\": %d, "
+                "\"hidden_in_view\": %s}\n",
+                r.seed, r.handoffs, num(r.handoff_error_m, 3).c_str(),
+                num(r.mean_handoff_error_m, 3).c_str(), num(r.first_handoff_t, 2).c_str(),
+                num(r.found_t, 2).c_str(), num(r.time_to_find_s, 2).c_str(),
+                r.found_right ? "true" : "false", r.frames_after, num(r.in_view, 3).c_str(),
+                num(r.on_target, 3).c_str(), r.hidden_frames, num(r.hidden_in_view, 3).c_str());
   return buf;
 }
 
@@ -342,13 +392,6 @@ std::string SurveilTrialLine(const SurveilTrial& r) {
       r.found_t < 0 ? "never" : (r.found_right ? "right" : "WRONG"), r.found_t, r.time_to_find_s,
       100 * r.in_view, 100 * r.on_target, r.frames_after, r.hidden_frames, 100 * r.hidden_in_view);
   return buf;
-}
-
-bool WriteTextFile(const std::string& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  f.flush();
-  return bool(f);
 }
 
 }  // namespace pptrack

@@ -30,7 +30,8 @@ struct Pacer {
   std::chrono::steady_clock::time_point start;
   double pace = 1;  ///< 0: never wait
   static Pacer At(double start_at_unix_s, double pace);
-  void WaitFor(double t_sim) const;
+  /// @brief Sleeps until `t_sim` is due; false when a stop (StopRequested) came first.
+  bool WaitFor(double t_sim) const;
 };
 
 /// @brief Messages from the link's thread, taken by the process's loop.
@@ -64,7 +65,11 @@ bool DrainLink(const MqttLink& link, double timeout_s);
 /// instant is every camera's message of one frame, or older frames once a later one is complete.
 struct CentreProcessOptions {
   int cameras = 1;
+  /// No message for idle_s while connected (first_wait_s before the first): the end. While the
+  /// broker is unreachable the centre waits for it.
   double idle_s = 3.0, first_wait_s = 73.0;
+  /// A frame that not every camera reported is decided once a message late_s newer came.
+  double late_s = 1.0;
 };
 struct CentreProcessSummary {
   int messages = 0, dropped = 0, handoffs = 0;
@@ -93,8 +98,5 @@ bool RunFixedCamProcess(const SurveilScene& scene, CameraStation& camera, MqttLi
 /// @brief A trial as one JSON line (result.json) and as one human line (the trial's table row).
 std::string SurveilTrialJson(const SurveilTrial& trial);
 std::string SurveilTrialLine(const SurveilTrial& trial);
-
-/// @brief `text` into `path`; false when it cannot be written whole.
-bool WriteTextFile(const std::string& path, const std::string& text);
 
 }  // namespace pptrack

@@ -696,15 +696,12 @@ std::unique_ptr<RobotRun> RobotRun::Create(const SurveilScene& scene, const Robo
   run->robot_ = std::move(robot);
   run->trial_.seed = scene.seed;
   if (!frames_csv.empty()) {
-    run->csv_.reset(std::fopen(frames_csv.c_str(), "w"));
-    if (!run->csv_) {
-      *error = "cannot write " + frames_csv;
+    if (!MakeParentDirectories(frames_csv, error) || !run->csv_.Open(frames_csv, error) ||
+        !run->csv_.Write(
+            "t,phase,robot_x,robot_y,robot_yaw,v,w,intruder_x,intruder_y,visible,in_view,"
+            "box_x,box_y,box_w,box_h,on_target,distance,handoff_x,handoff_y,handoff_error\n",
+            error))
       return nullptr;
-    }
-    run->csv_path_ = frames_csv;
-    std::fprintf(run->csv_.get(),
-                 "t,phase,robot_x,robot_y,robot_yaw,v,w,intruder_x,intruder_y,visible,in_view,"
-                 "box_x,box_y,box_w,box_h,on_target,distance,handoff_x,handoff_y,handoff_error\n");
   }
   return run;
 }
@@ -750,22 +747,27 @@ RobotStep RobotRun::Frame(double t, const PersonPixels* fixed_view) {
     on_target_ +=
         step.phase == RobotPhase::kFollowing && step.target && OnIntruder(*step.target, px);
   }
-  if (std::FILE* csv = csv_.get()) {
+  if (csv_.is_open()) {  // a row at a time: a stopped or killed run keeps whole rows
     const Eigen::Vector2f ip = IntruderAt(*scene_, t);
     const BasePose& bp = body_.pose();
-    std::fprintf(csv, "%.2f,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.3f,%.3f,%.3f,%d,", t,
-                 RobotPhaseName(step.phase), bp.position.x(), bp.position.y(), bp.yaw, step.v,
-                 step.w, ip.x(), ip.y(), px.VisibleFraction(), int(IntruderInView(px)));
+    char row[384];
+    int n =
+        std::snprintf(row, sizeof(row), "%.2f,%s,%.3f,%.3f,%.3f,%.2f,%.2f,%.3f,%.3f,%.3f,%d,", t,
+                      RobotPhaseName(step.phase), bp.position.x(), bp.position.y(), bp.yaw, step.v,
+                      step.w, ip.x(), ip.y(), px.VisibleFraction(), int(IntruderInView(px)));
     if (step.target)
-      std::fprintf(csv, "%.1f,%.1f,%.1f,%.1f,%d,%.3f,", step.target->x, step.target->y,
-                   step.target->width, step.target->height, int(OnIntruder(*step.target, px)),
-                   step.distance);
+      n += std::snprintf(row + n, sizeof(row) - n, "%.1f,%.1f,%.1f,%.1f,%d,%.3f,", step.target->x,
+                         step.target->y, step.target->width, step.target->height,
+                         int(OnIntruder(*step.target, px)), step.distance);
     else
-      std::fprintf(csv, ",,,,,,");
+      n += std::snprintf(row + n, sizeof(row) - n, ",,,,,,");
     if (pending_)
-      std::fprintf(csv, "%.3f,%.3f,%.3f\n", pending_->xy.x(), pending_->xy.y(), pending_error_);
+      std::snprintf(row + n, sizeof(row) - n, "%.3f,%.3f,%.3f\n", pending_->xy.x(),
+                    pending_->xy.y(), pending_error_);
     else
-      std::fprintf(csv, ",,\n");
+      std::snprintf(row + n, sizeof(row) - n, ",,\n");
+    std::string error;
+    csv_.Write(row, &error);  // a failure is kept and reported by Finish
   }
   pending_.reset();
   body_.Drive(step.v, step.w, 1.0 / scene_->fps);
@@ -782,11 +784,7 @@ bool RobotRun::Finish(SurveilTrial* trial, std::string* error) {
     trial_.hidden_in_view = double(hidden_in_view_) / trial_.hidden_frames;
   trial_.robot_ms = frames_ ? robot_ms_ / frames_ : 0;
   *trial = trial_;
-  if (std::FILE* f = csv_.release(); f && std::fclose(f) != 0) {
-    *error = "cannot write " + csv_path_;
-    return false;
-  }
-  return true;
+  return !csv_.is_open() || csv_.Close(error);
 }
 
 bool RunSurveilTrial(const SurveilScene& scene, const SurveilOptions& options, SurveilTrial* trial,

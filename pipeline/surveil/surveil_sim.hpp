@@ -14,6 +14,7 @@
 #include "mapping/bfs.hpp"
 #include "mapping/controller.hpp"
 #include "people/colour_target.hpp"
+#include "pipeline/files.hpp"
 #include "pipeline/plugins/fixed_camera.hpp"
 #include "pipeline/sim/scenario.hpp"
 #include "pipeline/sim/sim_render.hpp"
@@ -298,8 +299,7 @@ class RobotRun {
   std::unique_ptr<SurveilRobot> robot_;
   SurveilTrial trial_;
   RgbImage image_;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_{nullptr, &std::fclose};
-  std::string csv_path_;
+  RecordFile csv_;
   std::optional<HandOff> pending_;  // for the CSV row
   std::vector<double> received_;    // the time stamps of the hand-offs taken
   double pending_error_ = 0, error_sum_ = 0, robot_ms_ = 0;

@@ -155,13 +155,23 @@ bool VersionedObject(const std::string& text, const std::string& what, int versi
   return true;
 }
 
+/// Numbers a message may hold: a time [s] within ±1e10, a floor position [m] within ±10 km
+/// (1e30 m overflowed the hand-off error into `inf`, 1e39 the float it is kept in).
 bool FiniteNumbers(const nlohmann::json& j, const std::string& what,
                    std::initializer_list<const char*> keys, std::string* error) {
-  for (const char* k : keys)
+  for (const char* k : keys) {
+    const bool time = std::string(k) == "t";
+    const double limit = time ? 1e10 : 1e4;
     if (!j.contains(k) || !j[k].is_number() || !std::isfinite(j[k].get<double>())) {
       *error = what + ": \"" + k + "\" is not a finite number";
       return false;
     }
+    if (std::abs(j[k].get<double>()) > limit) {
+      *error = what + ": \"" + k + "\" is out of range (" +
+               (time ? "|t| <= 1e10 s" : "|x|, |y| <= 1e4 m") + ")";
+      return false;
+    }
+  }
   return true;
 }
 

@@ -55,19 +55,17 @@ int RunDetect(const DetectArgs& args) {
     std::cerr << "pptrack detect: " << error << "\n";
     return 1;
   }
-  std::ofstream json_file;
-  if (!args.json_path.empty()) {
-    if (fs::path(args.json_path).has_parent_path())
-      fs::create_directories(fs::path(args.json_path).parent_path());
-    json_file.open(args.json_path);
-    if (!json_file) {
-      std::cerr << "pptrack detect: " << args.json_path << ": cannot write\n";
+  for (const std::string& out : {args.json_path, args.image_path}) {
+    if (!out.empty() && !NotAnInput(out, {args.input}, &error)) {
+      std::cerr << "pptrack detect: " << error << "\n";
       return 2;
     }
   }
-  std::vector<std::ostream*> streams = {&std::cout};
-  if (json_file.is_open()) streams.push_back(&json_file);
-  auto json = DetectionJsonLinesSink(streams);
+  auto json = DetectionJsonLinesSink(&std::cout, args.json_path, &error);
+  if (!json) {
+    std::cerr << "pptrack detect: " << error << "\n";
+    return 1;
+  }
   std::vector<DetectionSink*> sinks = {json.get()};
   std::unique_ptr<DetectionSink> images;
   if (!args.image_path.empty()) {
@@ -77,13 +75,22 @@ int RunDetect(const DetectArgs& args) {
   const DetectionRunSummary s = RunDetection(
       *source, *detector, sinks,
       [](const std::string& line) { std::cerr << "pptrack detect: " << line << "\n"; });
-  const int frames = s.frames, failed = s.failed, people = s.people;
-  std::cerr << "pptrack detect: " << frames << " frame(s), " << failed << " failed, " << people
-            << " people";
-  if (!args.json_path.empty()) std::cerr << "; results in " << args.json_path;
-  if (!args.image_path.empty()) std::cerr << "; image(s) at " << args.image_path;
+  std::cerr << "pptrack detect: " << s.frames << " frame(s), " << s.failed << " failed, "
+            << s.people << " people";
+  std::string written;
+  for (const DetectionSink* sink : sinks)
+    if (const std::string w = sink->Written(); !w.empty())
+      written += (written.empty() ? "" : ", ") + w;
+  if (!written.empty()) std::cerr << "; results in " << written;
+  if (!args.image_path.empty() && !images->Written().size())
+    std::cerr << "; no image written (no frame was detected)";
   std::cerr << "\n";
-  return failed ? 1 : 0;
+  if (!s.write_errors.empty()) {
+    std::cerr << "pptrack detect: could not write the results: " << s.write_errors.front()
+              << "; the files hold the frames before it\n";
+    return 1;
+  }
+  return s.failed ? 1 : 0;
 }
 
 }  // namespace
@@ -115,9 +122,8 @@ void AddSampleCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("output", *out, "output .pcd path")->required();
   cmd->callback([out, exit_code] {
     const Frame f = SyntheticSceneFrame(CameraIntrinsics{});
-    if (fs::path(*out).has_parent_path()) fs::create_directories(fs::path(*out).parent_path());
     std::string error;
-    if (!WritePcdFile(*out, *f.cloud, &error)) {
+    if (!MakeParentDirectories(*out, &error) || !WritePcdFile(*out, *f.cloud, &error)) {
       std::cerr << "pptrack sample: " << error << "\n";
       *exit_code = 1;
       return;

@@ -6,6 +6,7 @@
 #include "pipeline/bench/render_bench.hpp"
 #include "pipeline/report/recording.hpp"
 #include "pipeline/sim/simulator.hpp"
+#include "pipeline/stop.hpp"
 #include "tools/cli_common.hpp"
 
 namespace fs = std::filesystem;
@@ -45,9 +46,13 @@ int RunSimulate(const SimulateArgs& a) {
     std::cerr << "pptrack simulate: " << r.error << "\n";
     return r.opened ? 1 : 2;
   }
-  std::cerr << "pptrack simulate: " << source.simulator().frames() << " frames of '" << a.scenario
-            << "' (seed " << a.seed << ") in " << a.out
-            << ": frame_NNNNNN.pcd, poses.txt, gt.csv, scene.json\n";
+  std::cerr << "pptrack simulate: " << r.frames << " frames of '" << a.scenario << "' (seed "
+            << a.seed << ") in " << a.out << ": frame_NNNNNN.pcd, poses.txt, gt.csv, scene.json\n";
+  if (r.stopped) {
+    std::cerr << "pptrack simulate: stopped by " << StopSignalName(StopSignal())
+              << "; the frames above are complete\n";
+    return 128 + StopSignal();
+  }
   return 0;
 }
 

@@ -19,8 +19,11 @@ namespace {
 
 void PrintTrial(const SurveilTrial& r) { std::printf("%s", SurveilTrialLine(r).c_str()); }
 
-bool WriteText(const fs::path& path, const std::string& text) {
-  return WriteTextFile(path.string(), text);
+bool WriteText(const fs::path& path, const std::string& text, const std::string& who) {
+  std::string error;
+  if (WriteTextFile(path.string(), text, &error)) return true;
+  std::cerr << "pptrack " << who << ": " << error << "\n";
+  return false;
 }
 
 /// A process's log line on stderr: "pptrack WHO: line".
@@ -82,10 +85,7 @@ int RunSurveil(const SurveilArgs& a) {
       "per frame: camera + centre %.2f ms, robot %.2f ms (rendering excluded)\n%s: "
       "result.json, frames.csv, strip.png (fixed camera | robot)\n",
       r.fixed_ms, r.robot_ms, a.out.c_str());
-  if (!WriteText(fs::path(a.out) / "result.json", SurveilTrialJson(r))) {
-    std::cerr << "pptrack surveil: cannot write " << a.out << "/result.json\n";
-    return 1;
-  }
+  if (!WriteText(fs::path(a.out) / "result.json", SurveilTrialJson(r), "surveil")) return 1;
   return 0;
 }
 
@@ -222,10 +222,7 @@ int RunRobot(const ProcessArgs& a) {
       "robot: %d messages dropped, %d duplicate hand-offs ignored; %d reconnects; %s: "
       "result.json, frames.csv\n",
       s.dropped, s.duplicates, link->reconnects(), a.out.c_str());
-  if (!WriteText(fs::path(a.out) / "result.json", SurveilTrialJson(r))) {
-    std::cerr << "pptrack robot: cannot write " << a.out << "/result.json\n";
-    return 1;
-  }
+  if (!WriteText(fs::path(a.out) / "result.json", SurveilTrialJson(r), "robot")) return 1;
   return 0;
 }
 

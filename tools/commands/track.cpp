@@ -16,11 +16,13 @@
 #include "pipeline/open_source.hpp"
 #include "pipeline/people_tracking.hpp"
 #include "pipeline/report/mot_io.hpp"
+#include "pipeline/report/output.hpp"
 #include "pipeline/report/track_outputs.hpp"
 #include "pipeline/report/viewer.hpp"
 #include "pipeline/run.hpp"
 #include "pipeline/sim/simulator.hpp"
 #include "pipeline/source.hpp"
+#include "pipeline/stop.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/config_file.hpp"
 
@@ -49,30 +51,7 @@ struct TrackArgs {
   std::string view_shot;          // the window's last view, saved at the end
 };
 
-// SIGINT / SIGTERM end a run after the frame in hand; its summary files are still written.
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void OnStopSignal(int sig) { g_stop_signal = sig; }
-
-/// Installs the stop handlers for the lifetime of a run and restores the previous ones after.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    int_ = std::signal(SIGINT, OnStopSignal);
-    term_ = std::signal(SIGTERM, OnStopSignal);
-  }
-  ~StopSignals() {
-    std::signal(SIGINT, int_);
-    std::signal(SIGTERM, term_);
-  }
-
- private:
-  void (*int_)(int) = SIG_DFL;
-  void (*term_)(int) = SIG_DFL;
-};
-
 int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) {
-  const StopSignals stop_signals;
   auto fail = [](int code, const std::string& error) {
     std::cerr << "pptrack track: " << error << "\n";
     return code;
@@ -83,6 +62,7 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   auto tracking = PeopleTracking::Create(cfg, &error);
   if (!tracking) return fail(2, error);
   if (!(a.stall_timeout_s >= 0)) return fail(2, "--stall-timeout must be >= 0 s (0: no timeout)");
+  if (!(a.fps > 0)) return fail(2, "--fps: must be > 0");
   auto source = OpenSource(a.input, cfg.detection.intrinsics, a.fps, &error);
   if (!source) return fail(1, error);
   if (a.live && a.realtime)
@@ -90,7 +70,8 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
                 "--live and --realtime exclude each other (--live already plays at the recorded "
                 "pace)");
   if (a.live) source = AsLiveSensor(std::move(source));
-  if (a.stall_timeout_s > 0) source = WithStallTimeout(std::move(source), a.stall_timeout_s);
+  // Also without a timeout (0): a stop then ends a read that hangs.
+  source = WithStallTimeout(std::move(source), a.stall_timeout_s);
   RunOptions run;
   run.realtime = a.realtime;
   run.drive = a.drive;
@@ -114,8 +95,10 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   files.video = a.video;
   files.video_fps = a.fps;
   files.snapshots = a.snapshots;
+  if (a.snapshots < 0) return fail(2, "--snapshots must be >= 0");
+  if (!a.video.empty() && !TrackVideo::Create(a.video, a.fps, &error)) return fail(2, error);
   auto outputs = TrackOutputs::Open(files, navigator.get(), &error);
-  if (!outputs) return fail(2, error);
+  if (!outputs) return fail(1, error);
 
   std::vector<RunSink*> sinks = outputs->sinks();
   std::unique_ptr<RunSink> progress;
@@ -126,7 +109,6 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   std::optional<ViewerSink> window;
   if (viewer) sinks.push_back(&window.emplace(*viewer));
   sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
-  run.stop_requested = [] { return g_stop_signal != 0; };
   run.log = [](const std::string& line) { std::cerr << "pptrack track: " << line << "\n"; };
   const RunSummary s = RunTracking(*source, *tracking, navigator.get(), sinks, run);
 
@@ -162,15 +144,23 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
         "sensor; the newest frame wins); latency sensor to result: median %.1f ms, 95th "
         "percentile %.1f ms, max %.1f ms\n",
         s.dropped, s.latency_median_ms, s.latency_p95_ms, s.latency_max_ms);
+  if (!s.write_errors.empty()) {
+    std::cerr << "pptrack track: could not write the results, the run ended after " << s.frames
+              << " frames: " << s.write_errors.front();
+    for (std::size_t k = 1; k < s.write_errors.size(); ++k)
+      std::cerr << "\n  and: " << s.write_errors[k];
+    std::cerr << "\npptrack track: the files listed above hold whole records up to there\n";
+    return 1;
+  }
   if (!s.stalled.empty()) {
     std::cerr << "pptrack track: the input stalled after " << s.frames
               << " frames; the results above are complete up to there\n";
     return 1;
   }
-  if (g_stop_signal) {
-    std::cerr << "pptrack track: stopped by " << (g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM")
-              << " after " << s.frames << " frames; the results above are complete up to there\n";
-    return 128 + g_stop_signal;
+  if (s.stopped) {
+    std::cerr << "pptrack track: stopped by " << StopSignalName(StopSignal()) << " after "
+              << s.frames << " frames; the results above are complete up to there\n";
+    return 128 + StopSignal();
   }
   return failed ? 1 : 0;
 }
