@@ -57,7 +57,9 @@ bool GroundConfig::IsValid(std::string* error) const {
   if (!(inlier_band_m > 0.0f)) return Violation(error, "ground inlier_band_m > 0");
   if (!(max_tilt_deg > 0.0f && max_tilt_deg <= 90.0f))
     return Violation(error, "0 < ground max_tilt_deg <= 90");
-  if (ransac_iterations < 1) return Violation(error, "ground ransac_iterations >= 1");
+  // A frame's search stays well under a second (2·10^9 took 39 s, deaf to a stop).
+  if (ransac_iterations < 1 || ransac_iterations > 100000)
+    return Violation(error, "1 <= ground ransac_iterations <= 100000");
   if (min_inliers < 3) return Violation(error, "ground min_inliers >= 3");
   if (!(camera_up.norm() > 0.0f)) return Violation(error, "ground camera_up != 0");
   if (!(max_refit_deg > 0.0f && max_refit_deg <= 90.0f))

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "filters/validate.hpp"
@@ -229,7 +230,27 @@ std::unique_ptr<OccupancyMap> OccupancyMap::Load(const std::string& path,
     *error = "'" + path + "': the OctoMap data is corrupt or truncated";
     return nullptr;
   }
-  map->config_.resolution_m = float(map->tree_->getResolution());
+  // A header's resolution is data too: 1e-7 m made the floor grid 49 TB.
+  const double res = map->tree_->getResolution();
+  if (!(res >= 0.001 && res <= 10)) {
+    char r[32];
+    std::snprintf(r, sizeof(r), "%g", res);
+    *error = "'" + path + "': map resolution " + r + " m is out of range (0.001 to 10 m)";
+    return nullptr;
+  }
+  if (map->tree_->size() > 0) {
+    double x0, y0, z0, x1, y1, z1;
+    map->tree_->getMetricMin(x0, y0, z0);
+    map->tree_->getMetricMax(x1, y1, z1);
+    const double cells = std::ceil((x1 - x0) / res + 1) * std::ceil((y1 - y0) / res + 1);
+    if (!(cells <= 1e8)) {
+      *error = "'" + path + "': its floor grid would have " + std::to_string(cells) +
+               " cells (at most 10^8: " + std::to_string(x1 - x0) + " × " +
+               std::to_string(y1 - y0) + " m at " + std::to_string(res) + " m)";
+      return nullptr;
+    }
+  }
+  map->config_.resolution_m = float(res);
   return map;
 }
 

@@ -37,6 +37,8 @@ struct ImageBox {
   float x = 0, y = 0, width = 0, height = 0;
   float cx() const { return x + width / 2; }  ///< centre [px]
   float cy() const { return y + height / 2; }
+  /// @brief No box: a frame where the annotated target is not visible (a NaN row).
+  bool empty() const { return !(width > 0 && height > 0); }
 };
 
 }  // namespace pptrack

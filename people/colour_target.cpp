@@ -55,7 +55,8 @@ SearchResult StochasticTargetSearch(const RgbImage& image, const ColorHistogram&
 }
 
 bool ColourFilterConfig::IsValid(std::string* error) const {
-  if (particles < 1) return Violation(error, "colour filter particles >= 1");
+  if (particles < 1 || particles > 100000)
+    return Violation(error, "1 <= colour filter particles <= 100000");
   if (!(position_sigma > 0)) return Violation(error, "colour filter position_sigma > 0");
   if (!(weight_sigma > 0)) return Violation(error, "colour filter weight_sigma > 0");
   if (scales.empty()) return Violation(error, "colour filter scales not empty");

@@ -13,7 +13,8 @@ bool MeanShiftConfig::IsValid(std::string* error) const {
   if (grey_bits < 1 || grey_bits > 8) return Violation(error, "1 <= mean-shift grey_bits <= 8");
   if (!(edge_threshold >= 0)) return Violation(error, "mean-shift edge_threshold >= 0");
   if (!(min_shift_px > 0)) return Violation(error, "mean-shift min_shift_px > 0");
-  if (max_iterations < 1) return Violation(error, "mean-shift max_iterations >= 1");
+  if (max_iterations < 1 || max_iterations > 1000)
+    return Violation(error, "1 <= mean-shift max_iterations <= 1000");
   if (scales.empty()) return Violation(error, "mean-shift scales not empty");
   for (float s : scales)
     if (!(s > 0.1f && s < 10.0f)) return Violation(error, "0.1 < mean-shift scale < 10");

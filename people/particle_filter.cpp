@@ -10,7 +10,9 @@
 namespace pptrack {
 
 bool ParticleFilterConfig::IsValid(std::string* error) const {
-  if (particles < 2) return Violation(error, "tracker particles >= 2");
+  // 10^5 particles take ~2.5 MB per track (10^9 did not fit in memory).
+  if (particles < 2 || particles > 100000)
+    return Violation(error, "2 <= tracker particles <= 100000");
   if (!(sigma_accel > 0.0f)) return Violation(error, "tracker sigma_accel > 0");
   if (!(init_speed_sigma >= 0.0f)) return Violation(error, "tracker init_speed_sigma >= 0");
   return true;

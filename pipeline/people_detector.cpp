@@ -1,6 +1,7 @@
 #include "pipeline/people_detector.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "people/euclidean_clustering.hpp"
@@ -82,14 +83,16 @@ void PeopleDetector::ResetGround() {
 
 DetectionResult PeopleDetector::Detect(const Frame& frame) {
   DetectionResult r;
-  {
-    const ScopedTimer total(&r.times.total_ms);
-    std::vector<int> above;
-    if (!Filter(frame, &r) || !RemoveGround(&r, &above)) return r;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<int> above;
+  r.ok = Filter(frame, &r) && RemoveGround(&r, &above);
+  if (r.ok) {
     const std::vector<std::vector<int>> clusters = Cluster(above, &r);
     Confirm(frame, clusters, Subcluster(frame, clusters, &r), &r);
   }
-  r.ok = true;
+  // Also for a frame that failed: its time is detection's, not tracking's (the returned copy
+  // was made before a scoped timer wrote it).
+  r.times.total_ms = MsSince(t0);
   return r;
 }
 

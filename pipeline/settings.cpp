@@ -6,8 +6,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <type_traits>
@@ -162,22 +164,32 @@ std::vector<SettingField> MakeFields() {
       [](Settings & s) -> auto& { return s.navigation.threads; }));
   // camera
   v.push_back(Text(
-      "camera", "intrinsics", "fx,fy,cx,cy [px] (default 525,525,319.5,239.5)",
+      "camera", "intrinsics",
+      "fx,fy,cx,cy[,width,height] [px] (default 525,525,319.5,239.5,640,480)",
       [](const Settings& s) {
         const CameraIntrinsics& k = s.tracking.detection.intrinsics;
         const CameraIntrinsics d;
-        if (k.fx == d.fx && k.fy == d.fy && k.cx == d.cx && k.cy == d.cy) return std::string();
-        return Format(k.fx) + "," + Format(k.fy) + "," + Format(k.cx) + "," + Format(k.cy);
+        const bool size = k.width != d.width || k.height != d.height;
+        if (k.fx == d.fx && k.fy == d.fy && k.cx == d.cx && k.cy == d.cy && !size)
+          return std::string();
+        return Format(k.fx) + "," + Format(k.fy) + "," + Format(k.cx) + "," + Format(k.cy) +
+               (size ? "," + Format(k.width) + "," + Format(k.height) : std::string());
       },
       [](Settings& s, const std::string& text, std::string* error) {
-        const auto k = ParseNumberList(text, 4);
-        if (!k) {
+        auto k = ParseNumberList(text, 6);
+        if (!k) k = ParseNumberList(text, 4);
+        if (!k ||
+            (k->size() == 6 && ((*k)[4] != std::floor((*k)[4]) || (*k)[5] != std::floor((*k)[5]) ||
+                                (*k)[4] < 1 || (*k)[5] < 1 || (*k)[4] > 8192 || (*k)[5] > 8192))) {
           *error =
-              "--intrinsics: expected four comma-separated numbers fx,fy,cx,cy, got '" + text + "'";
+              "--intrinsics: expected fx,fy,cx,cy or fx,fy,cx,cy,width,height (whole pixels, at "
+              "most 8192), got '" +
+              text + "'";
           return false;
         }
         CameraIntrinsics& c = s.tracking.detection.intrinsics;
         c.fx = (*k)[0], c.fy = (*k)[1], c.cx = (*k)[2], c.cy = (*k)[3];
+        if (k->size() == 6) c.width = int((*k)[4]), c.height = int((*k)[5]);
         return true;
       }));
   // voxel
@@ -624,7 +636,22 @@ bool Settings::Resolve(TrackingConfig* out, std::string* error) const {
         "--classifier pcl needs --svm FILE (e.g. trainedLinearSVMForPeopleDetectionWithHOG.yaml)";
     return false;
   }
-  if (!c.IsValid(error)) return false;
+  if (kind == "opencv" && !c.hog.svm_path.empty()) {
+    *error =
+        "--svm is PCL's classifier: with --classifier opencv it would go unused (drop --svm, "
+        "or --classifier pcl)";
+    return false;
+  }
+  if (!c.IsValid(error)) {
+    // When the same settings hold at the default voxel size, the leaf is what broke them.
+    PipelineConfig at_default = c;
+    at_default.DeriveFromVoxel(PipelineConfig{}.voxel.leaf_size_m);
+    std::string other;
+    if (at_default.IsValid(&other))
+      *error = "--voxel " + Format(voxel_m) + ": " + *error +
+               ", a setting the voxel size derives (give a smaller --voxel, or the setting itself)";
+    return false;
+  }
   *out = t;
   return true;
 }
@@ -652,10 +679,16 @@ namespace {
 bool Flatten(const YAML::Node& map, const std::string& path, std::vector<ConfigEntry>* entries,
              std::string* error) {
   const auto& sections = SettingSections();
+  std::map<std::string, int> seen;  // YAML keeps both of a key given twice: refused here
   for (const auto& kv : map) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
     const int line = kv.first.Mark().line + 1;
+    if (const auto [at, fresh] = seen.emplace(key, line); !fresh) {
+      *error = path + ":" + std::to_string(line) + ": '" + key + "' given twice (also at line " +
+               std::to_string(at->second) + ")";
+      return false;
+    }
     if (v.IsMap()) {  // a section: its keys are settings too
       if (!Flatten(v, path, entries, error)) return false;
       continue;
@@ -684,6 +717,11 @@ bool Flatten(const YAML::Node& map, const std::string& path, std::vector<ConfigE
 
 bool ReadConfigEntries(const std::string& path, std::vector<ConfigEntry>* entries,
                        std::string* error) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    *error = "the config file '" + path + "' is a folder";
+    return false;
+  }
   std::ifstream in(path);
   if (!in) {
     *error = "cannot open the config file '" + path + "'";
@@ -696,11 +734,23 @@ bool ReadConfigEntries(const std::string& path, std::vector<ConfigEntry>* entrie
       *error = path + ": a config file is a map of setting: value";
       return false;
     }
-    return Flatten(root, path, entries, error);
+    if (!Flatten(root, path, entries, error)) return false;
   } catch (const YAML::Exception& e) {
     *error = path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg;
     return false;
+  } catch (const std::exception& e) {  // the stream failed while YAML read it
+    *error = "cannot read the config file '" + path + "' (" + e.what() + ")";
+    return false;
   }
+  // One setting in two sections is as ambiguous as twice in one.
+  std::map<std::string, int> first;
+  for (const ConfigEntry& e : *entries)
+    if (const auto [at, fresh] = first.emplace(e.key, e.line); !fresh) {
+      *error = path + ":" + std::to_string(e.line) + ": '" + e.key +
+               "' given twice (also at line " + std::to_string(at->second) + ")";
+      return false;
+    }
+  return true;
 }
 
 bool ApplyConfigEntries(const std::string& path, const std::vector<ConfigEntry>& entries,

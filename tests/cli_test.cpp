@@ -406,6 +406,108 @@ TEST_F(CliTest, AnOutputThatIsTheInputOrInUseIsRefused) {
       << "free again once the first run ended";
 }
 
+// Inputs that used to end the process with an uncaught exception (exit 134) or a huge
+// allocation: each is one line naming the problem and a non-zero exit.
+TEST_F(CliTest, WhatUsedToAbortIsAClearError) {
+  const std::string scene = Scene();
+  std::ofstream(Path("afile")) << "x";
+  fs::create_directories(Path("adir"));
+  std::ofstream(Path("typed.yaml")) << "tracker:\n  particles: 1.5\n";
+  std::ofstream(Path("nan.yaml")) << "tracker:\n  particles: .nan\n";
+  std::ofstream(Path("twice.yaml")) << "tracker:\n  particles: 100\ntracker:\n  particles: 200\n";
+  // A map whose header claims a resolution of 1e-7 m, and tracks.jsonl with wrong types.
+  ASSERT_EQ(Pptrack("track 'sim:normal?frames=10' --classifier none --map --out " + Path("m")).code,
+            0);
+  {
+    std::ifstream in(Path("m/map.bt"), std::ios::binary);
+    std::stringstream all;
+    all << in.rdbuf();
+    std::string bt = all.str();
+    const auto at = bt.find("\nres ");
+    ASSERT_NE(at, std::string::npos);
+    bt.replace(at, bt.find('\n', at + 1) - at, "\nres 1e-7");
+    std::ofstream(Path("tiny.bt"), std::ios::binary) << bt;
+  }
+  for (const char* bad : {"null", "\"abc\""}) {
+    const std::string dir = Path(std::string("r") + (bad[0] == 'n' ? "null" : "text"));
+    fs::create_directories(dir);
+    std::ofstream(dir + "/tracks.jsonl")
+        << "{\"frame\":0,\"t\":0.0,\"tracks\":[]}\n{\"frame\":1,\"t\":" << bad
+        << ",\"tracks\":[]}\n";
+  }
+  struct Case {
+    std::string args;
+    int code;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"detect " + scene + " --json " + Path("afile/d.jsonl"), 1,
+       Path("afile") + ": cannot create the folder (" + Path("afile") + " is a file)"},
+      {"detect " + scene + " --image " + Path("afile/x.png"), 1, "is a file)"},
+      {"sample " + Path("afile/x.pcd"), 1, "cannot create the folder"},
+      {"sample " + Path("adir"), 1, Path("adir") + ": cannot write (it is a folder)"},
+      {"track 'sim:normal?frames=3' --config " + Path("adir") + " --out " + Path("o"), 2,
+       "the config file '" + Path("adir") + "' is a folder"},
+      {"fixedcam /usr/share/doc/opencv-doc/examples/data/vtest.avi --calib " + Path("adir"), 1,
+       Path("adir") + ": is a folder, not a calibration file"},
+      {"plan --map " + Path("tiny.bt") + " --from 0,0 --to 1,0", 2,
+       "map resolution 1e-07 m is out of range (0.001 to 10 m)"},
+      {"report " + Path("rnull"), 1,
+       Path("rnull") + "/tracks.jsonl:2: \"t\" is null, not a number"},
+      {"report " + Path("rtext"), 1, "tracks.jsonl:2: \"t\" is string, not a number"},
+      {"track 'sim:normal?frames=3' --particles 1000000000 --out " + Path("o"), 2,
+       "2 <= tracker particles <= 100000"},
+      {"detect " + scene + " --ground-iterations 2000000000", 2,
+       "1 <= ground ransac_iterations <= 100000"},
+      // Config values named with their file and line; a section or key given twice.
+      {"track 'sim:normal?frames=3' --config " + Path("typed.yaml") + " --out " + Path("o"), 2,
+       Path("typed.yaml") + ":2: 'particles': expected a whole number, got '1.5'"},
+      {"track 'sim:normal?frames=3' --config " + Path("nan.yaml") + " --out " + Path("o"), 2,
+       Path("nan.yaml") + ":2: 'particles'"},
+      {"track 'sim:normal?frames=3' --config " + Path("twice.yaml") + " --out " + Path("o"), 2,
+       Path("twice.yaml") + ":3: 'tracker' given twice (also at line 1)"},
+      // What was accepted silently.
+      {"detect " + scene + " --voxel 5", 2,
+       "--voxel 5: Violated constraint: cluster min_points >= 1, a setting the voxel size derives"},
+      {"track --fps 0 " + scene + " --out " + Path("o"), 2, "--fps: must be > 0"},
+      {"track 'sim:normal?frames=3&size=0x0' --out " + Path("o"), 1,
+       "size 0x0: width and height must be 16 to 4096 pixels"},
+      {"detect " + scene + " --svm x.yaml --classifier opencv", 2,
+       "--svm is PCL's classifier: with --classifier opencv it would go unused"},
+      {"detect " + scene + " --no-such-flag", 2, "The following argument was not expected"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = Pptrack(c.args);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_EQ(r.out.find("terminate called"), std::string::npos) << c.args;
+  }
+}
+
+// Frames that fail say why; a frame that failed books its time under detection, not tracking;
+// an --image for frames that all failed says none was written.
+TEST_F(CliTest, FailedFramesSayWhyAndClaimNoImage) {
+  fs::create_directories(Path("bad"));
+  const std::string tiny =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+      "POINTS 3\nDATA ascii\n0 0 1\n0 0.1 1\n0.1 0 1\n";  // valid, but no floor in it
+  for (const char* n : {"a.pcd", "b.pcd", "c.pcd"}) std::ofstream(Path("bad/") + n) << tiny;
+  const RunResult t = Pptrack("track " + Path("bad") + " --out " + Path("t"));
+  EXPECT_EQ(t.code, 1) << t.out;
+  EXPECT_NE(t.out.find("3 frames, 3 failed"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("first failure(s):\n  no ground plane found"), std::string::npos) << t.out;
+  for (const auto& line : Lines(Path("t/tracks.jsonl"))) {
+    const auto j = nlohmann::json::parse(line);
+    ASSERT_TRUE(j.contains("error")) << line;
+    EXPECT_GT(j["ms"]["detection"].get<double>(), 0.0) << line;
+  }
+  const RunResult d = Pptrack("detect " + Path("bad/a.pcd") + " --image " + Path("x.png"));
+  EXPECT_EQ(d.code, 1) << d.out;
+  EXPECT_NE(d.out.find("no image written (no frame was detected)"), std::string::npos) << d.out;
+  EXPECT_EQ(d.out.find("image(s) at"), std::string::npos) << d.out;
+  EXPECT_FALSE(fs::exists(Path("x.png")));
+}
+
 // A live input that stops delivering (fault injection: the simulator hangs at frame 12) ends
 // the run after --stall-timeout with everything up to there written, instead of waiting.
 TEST_F(CliTest, AStalledInputEndsTheRunWithItsResultsWritten) {
@@ -824,6 +926,23 @@ TEST_F(CliTest, ThermalSynthTrackAndEvalAndTheirBadInputs) {
   fails("thermal track " + Path("s2") + " --init 1,2,3 --out " + Path("x"), "--init takes x,y,w,h",
         2);
   fs::copy(dir_ / "s2", dir_ / "short", fs::copy_options::recursive);
+  // NaN rows (the target not visible) and a closing blank line, as real sets write them: the
+  // frames without the target are not scored; the trackers need it in the first frame.
+  {
+    std::istringstream in(FileText(Path("s2/groundtruth_rect.txt")));
+    std::string rows;
+    int k = 0;
+    for (std::string line; std::getline(in, line);)
+      rows += (++k >= 50 && k < 60 ? std::string("NaN,NaN,NaN,NaN") : line) + "\n";
+    std::ofstream(dir_ / "short" / "groundtruth_rect.txt") << rows << "\n";
+    const RunResult nan = Pptrack("thermal eval " + Path("short"));
+    EXPECT_EQ(nan.code, 0) << nan.out;
+    EXPECT_NE(nan.out.find("MAE"), std::string::npos) << nan.out;
+    std::ofstream(dir_ / "short" / "groundtruth_rect.txt") << "NaN,NaN,NaN,NaN\n"
+                                                           << rows.substr(rows.find('\n') + 1);
+    fails("thermal track " + Path("short") + " --out " + Path("x"),
+          "the target is not visible in the first frame", 2);
+  }
   { std::ofstream(dir_ / "short" / "groundtruth_rect.txt") << "1,2,3,4\n5,6,7\n"; }
   fails("thermal track " + Path("short") + " --out " + Path("x"),
         "groundtruth_rect.txt:2: expected x,y,w,h", 1);

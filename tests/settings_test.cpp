@@ -123,3 +123,28 @@ TEST(Settings, EntriesThatAreNoSettingAreHandedBackToTheCaller) {
 
 }  // namespace
 }  // namespace pptrack
+
+namespace pptrack {
+namespace {
+
+// --intrinsics takes the image size too (a TUM folder of any size is read through it).
+TEST(Settings, IntrinsicsTakeTheImageSize) {
+  Settings s;
+  const SettingField* f = FindSetting("intrinsics");
+  ASSERT_TRUE(f);
+  std::string error;
+  ASSERT_TRUE(f->set(s, "262.5,262.5,159.75,119.75,320,240", &error)) << error;
+  const CameraIntrinsics& k = s.tracking.detection.intrinsics;
+  EXPECT_EQ(k.width, 320);
+  EXPECT_EQ(k.height, 240);
+  EXPECT_FLOAT_EQ(k.fx, 262.5f);
+  EXPECT_EQ(f->get(s), "262.5,262.5,159.75,119.75,320,240");
+  ASSERT_TRUE(f->set(s, "525,525,319.5,239.5", &error));
+  EXPECT_EQ(k.width, 320) << "four numbers leave the size as it was";
+  for (const char* bad : {"1,2,3", "1,2,3,4,0,240", "1,2,3,4,320.5,240", "1,2,3,4,320"})
+    EXPECT_FALSE(f->set(s, bad, &error)) << bad;
+  EXPECT_NE(error.find("fx,fy,cx,cy,width,height"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace pptrack

@@ -36,6 +36,16 @@ bool ConfigTokens(const std::string& path, const CLI::App& cmd, std::vector<std:
                cmd.get_name() + "; `pptrack config dump` lists them)";
       return false;
     }
+    // A setting's value is checked here, so that a wrong one is named with its file and line
+    // (the flag's own check would name only the flag).
+    if (const SettingField* f = FindSetting(e.key); f && !f->flag) {
+      Settings scratch;
+      std::string why;
+      if (!f->set(scratch, e.value, &why)) {
+        *error = where + ": " + why;
+        return false;
+      }
+    }
     if (o->get_expected_min() == 0) {  // a flag
       bool on = false;
       if (!e.is_scalar || !YAML::convert<bool>::decode(YAML::Node(e.value), on)) {

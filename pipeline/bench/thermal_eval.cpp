@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -67,11 +68,13 @@ std::vector<double> TrackErrors(const std::vector<ImageBox>& truth, const Tracke
                                 double* mean) {
   std::vector<double> errors;
   double sum = 0;
+  int scored = 0;
   for (std::size_t i = 1; i < run.frames.size() && i < truth.size(); ++i) {
-    errors.push_back(BoxError(truth[i], run.frames[i].box));
-    sum += errors.back();
+    // NaN where the target is not visible: no error to score there.
+    errors.push_back(truth[i].empty() ? NAN : BoxError(truth[i], run.frames[i].box));
+    if (!truth[i].empty()) sum += errors.back(), ++scored;
   }
-  *mean = sum / double(std::max<std::size_t>(1, errors.size()));
+  *mean = sum / double(std::max(1, scored));
   return errors;
 }
 

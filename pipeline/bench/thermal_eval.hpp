@@ -19,8 +19,9 @@ struct TrackerRun {
   double ms_per_frame = 0;
 };
 
-/// @brief Eq. (31)'s error of each frame after the first against `truth` ([k] is frame k + 1),
-/// and their mean (0 for a single frame) [px].
+/// @brief Eq. (31)'s error of each frame after the first against `truth` ([k] is frame k + 1;
+/// NaN where the target is not visible, an empty box), and their mean over the frames where it
+/// is (0 for none) [px].
 std::vector<double> TrackErrors(const std::vector<ImageBox>& truth, const TrackerRun& run,
                                 double* mean);
 

@@ -20,17 +20,37 @@ namespace pptrack {
 bool ReadGroundTruthRects(const std::string& path, std::vector<ImageBox>* boxes,
                           std::string* error) {
   boxes->clear();
+  int blank = 0;  // the first blank line: only blank lines may follow it (a file's end)
   auto box = [&](int line_no, std::string line) {
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream ss(line);
-    double v[4];
-    std::string rest;
-    if (!(ss >> v[0] >> v[1] >> v[2] >> v[3]) || (ss >> rest) ||
-        !std::all_of(v, v + 4, [](double x) { return std::isfinite(x) && std::fabs(x) < 1e6; })) {
-      *error = LineError(path, line_no, "expected x,y,w,h (4 numbers)");
+    if (line.find_first_not_of(" \t") == std::string::npos) {
+      if (!blank) blank = line_no;
+      return true;
+    }
+    if (blank) {
+      *error = LineError(path, blank, "a blank line between boxes (each line is one frame)");
       return false;
     }
-    boxes->push_back({float(v[0]), float(v[1]), float(v[2]), float(v[3])});
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ss(line);
+    std::string t[4], rest;
+    double v[4];
+    int nans = 0;
+    bool numbers = bool(ss >> t[0] >> t[1] >> t[2] >> t[3]) && !(ss >> rest);
+    for (int k = 0; numbers && k < 4; ++k) {
+      char* end = nullptr;
+      v[k] = std::strtod(t[k].c_str(), &end);
+      numbers = *end == '\0' && (std::isnan(v[k]) || std::fabs(v[k]) < 1e6);
+      nans += std::isnan(v[k]);
+    }
+    if (!numbers || (nans != 0 && nans != 4)) {
+      *error = LineError(path, line_no, "expected x,y,w,h (4 numbers, or 4 NaN: not visible)");
+      return false;
+    }
+    // NaN,NaN,NaN,NaN: the target is not visible in this frame (an empty box).
+    if (nans == 4)
+      boxes->push_back(ImageBox{});
+    else
+      boxes->push_back({float(v[0]), float(v[1]), float(v[2]), float(v[3])});
     return true;
   };
   return ReadLines(path, box, error);
@@ -111,8 +131,13 @@ std::unique_ptr<ImageSequence> ImageSequence::Open(const std::string& dir,
     *error = dir + ": neither a directory of images nor a video file";
     return nullptr;
   }
-  const fs::path images =
-      fs::is_directory(fs::path(dir) / "img", ec) ? fs::path(dir) / "img" : fs::path(dir);
+  // The images in DIR/img/ (OTB-style thermal sets), DIR/img1/ (MOTChallenge) or DIR itself.
+  fs::path images = fs::path(dir);
+  for (const char* sub : {"img", "img1"})
+    if (fs::is_directory(fs::path(dir) / sub, ec)) {
+      images = fs::path(dir) / sub;
+      break;
+    }
   auto s = std::unique_ptr<ImageSequence>(new ImageSequence);
   s->scaling_ = scaling;
   for (const auto& e : fs::directory_iterator(images, ec)) {

@@ -59,7 +59,8 @@ bool LoadTumFrame(const std::string& depth_png, const std::string& rgb_png,
   if (depth.cols != K.width || depth.rows != K.height) {
     *error = depth_png + ": the depth image is " + std::to_string(depth.cols) + "x" +
              std::to_string(depth.rows) + ", the intrinsics are for " + std::to_string(K.width) +
-             "x" + std::to_string(K.height) + " (give --intrinsics of this camera)";
+             "x" + std::to_string(K.height) +
+             " (give --intrinsics fx,fy,cx,cy,width,height of this camera)";
     return false;
   }
   cv::Mat rgb;

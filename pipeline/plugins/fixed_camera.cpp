@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 namespace pptrack {
@@ -11,6 +12,11 @@ bool ReadCalibration(const std::string& path, std::vector<CameraCalibration>* ca
                      std::string* error) {
   cameras->clear();
   YAML::Node root;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    *error = path + ": is a folder, not a calibration file";
+    return false;
+  }
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
@@ -18,6 +24,9 @@ bool ReadCalibration(const std::string& path, std::vector<CameraCalibration>* ca
     return false;
   } catch (const YAML::Exception& e) {
     *error = path + ": not YAML (" + e.msg + ", line " + std::to_string(e.mark.line + 1) + ")";
+    return false;
+  } catch (const std::exception& e) {
+    *error = path + ": cannot read (" + e.what() + ")";
     return false;
   }
   const YAML::Node list = root.IsMap() ? root["cameras"] : YAML::Node();

@@ -162,7 +162,7 @@ bool WriteTrackBoxes(const std::string& path, const std::vector<ImageResult>& re
     s.lost += t.lost;
     ++s.tracked;
     if (s.first_lock < 0) s.first_lock = int(i);
-    if (i < truth.size()) {
+    if (i < truth.size() && !truth[i].empty()) {  // not scored where the target is not visible
       error_sum += BoxError(truth[i], t.box);
       s.iou_hits += IntersectionOverUnion(truth[i], t.box) >= 0.5;
     }

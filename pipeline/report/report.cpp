@@ -179,6 +179,41 @@ struct RunData {
   std::optional<std::string> config;  // config.yaml
 };
 
+/// What a value of tracks.jsonl must be, as text for the error ("a number"); empty: it is.
+std::string WrongType(const nlohmann::json& v, char kind) {
+  const bool ok = kind == 'n'   ? v.is_number()
+                  : kind == 'i' ? v.is_number_integer()
+                  : kind == 'b' ? v.is_boolean()
+                                : v.is_string();
+  if (ok) return {};
+  return std::string("is ") + v.type_name() + ", not " +
+         (kind == 'n'   ? "a number"
+          : kind == 'i' ? "a whole number"
+          : kind == 'b' ? "true or false"
+                        : "a string");
+}
+
+/// The keys the report reads from a line, each of its type when present (pptrack writes them
+/// so); false + *why ("\"t\" is null, not a number") for the first that is not.
+bool LineTypesOk(const nlohmann::json& j, std::string* why) {
+  static const std::pair<const char*, char> kFrame[] = {
+      {"frame", 'i'}, {"t", 'n'},           {"detections", 'i'}, {"target", 'i'},
+      {"alert", 'b'}, {"target_lost", 'b'}, {"latency_ms", 'n'}, {"dropped", 'i'}};
+  static const std::pair<const char*, char> kTrack[] = {
+      {"id", 'i'}, {"x", 'n'}, {"y", 'n'}, {"state", 's'}, {"is_target", 'b'}};
+  for (const auto& [key, kind] : kFrame)
+    if (j.contains(key))
+      if (const std::string w = WrongType(j[key], kind); !w.empty())
+        return *why = std::string("\"") + key + "\" " + w, false;
+  if (j.contains("tracks") && j["tracks"].is_array())
+    for (const auto& tr : j["tracks"])
+      for (const auto& [key, kind] : kTrack)
+        if (tr.is_object() && tr.contains(key))
+          if (const std::string w = WrongType(tr[key], kind); !w.empty())
+            return *why = std::string("a track's \"") + key + "\" " + w, false;
+  return true;
+}
+
 // tracks.jsonl: frames, failures, the target, tracks' paths, stage times and latency.
 bool ReadTracksJsonl(const fs::path& dir, RunData* d, std::string* error) {
   std::ifstream jsonl(dir / "tracks.jsonl");
@@ -195,12 +230,18 @@ bool ReadTracksJsonl(const fs::path& dir, RunData* d, std::string* error) {
   std::set<int> confirmed;
   double first_t = NAN, last_t = NAN;
   long detections = 0;
+  int line_number = 0;
   for (std::string line; std::getline(jsonl, line);) {
+    ++line_number;
     if (line.empty()) continue;
     const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("frame")) {
       ++s.unreadable_lines;
       continue;
+    }
+    if (std::string why; !LineTypesOk(j, &why)) {
+      *error = (dir / "tracks.jsonl").string() + ":" + std::to_string(line_number) + ": " + why;
+      return false;
     }
     ++s.frames;
     if (j.contains("error")) ++s.failed_frames;

@@ -173,6 +173,11 @@ bool ParseSimSpec(const std::string& spec, std::string* name, SimOptions* option
         options->width = std::stoi(value.substr(0, x), &u1);
         options->height = std::stoi(value.substr(x + 1), &u2);
         if (u1 != x || u2 != value.size() - x - 1) throw std::invalid_argument(value);
+        if (options->width < 16 || options->height < 16 || options->width > 4096 ||
+            options->height > 4096) {
+          *error = spec + ": size " + value + ": width and height must be 16 to 4096 pixels";
+          return false;
+        }
       } else {
         *error = spec + ": unknown parameter '" + key +
                  "' (valid: seed, frames, real, stall, people, size)";

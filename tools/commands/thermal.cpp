@@ -134,6 +134,12 @@ int RunTrack(const ThermalArgs& a) {
                    "x,y,w,h, or --lock-on first | pose\n";
       return 2;
     }
+    if (!init && seq->truth()[0].empty()) {
+      std::cerr << "pptrack thermal track: " << a.seq
+                << ": the target is not visible in the first frame (a NaN row of "
+                   "groundtruth_rect.txt): give its box with --init x,y,w,h\n";
+      return 2;
+    }
     pc.lock_on = LockOn::kGivenBox;
     pc.box = init ? *init : seq->truth()[0];
   }
@@ -189,10 +195,13 @@ int RunEval(const ThermalArgs& a) {
   }
   auto seq = ImageSequence::Open(a.seq, scaling, &error);
   if (seq && seq->truth().empty()) error = a.seq + ": no groundtruth_rect.txt to evaluate against";
+  if (seq && !seq->truth().empty() && seq->truth()[0].empty())
+    error = a.seq + ": the target is not visible in the first frame (a NaN row), where the " +
+            "trackers start from its box";
   MeanShiftConfig m = a.tracker, s = a.tracker;
   m.edge_feature = true, s.edge_feature = false;
   std::vector<TrackerRun> runs;
-  if (!seq || seq->truth().empty() ||
+  if (!seq || seq->truth().empty() || seq->truth()[0].empty() ||
       !TrackWithEach(*seq, {m, s}, seq->truth()[0], &runs, &error)) {
     std::cerr << "pptrack thermal eval: " << error << "\n";
     return 1;
