@@ -5,14 +5,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
+#include "pipeline/stop.hpp"
 #include "pipeline/surveil/mqtt_link.hpp"
+#include "pipeline/surveil/processes.hpp"
 #include "tests/mqtt_broker.hpp"
 
 namespace pptrack {
@@ -93,6 +98,77 @@ TEST(ControlCentre, HandsOffAConfirmedIntruderNotATaggedPersonAndTheLastSighting
   bad.confirm_frames = 0;
   std::string e;
   EXPECT_FALSE(bad.IsValid(&e));
+}
+
+// The centre as a process, its broker unreachable all along (a link to a port nobody listens
+// on) and one of its two cameras silent: it hands off with the camera that reports, while the
+// run goes on (not only at its end), says which are silent, and waits for the broker instead of
+// taking the outage for the end of the stream. A stop ends it.
+TEST(CentreProcess, HandsOffWithTheCamerasThatReportAndRidesOutAnOutage) {
+  MqttConfig config;
+  config.port = FreePort();
+  std::string error;
+  auto link = MqttLink::Start(config, nullptr, &error);
+  ASSERT_TRUE(link) << error;
+  Inbox inbox;
+  std::mutex m;
+  std::vector<std::string> log;
+  const auto logged = [&](const std::string& what) {
+    std::lock_guard<std::mutex> l(m);
+    for (const auto& line : log)
+      if (line.find(what) != std::string::npos) return true;
+    return false;
+  };
+  CentreConfig c;
+  ControlCentre centre(c);
+  CentreProcessOptions o;
+  o.cameras = 2;
+  o.idle_s = o.first_wait_s = 0.2;  // far shorter than the outage
+  CentreProcessSummary summary;
+  std::atomic<bool> returned{false};
+  std::thread run([&] {
+    summary = RunCentreProcess(centre, {}, inbox, *link, o, [&](const std::string& line) {
+      std::lock_guard<std::mutex> l(m);
+      log.push_back(line);
+    });
+    returned = true;
+  });
+  for (int f = 0; f < 30; ++f) {  // camera "corner" alone: the intruder walks for 3 s
+    SightingsMessage msg{"corner", f, f * 0.1, {At(5.0f + 0.07f * f, 4.0f, 10)}};
+    inbox.Push(MqttTopics::kDetections, SightingsToJson(msg));
+  }
+  for (int k = 0; k < 200 && !logged("hand-off t="); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_TRUE(logged("hand-off t=0.4 s")) << "confirmed after 5 frames, with one camera";
+  EXPECT_TRUE(logged("1 of 2 cameras silent; handing off with corner"));
+  for (int k = 0; k < 200 && !logged("the broker is unreachable"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_TRUE(logged("the broker is unreachable; waiting for it to come back"));
+  // Still waiting, many idle periods later: only a stop ends it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  EXPECT_FALSE(returned) << "it returned during the outage";
+  RequestStop();
+  run.join();
+  EXPECT_EQ(summary.messages, 30);
+  EXPECT_GE(summary.handoffs, 3);
+}
+
+// A hand-off far off the floor (1e30 m overflowed the error into inf, 1e39 the float) is refused.
+TEST(HandOffMessage, PositionsOffAnyFloorAreRefused) {
+  HandOff h;
+  h.t = 1.0;
+  h.xy = {2.0f, 3.0f};
+  h.camera = "corner";
+  h.model = Model(10);
+  std::string json = HandOffToJson(h), error;
+  HandOff back;
+  ASSERT_TRUE(HandOffFromJson(json, &back, &error)) << error;
+  for (const char* x : {"1e30", "1e39", "-20000"}) {
+    nlohmann::json j = nlohmann::json::parse(json);
+    j["x"] = std::stod(x);
+    EXPECT_FALSE(HandOffFromJson(j.dump(), &back, &error)) << x;
+    EXPECT_NE(error.find("\"x\" is out of range"), std::string::npos) << error;
+  }
 }
 
 TEST(SurveilRobot, ViewingLocationSeesTheGoalAroundAWall) {
@@ -307,6 +383,44 @@ void RunProcesses(bool outage) {
 TEST(SurveilProcesses, CameraCentreAndRobotOverABrokerFindTheIntruder) { RunProcesses(false); }
 
 TEST(SurveilProcesses, ABrokerThatGoesAwayMidRunLosesNoHandOff) { RunProcesses(true); }
+
+// SIGTERM ends the robot after the frame in hand: frames.csv is whole rows (it was cut at a
+// 4096-byte buffer) and result.json is written.
+TEST(SurveilProcesses, TheRobotStopsOnSigtermWithItsFilesWhole) {
+  if (!std::filesystem::exists(kBroker))
+    GTEST_SKIP() << kBroker << " absent (Debian package mosquitto; scripts/setup installs it)";
+  const int port = FreePort();
+  Broker broker(port);
+  broker.Start();
+  const std::string dir =
+      (std::filesystem::path(std::getenv("TEST_TMPDIR") ? std::getenv("TEST_TMPDIR") : "/tmp") /
+       ("robot_term_" + std::to_string(port)))
+          .string();
+  std::filesystem::remove_all(dir);
+  const pid_t robot =
+      Spawn(std::string(PPTRACK_BIN) + " robot 'sim:surveil?seed=5' --mqtt 127.0.0.1:" +
+                std::to_string(port) + " --pace 1 --out " + dir,
+            dir + ".log");
+  ASSERT_GT(robot, 0);
+  for (int k = 0; k < 600 && Slurp(dir + "/frames.csv").size() < 5000; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_GE(Slurp(dir + "/frames.csv").size(), 5000u) << Slurp(dir + ".log");
+  kill(robot, SIGTERM);
+  EXPECT_EQ(WaitExit(robot, 60), 128 + SIGTERM) << Slurp(dir + ".log");
+  EXPECT_NE(Slurp(dir + ".log").find("stopped by SIGTERM"), std::string::npos)
+      << Slurp(dir + ".log");
+  const std::string csv = Slurp(dir + "/frames.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');
+  std::istringstream rows(csv);
+  std::string header;
+  std::getline(rows, header);
+  const auto commas = std::count(header.begin(), header.end(), ',');
+  for (std::string row; std::getline(rows, row);)
+    EXPECT_EQ(std::count(row.begin(), row.end(), ','), commas) << row;
+  EXPECT_TRUE(nlohmann::json::parse(Slurp(dir + "/result.json"), nullptr, false).is_object());
+  std::filesystem::remove_all(dir);
+}
 
 }  // namespace
 }  // namespace pptrack

@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {  // a defect: one line, not an abort
     std::cerr << "pptrack " << command << ": internal error: " << e.what() << "\n";
     return 1;
+  } catch (...) {
+    std::cerr << "pptrack " << command << ": internal error (an unknown exception)\n";
+    return 1;
   }
   if (pptrack::StopRequested() && exit_code != 128 + pptrack::StopSignal()) {
     std::cerr << "pptrack " << command << ": stopped by "

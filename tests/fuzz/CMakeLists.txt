@@ -3,7 +3,7 @@
 #   the inputs of past findings (corpus/TARGET/), so every finding stays a regression test;
 # - PPTRACK_FUZZ=ON (clang, scripts/fuzz): linked with libFuzzer.
 set(PPTRACK_FUZZ_TARGETS pcd config poses ground_truth tracks octomap spec voc rects calib tags
-    handoff mot_gt)
+    handoff mot_gt settings report)
 set(fuzz_libs_pcd pptrack_io ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES})
 set(fuzz_libs_config pptrack_commands)
 set(fuzz_libs_poses pptrack_io)
@@ -17,6 +17,8 @@ set(fuzz_libs_calib pptrack_plugins)
 set(fuzz_libs_tags pptrack_surveil)
 set(fuzz_libs_handoff pptrack_surveil)
 set(fuzz_libs_mot_gt pptrack_report)
+set(fuzz_libs_settings pptrack_run)
+set(fuzz_libs_report pptrack_report)
 
 foreach(target IN LISTS PPTRACK_FUZZ_TARGETS)
   set(exe fuzz_${target})

@@ -1,0 +1,4 @@
+tracker:
+  particles: 100
+tracker:
+  particles: 200

@@ -1,0 +1,2 @@
+tracker:
+  particles: 1.5
