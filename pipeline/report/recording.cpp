@@ -17,6 +17,8 @@ namespace pptrack {
 RecordingSummary WriteRecording(FrameSource& source, const std::string& dir,
                                 const std::string& scene_json) {
   RecordingSummary s;
+  const auto lock = OutputLock::Acquire(dir, &s.error);  // makes the folder; one run in it
+  if (!lock) return s;
   RecordFile poses, gt;  // a frame at a time: a stopped or killed run keeps whole lines
   if (!MakeDirectories(dir, &s.error) ||
       !poses.Open((fs::path(dir) / "poses.txt").string(), &s.error) ||

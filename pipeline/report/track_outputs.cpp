@@ -240,7 +240,10 @@ class Snapshots final : public RunSink {
     if (max_ <= 0 || frame.index % every_ != 0) return true;
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%06d.jpg", frame.index);
-    if (!WriteTrackingImage((dir_ / name).string(), frame, *f.result, error)) return false;
+    if (!WriteTrackingImage((dir_ / name).string(), frame, *f.result, error)) {
+      failed_ = true;
+      return false;
+    }
     kept_.push_back({frame.index, dir_ / name});
     if (int(kept_.size()) > max_) {
       every_ *= 2;
@@ -255,11 +258,12 @@ class Snapshots final : public RunSink {
     }
     return true;
   }
-  std::string Written() const override { return max_ > 0 ? "frames/" : ""; }
+  std::string Written() const override { return max_ > 0 && !failed_ ? "frames/" : ""; }
 
  private:
   fs::path dir_;
   int max_;
+  bool failed_ = false;
   int every_ = 15;
   std::vector<std::pair<int, fs::path>> kept_;
 };

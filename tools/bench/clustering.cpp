@@ -11,6 +11,7 @@
 
 #include "mapping/navigation.hpp"
 #include "pipeline/bench/clustering_measure.hpp"
+#include "pipeline/files.hpp"
 #include "tools/cli_common.hpp"
 
 namespace fs = std::filesystem;
@@ -120,14 +121,18 @@ int RunClusteringBench(ClusteringArgs a) {
     std::cerr << "pptrack bench clustering: no input (give PCD files or keep --crowds)\n";
     return 2;
   }
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  std::ofstream csv(fs::path(a.out) / "clustering.csv");
-  if (ec || !csv) {
-    std::cerr << "pptrack bench clustering: " << a.out << ": cannot write there\n";
-    return 2;
+  std::string lock_error;
+  const auto lock = OutputLock::Acquire(a.out, &lock_error);  // makes the folder; one run in it
+  if (!lock) {
+    std::cerr << "pptrack bench clustering: " << lock_error << "\n";
+    return 1;
   }
-  csv << ClusteringCsvHeader();
+  RecordFile csv;  // a row at a time
+  if (!csv.Open((fs::path(a.out) / "clustering.csv").string(), &error) ||
+      !csv.Write(ClusteringCsvHeader(), &error)) {
+    std::cerr << "pptrack bench clustering: " << error << "\n";
+    return 1;
+  }
   std::printf(
       "bench clustering: %zu inputs x %zu setting(s), %d repeats each, medians [ms], one "
       "core; HOG: %s; PCL's app on the same frames with the same settings and ground "
@@ -170,7 +175,10 @@ int RunClusteringBench(ClusteringArgs a) {
       }
       std::printf("%s", ClusteringTableRow(row).c_str());
       std::fflush(stdout);
-      csv << ClusteringCsvRow(row);
+      if (!csv.Write(ClusteringCsvRow(row), &error)) {
+        std::cerr << "pptrack bench clustering: " << error << "\n";
+        return 1;
+      }
       rows.push_back(row);
     }
   }
@@ -185,7 +193,7 @@ int RunClusteringBench(ClusteringArgs a) {
       100 * a.measure.min_visible, a.measure.truth_m, a.measure.match_m,
       NavigationConfig{}.map_every);
   const std::string png = (fs::path(a.out) / "clustering.png").string();
-  if (!WriteClusteringPlot(rows, png, &error)) {
+  if (!csv.Close(&error) || !WriteClusteringPlot(rows, png, &error)) {
     std::cerr << "pptrack bench clustering: " << error << "\n";
     status = 1;
   }

@@ -16,6 +16,7 @@
 
 #include "people/thermal_detect.hpp"
 #include "pipeline/bench/camera_speed.hpp"
+#include "pipeline/files.hpp"
 #include "pipeline/io/image_sequence.hpp"
 #include "pipeline/plugins/fixed_camera.hpp"
 #include "pipeline/report/image_outputs.hpp"
@@ -67,11 +68,15 @@ int RunFixedCam(const FixedCamArgs& a) {
   }
   const std::size_t n =
       a.frames ? std::min<std::size_t>(std::size_t(a.frames), seq->size()) : seq->size();
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
+  std::string lock_error;
+  const auto lock = OutputLock::Acquire(a.out, &lock_error);  // makes the folder; one run in it
+  if (!lock) {
+    std::cerr << "pptrack fixedcam: " << lock_error << "\n";
+    return 1;
+  }
   DetectionsCsvSink csv;
   if (!csv.Open((fs::path(a.out) / "blobs.csv").string(), &error)) {
-    std::cerr << "pptrack fixedcam: " << a.out << ": cannot write\n";
+    std::cerr << "pptrack fixedcam: " << error << "\n";
     return 1;
   }
   DetectionStripSink strip(n);

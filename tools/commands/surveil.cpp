@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "pipeline/bench/camera_speed.hpp"
+#include "pipeline/files.hpp"
 #include "pipeline/surveil/processes.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/surveil_common.hpp"
@@ -64,10 +65,10 @@ int CameraSpeed(const SurveilArgs& a) {
 }
 
 int RunSurveil(const SurveilArgs& a) {
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  if (ec) {
-    std::cerr << "pptrack surveil: cannot create " << a.out << ": " << ec.message() << "\n";
+  std::string lock_error;
+  const auto lock = OutputLock::Acquire(a.out, &lock_error);  // makes the folder; one run in it
+  if (!lock) {
+    std::cerr << "pptrack surveil: " << lock_error << "\n";
     return 1;
   }
   const SurveilScene scene = MakeSurveilScene(a.seed);
@@ -194,8 +195,12 @@ int RunRobot(const ProcessArgs& a) {
     std::cerr << "pptrack robot: " << error << "\n";
     return 2;
   }
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
+  std::string lock_error;
+  const auto lock = OutputLock::Acquire(a.out, &lock_error);  // makes the folder; one run in it
+  if (!lock) {
+    std::cerr << "pptrack robot: " << lock_error << "\n";
+    return 1;
+  }
   const SurveilScene scene = MakeSurveilScene(seed);
   auto run =
       RobotRun::Create(scene, RobotConfig{}, (fs::path(a.out) / "frames.csv").string(), &error);

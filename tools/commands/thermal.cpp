@@ -14,6 +14,7 @@
 #include "people/mean_shift.hpp"
 #include "people/thermal_detect.hpp"
 #include "pipeline/bench/thermal_eval.hpp"
+#include "pipeline/files.hpp"
 #include "pipeline/io/image_sequence.hpp"
 #include "pipeline/plugins/thermal_plugin.hpp"
 #include "pipeline/report/image_outputs.hpp"
@@ -161,8 +162,12 @@ int RunTrack(const ThermalArgs& a) {
     return 1;
   }
   const std::vector<ImageResult>& results = kept.results;
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
+  std::string lock_error;
+  const auto lock = OutputLock::Acquire(a.out, &lock_error);  // makes the folder; one run in it
+  if (!lock) {
+    std::cerr << "pptrack thermal track: " << lock_error << "\n";
+    return 1;
+  }
   TrackBoxStats st;
   if (!WriteTrackBoxes((fs::path(a.out) / "boxes.csv").string(), results, seq->truth(), &st,
                        &error) ||
@@ -254,8 +259,12 @@ int RunDetect(const ThermalArgs& a) {
     std::cerr << "pptrack thermal detect: " << error << "\n";
     return 1;
   }
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
+  std::string lock_error;
+  const auto lock = OutputLock::Acquire(a.out, &lock_error);  // makes the folder; one run in it
+  if (!lock) {
+    std::cerr << "pptrack thermal detect: " << lock_error << "\n";
+    return 1;
+  }
   ThermalDetectOptions options;
   options.warm = use_warm;
   options.warm_config = a.warm;
