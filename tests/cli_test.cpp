@@ -281,11 +281,11 @@ int ExitCode(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+std::string FileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream all;
+  all << in.rdbuf();
+  return all.str();
 }
 
 // Every command that writes files ends on SIGHUP as on SIGINT / SIGTERM: a stop after the item
@@ -315,8 +315,8 @@ TEST_F(CliTest, EveryWritingCommandStopsOnASignalWithItsFilesWhole) {
     const pid_t pid = SpawnPptrack(c.args, log);
     WaitForLines(c.wait_for, 5);
     ASSERT_EQ(kill(pid, c.sig), 0);
-    EXPECT_EQ(ExitCode(pid), 128 + c.sig) << ReadAll(log);
-    const std::string text = ReadAll(log);
+    EXPECT_EQ(ExitCode(pid), 128 + c.sig) << FileText(log);
+    const std::string text = FileText(log);
     EXPECT_NE(text.find(std::string("stopped by ") + (c.sig == SIGHUP   ? "SIGHUP"
                                                       : c.sig == SIGINT ? "SIGINT"
                                                                         : "SIGTERM")),
@@ -360,7 +360,7 @@ TEST_F(CliTest, AFullDiskIsAnErrorAndTheFilesStayValid) {
   EXPECT_LT(frames.size(), 90u);
   for (const auto& l : frames)
     ASSERT_FALSE(nlohmann::json::parse(l, nullptr, false).is_discarded());
-  EXPECT_EQ(ReadAll(Path("t/tracks.jsonl")).back(), '\n');
+  EXPECT_EQ(FileText(Path("t/tracks.jsonl")).back(), '\n');
 
   const RunResult d =
       limited("detect 'sim:normal?frames=200' --classifier none --json " + Path("d/d.jsonl"));
@@ -869,13 +869,6 @@ TEST_F(CliTest, TrackWithMapDrivesTheSimulatedRobotAndPlanUsesItsMap) {
   p = Pptrack("track 'sim:follow?frames=3' --map --map-every 0 --out " + Path("bad"));
   EXPECT_EQ(p.code, 2);
   EXPECT_NE(p.out.find("map_every"), std::string::npos) << p.out;
-}
-
-std::string FileText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream all;
-  all << in.rdbuf();
-  return all.str();
 }
 
 TEST_F(CliTest, ABadThreadCountIsAUsageError) {

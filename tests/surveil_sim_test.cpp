@@ -282,16 +282,19 @@ std::string Slurp(const std::string& path) {
 // The three processes on one broker; with `outage`, the broker is stopped for 2 s in the middle
 // of the intruder's walk and started again: the processes reconnect, and every hand-off the
 // centre sent reaches the robot (QoS 1, persistent sessions).
+/// A scratch folder of the test's own, named for the broker's port.
+std::string ScratchDir(const std::string& name, int port) {
+  const char* tmp = std::getenv("TEST_TMPDIR");
+  return (std::filesystem::path(tmp ? tmp : "/tmp") / (name + "_" + std::to_string(port))).string();
+}
+
 void RunProcesses(bool outage) {
   if (!std::filesystem::exists(kBroker))
     GTEST_SKIP() << kBroker << " absent (Debian package mosquitto; scripts/setup installs it)";
   const int port = FreePort();
   Broker broker(port);
   broker.Start();
-  const std::string dir =
-      (std::filesystem::path(std::getenv("TEST_TMPDIR") ? std::getenv("TEST_TMPDIR") : "/tmp") /
-       ("surveil_" + std::to_string(port)))
-          .string();
+  const std::string dir = ScratchDir("surveil", port);
   std::filesystem::create_directories(dir);
   const std::string bin = PPTRACK_BIN, mqtt = "127.0.0.1:" + std::to_string(port);
   const double pace = outage ? 2 : 4;  // simulated seconds per second
@@ -392,10 +395,7 @@ TEST(SurveilProcesses, TheRobotStopsOnSigtermWithItsFilesWhole) {
   const int port = FreePort();
   Broker broker(port);
   broker.Start();
-  const std::string dir =
-      (std::filesystem::path(std::getenv("TEST_TMPDIR") ? std::getenv("TEST_TMPDIR") : "/tmp") /
-       ("robot_term_" + std::to_string(port)))
-          .string();
+  const std::string dir = ScratchDir("robot_term", port);
   std::filesystem::remove_all(dir);
   const pid_t robot =
       Spawn(std::string(PPTRACK_BIN) + " robot 'sim:surveil?seed=5' --mqtt 127.0.0.1:" +
