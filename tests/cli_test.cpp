@@ -308,12 +308,19 @@ TEST_F(CliTest, EveryWritingCommandStopsOnASignalWithItsFilesWhole) {
        Path("no_timeout/tracks.jsonl"), SIGTERM},
       {"simulate", "simulate normal --frames 300 --out " + Path("simulate"),
        Path("simulate/gt.csv"), SIGINT},
+      // --realtime at a frame an hour: the wait for the second frame ends on the signal.
+      {"realtime",
+       "track " + Path("rt") + " --classifier none --fps 0.0003 --realtime --out " +
+           Path("realtime"),
+       Path("realtime/tracks.jsonl"), SIGINT},
   };
+  fs::create_directories(Path("rt"));
+  for (const char* n : {"a.pcd", "b.pcd"}) fs::copy_file(Scene(), Path("rt/") + n);
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const std::string log = Path(std::string(c.name) + ".log");
     const pid_t pid = SpawnPptrack(c.args, log);
-    WaitForLines(c.wait_for, 5);
+    WaitForLines(c.wait_for, std::string(c.name) == "realtime" ? 1 : 5);
     ASSERT_EQ(kill(pid, c.sig), 0);
     EXPECT_EQ(ExitCode(pid), 128 + c.sig) << FileText(log);
     const std::string text = FileText(log);

@@ -287,7 +287,7 @@ void AddSurveilCommands(CLI::App* app, int* exit_code) {
                      "tag stream: FILE (t, tag, x, y) or sim:surveil?seed=N");
   centre->add_option("--cameras", pargs->cameras, "cameras reporting each frame")
       ->capture_default_str();
-  centre->add_option("--idle", pargs->idle_s, "stop this long after the last message [s]")
+  centre->add_option("--idle", pargs->idle_s, "stop this long after the last message, counted while connected [s]")
       ->capture_default_str();
   centre->add_option("--wait", pargs->connect_s, "give up when no broker answers this long [s]")
       ->capture_default_str();
