@@ -6,12 +6,12 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 
 #include "mapping/navigation.hpp"
 #include "pipeline/bench/tracker_bench.hpp"
+#include "pipeline/files.hpp"
 #include "pipeline/io/tum_source.hpp"
 #include "pipeline/open_source.hpp"
 #include "pipeline/people_tracking.hpp"
@@ -231,14 +231,16 @@ int RunSoak(const SoakArgs& a) {
   t.out = a.out;
   t.map = a.map;
   t.drive = false;  // the scenario's robot creeps forward by itself
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  std::ofstream csv(fs::path(a.out) / "soak.csv");
-  if (ec || !csv) {
-    std::cerr << "pptrack bench soak: " << a.out << ": cannot write there\n";
-    return 2;
+  std::string error;
+  RecordFile csv;  // a sample at a time, checked (the run itself locks the folder)
+  if (!MakeDirectories(a.out, &error) ||
+      !csv.Open((fs::path(a.out) / "soak.csv").string(), &error) ||
+      !csv.Write("frame,t,rss_mb,live_tracks,confirmed_tracks,people_present,people_in_view,"
+                 "ms_per_frame\n",
+                 &error)) {
+    std::cerr << "pptrack bench soak: " << error << "\n";
+    return 1;
   }
-  csv << "frame,t,rss_mb,live_tracks,confirmed_tracks,people_present,people_in_view,ms_per_frame\n";
   std::printf("soak: %d frames of sim:soak (seed %u), detection + tracking%s, one core\n", a.frames,
               a.seed, a.map ? " + map" : "");
   std::printf("%8s %8s %8s %6s %10s %8s %8s %9s\n", "frame", "t [s]", "RSS [MB]", "live",
@@ -253,9 +255,11 @@ int RunSoak(const SoakArgs& a) {
     char row[160];
     std::snprintf(row, sizeof(row), "%d,%.3f,%.1f,%d,%d,%d,%d,%.2f\n", s.frame, s.t, s.rss_mb,
                   s.live, s.confirmed, s.present, s.in_view, s.ms_per_frame);
-    csv << row << std::flush;
+    std::string e;
+    if (!csv.failed() && !csv.Write(row, &e)) std::cerr << "pptrack bench soak: " << e << "\n";
   });
-  const int code = RunTrack(t, {&sampler});
+  int code = RunTrack(t, {&sampler});
+  if (!csv.Close(&error)) code = 1;
   const double peak = sampler.peak_mb, at_minute = sampler.reference_mb, last_rss = sampler.last_mb,
                total_ms = sampler.total_ms;
   const int max_live = sampler.max_live, max_excess = sampler.max_excess, frames = sampler.frames,
