@@ -192,6 +192,19 @@ TEST_F(CliTest, TrackWritesItsOutputsAndEvalScoresThem) {
   ASSERT_EQ(e.code, 0) << e.out;
   EXPECT_NE(e.out.find("MOTA"), std::string::npos);
   EXPECT_NE(e.out.find("IDSW 0"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("under 25 % visible is an ignore region"), std::string::npos) << e.out;
+  const RunResult old = Pptrack("eval --drop-below-visible --gt " + Path("t/gt.csv") +
+                                " --tracks " + Path("t/tracks_mot.csv"));
+  ASSERT_EQ(old.code, 0) << old.out;
+  EXPECT_NE(old.out.find("0 on ignore regions"), std::string::npos) << old.out;
+  // A track id twice in a frame: exit 2 and the line named.
+  const std::string dup = Path("dup_tracks.csv");
+  std::ofstream(dup) << "frame,id,x,y,is_target\n4,2,1,1,1\n4,2,1.5,1,0\n";
+  const RunResult d = Pptrack("eval --gt " + Path("t/gt.csv") + " --tracks " + dup);
+  EXPECT_EQ(d.code, 2) << d.out;
+  EXPECT_NE(d.out.find("dup_tracks.csv:3: id 2 is twice in frame 4 (also on line 2)"),
+            std::string::npos)
+      << d.out;
 }
 
 /// Starts `pptrack args` with its output in `log`; the child's pid.

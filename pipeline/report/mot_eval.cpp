@@ -1,7 +1,9 @@
 #include "pipeline/report/mot_eval.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -13,15 +15,79 @@ std::string MotMetrics::BriefReport() const {
   char buf[320];
   std::snprintf(buf, sizeof(buf),
                 "MOTA %.3f  MOTP %.3f m  IDF1 %.3f  FP %d  FN %d  IDSW %d  FM %d  MT %d  PT %d  "
-                "ML %d  (GT %d, hypotheses %d)",
+                "ML %d  (GT %d, hypotheses %d, %d on ignore regions)",
                 mota, motp_m, idf1, false_positives, misses, id_switches, fragmentations,
-                mostly_tracked, partially_tracked, mostly_lost, gt, hypotheses);
+                mostly_tracked, partially_tracked, mostly_lost, gt, hypotheses, ignored);
   return buf;
 }
 
-MotMetrics EvaluateMot(const std::vector<MotObject>& gt, const std::vector<MotObject>& hyp,
+const char* ToString(BelowVisible b) { return b == BelowVisible::kIgnore ? "ignore" : "drop"; }
+
+bool GroundTruthObject(int frame, int id, const Eigen::Vector2f& position, float visible,
+                       float min_visible, BelowVisible below, MotObject* out) {
+  const bool counted = visible > 0 && visible >= min_visible;
+  if (!counted && below == BelowVisible::kDrop) return false;
+  *out = {frame, id, position, !counted};
+  return true;
+}
+
+namespace {
+
+/// MOTA, MOTP and IDF1 from the counts; NaN where undefined (py-motmetrics).
+void SetRatios(double dist_sum, MotMetrics* out) {
+  MotMetrics& m = *out;
+  const double kUndefined = std::numeric_limits<double>::quiet_NaN();
+  m.mota = m.gt ? 1.0 - double(m.misses + m.false_positives + m.id_switches) / m.gt : kUndefined;
+  m.motp_m = m.matches ? dist_sum / m.matches : kUndefined;
+  const int denom = 2 * m.idtp + m.idfp + m.idfn;
+  m.idf1 = denom ? 2.0 * m.idtp / denom : kUndefined;
+}
+
+/// MOTChallenge's preprocessing: per frame, the hypotheses paired (minimum total distance within
+/// the threshold) with an ignore region are dropped, and so are the ignore regions.
+void DropIgnoreRegions(const std::vector<MotObject>& gt, const std::vector<MotObject>& hyp,
+                       float threshold_m, std::vector<MotObject>* gt_out,
+                       std::vector<MotObject>* hyp_out, int* ignored) {
+  std::set<int> frames;  // the frames that have an ignore region
+  for (const auto& o : gt)
+    if (o.ignore) frames.insert(o.frame);
+  std::map<int, std::vector<const MotObject*>> gt_by_frame, hyp_by_frame;
+  for (const auto& o : gt) {
+    if (!o.ignore) gt_out->push_back(o);
+    if (frames.count(o.frame)) gt_by_frame[o.frame].push_back(&o);
+  }
+  for (const auto& o : hyp) {
+    if (frames.count(o.frame))
+      hyp_by_frame[o.frame].push_back(&o);
+    else
+      hyp_out->push_back(o);
+  }
+  const double kForbidden = 1e9;
+  for (const auto& [f, h] : hyp_by_frame) {
+    const auto& g = gt_by_frame[f];
+    std::vector<std::vector<double>> cost(h.size(), std::vector<double>(g.size(), kForbidden));
+    for (std::size_t j = 0; j < h.size(); ++j)
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const double d = (h[j]->position - g[i]->position).norm();
+        if (d <= threshold_m) cost[j][i] = d;
+      }
+    const std::vector<int> assigned = SolveAssignment(cost, kForbidden);
+    for (std::size_t j = 0; j < h.size(); ++j) {
+      if (assigned[j] >= 0 && g[std::size_t(assigned[j])]->ignore)
+        ++*ignored;
+      else
+        hyp_out->push_back(*h[j]);
+    }
+  }
+}
+
+}  // namespace
+
+MotMetrics EvaluateMot(const std::vector<MotObject>& all_gt, const std::vector<MotObject>& all_hyp,
                        float threshold_m) {
   MotMetrics m;
+  std::vector<MotObject> gt, hyp;
+  DropIgnoreRegions(all_gt, all_hyp, threshold_m, &gt, &hyp, &m.ignored);
   m.gt = int(gt.size());
   m.hypotheses = int(hyp.size());
   std::map<int, std::vector<const MotObject*>> gt_by_frame, hyp_by_frame;
@@ -101,13 +167,11 @@ MotMetrics EvaluateMot(const std::vector<MotObject>& gt, const std::vector<MotOb
     const double r = double(tracked_of[id]) / n;
     if (r >= 0.8)
       ++m.mostly_tracked;
-    else if (r <= 0.2)
+    else if (r < 0.2)
       ++m.mostly_lost;
     else
       ++m.partially_tracked;
   }
-  m.mota = m.gt ? 1.0 - double(m.misses + m.false_positives + m.id_switches) / m.gt : 0.0;
-  m.motp_m = m.matches ? dist_sum / m.matches : 0.0;
 
   // IDF1: identities paired one to one, maximising the frames matched.
   std::vector<int> gt_ids, hyp_ids;
@@ -128,8 +192,23 @@ MotMetrics EvaluateMot(const std::vector<MotObject>& gt, const std::vector<MotOb
     if (pairing[a] >= 0) m.idtp += int(-cost[a][pairing[a]]);
   m.idfn = m.gt - m.idtp;
   m.idfp = m.hypotheses - m.idtp;
-  const int denom = 2 * m.idtp + m.idfp + m.idfn;
-  m.idf1 = denom ? 2.0 * m.idtp / denom : 0.0;
+  SetRatios(dist_sum, &m);
+  return m;
+}
+
+MotMetrics CombineMot(const std::vector<MotMetrics>& runs) {
+  MotMetrics m;
+  double dist_sum = 0;
+  for (const MotMetrics& r : runs) {
+    m.gt += r.gt, m.hypotheses += r.hypotheses, m.ignored += r.ignored, m.matches += r.matches;
+    m.false_positives += r.false_positives, m.misses += r.misses;
+    m.id_switches += r.id_switches, m.fragmentations += r.fragmentations;
+    m.gt_tracks += r.gt_tracks, m.mostly_tracked += r.mostly_tracked;
+    m.partially_tracked += r.partially_tracked, m.mostly_lost += r.mostly_lost;
+    m.idtp += r.idtp, m.idfp += r.idfp, m.idfn += r.idfn;
+    if (r.matches) dist_sum += r.motp_m * r.matches;
+  }
+  SetRatios(dist_sum, &m);
   return m;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "pipeline/text_lines.hpp"
@@ -31,10 +32,12 @@ bool Number(const std::string& s, double* v) {
 bool Integer(double v) { return v == std::floor(v); }
 
 /// Reads rows whose header starts with `header`; `row` turns the fields of one line into objects.
+/// Field 0 is the frame and field `id_field` an id that may appear once per frame.
 template <typename Row>
 bool ReadCsv(const std::string& path, const std::string& header_text, std::size_t min_fields,
-             Row row, std::string* error) {
+             std::size_t id_field, Row row, std::string* error) {
   bool read = false, header = false;
+  std::map<std::pair<double, double>, int> line_of;  // (frame, id) → the line it is on
   auto line = [&](int n, const std::string& text) {
     read = true;
     if (n == 1) return header = text.rfind(header_text, 0) == 0;
@@ -43,8 +46,15 @@ bool ReadCsv(const std::string& path, const std::string& header_text, std::size_
     std::vector<double> v(min_fields);
     bool ok = f.size() >= min_fields;
     for (std::size_t i = 0; ok && i < min_fields; ++i) ok = Number(f[i], &v[i]);
-    if (ok && row(f, v)) return true;
-    *error = LineError(path, n, "malformed row '" + text + "'");
+    if (!ok || !row(f, v)) {
+      *error = LineError(path, n, "malformed row '" + text + "'");
+      return false;
+    }
+    const auto [it, first] = line_of.emplace(std::make_pair(v[0], v[id_field]), n);
+    if (first) return true;
+    *error = LineError(path, n,
+                       "id " + f[id_field] + " is twice in frame " + f[0] + " (also on line " +
+                           std::to_string(it->second) + ")");
     return false;
   };
   const bool ok = ReadLines(path, line, error);
@@ -72,14 +82,16 @@ std::string GroundTruthCsvRow(const GroundTruth& g) {
 }
 
 bool ReadGroundTruthCsv(const std::string& path, float min_visible, std::vector<MotObject>* out,
-                        std::string* error) {
+                        std::string* error, BelowVisible below) {
   out->clear();
   return ReadCsv(
-      path, "frame,t,id,x,y,height,visible", 7,
+      path, "frame,t,id,x,y,height,visible", 7, 2,
       [&](const std::vector<std::string>&, const std::vector<double>& v) {
         if (v[0] < 0 || !Integer(v[0]) || !Integer(v[2]) || v[6] < 0 || v[6] > 1) return false;
-        if (v[6] > 0 && v[6] >= min_visible)
-          out->push_back({int(v[0]), int(v[2]), Eigen::Vector2f(float(v[3]), float(v[4]))});
+        MotObject o;
+        if (GroundTruthObject(int(v[0]), int(v[2]), Eigen::Vector2f(float(v[3]), float(v[4])),
+                              float(v[6]), min_visible, below, &o))
+          out->push_back(o);
         return true;
       },
       error);
@@ -88,7 +100,7 @@ bool ReadGroundTruthCsv(const std::string& path, float min_visible, std::vector<
 bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::string* error) {
   out->clear();
   return ReadCsv(
-      path, "frame,id,x,y", 4,
+      path, "frame,id,x,y", 4, 1,
       [&](const std::vector<std::string>&, const std::vector<double>& v) {
         if (v[0] < 0 || !Integer(v[0]) || !Integer(v[1])) return false;
         out->push_back({int(v[0]), int(v[1]), Eigen::Vector2f(float(v[2]), float(v[3]))});

@@ -10,16 +10,18 @@
 namespace pptrack {
 
 /// @brief The simulator's gt.csv (`frame,t,id,x,y,height,visible,u,v,w,h`): the people at least
-/// `min_visible` visible (a person the camera does not see cannot be tracked). False + *error
-/// naming the line when malformed.
+/// `min_visible` visible are to be found; the others are ignore regions, or left out, as `below`
+/// says (GroundTruthObject). False + *error naming the line when malformed or when an id is
+/// twice in one frame.
 bool ReadGroundTruthCsv(const std::string& path, float min_visible, std::vector<MotObject>* out,
-                        std::string* error);
+                        std::string* error, BelowVisible below = BelowVisible::kIgnore);
 
 /// @brief gt.csv: the header, and one row (the box fields empty when nothing is visible).
 std::string GroundTruthCsvHeader();
 std::string GroundTruthCsvRow(const GroundTruth& g);
 
-/// @brief tracks_mot.csv (`frame,id,x,y,is_target`), as `pptrack track` writes it.
+/// @brief tracks_mot.csv (`frame,id,x,y,is_target`), as `pptrack track` writes it. False + *error
+/// naming the line when malformed or when a track id is twice in one frame.
 bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::string* error);
 
 /// @brief A MOTChallenge ground truth (`gt/gt.txt`: frame,id,x,y,w,h[,conf,class,visibility],

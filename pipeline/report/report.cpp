@@ -101,6 +101,7 @@ struct TrackPath {
 };
 
 std::string Fixed(double v, int digits) {
+  if (std::isnan(v)) return "undefined";  // e.g. MOTA without ground truth
   char b[64];
   std::snprintf(b, sizeof(b), "%.*f", digits, v);
   return b;
@@ -412,8 +413,9 @@ void AddTables(const RunSummary& s, std::string* page) {
     row("mostly tracked / partially / mostly lost", std::to_string(m.mostly_tracked) + " / " +
                                                         std::to_string(m.partially_tracked) +
                                                         " / " + std::to_string(m.mostly_lost));
-    h += "</table><p>As <code>pptrack eval</code>: matched within 0.50 m on the floor,<br>ground "
-         "truth at least 25 % visible.</p></div>";
+    h += "</table><p>As <code>pptrack eval</code>: matched within 0.50 m on the floor;<br>ground "
+         "truth under 25 % visible is an ignore region (" +
+         std::to_string(m.ignored) + " track points on one).</p></div>";
   }
   if (!s.stages.empty()) {
     double top = 0;

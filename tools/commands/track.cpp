@@ -169,12 +169,14 @@ struct EvalArgs {
   std::string gt, tracks;
   float threshold = 0.5f;
   float min_visible = 0.25f;
+  bool drop_below = false;
 };
 
 int RunEval(const EvalArgs& a) {
   std::vector<MotObject> gt, hyp;
   std::string error;
-  if (!ReadGroundTruthCsv(a.gt, a.min_visible, &gt, &error) ||
+  const BelowVisible below = a.drop_below ? BelowVisible::kDrop : BelowVisible::kIgnore;
+  if (!ReadGroundTruthCsv(a.gt, a.min_visible, &gt, &error, below) ||
       !ReadTracksCsv(a.tracks, &hyp, &error)) {
     std::cerr << "pptrack eval: " << error << "\n";
     return 2;
@@ -185,8 +187,10 @@ int RunEval(const EvalArgs& a) {
   }
   const MotMetrics m = EvaluateMot(gt, hyp, a.threshold);
   std::printf("%s\n", m.BriefReport().c_str());
-  std::printf("  matched within %.2f m on the floor; ground truth at least %.0f %% visible\n",
-              a.threshold, 100 * a.min_visible);
+  std::printf("  matched within %.2f m on the floor; ground truth under %.0f %% visible %s\n",
+              a.threshold, 100 * a.min_visible,
+              a.drop_below ? "left out (a track on it is a false positive)"
+                           : "is an ignore region (a track on it is neither right nor wrong)");
   return 0;
 }
 
@@ -374,8 +378,13 @@ void AddEvalCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--threshold", args->threshold, "match distance on the floor [m]")
       ->capture_default_str();
   cmd->add_option("--min-visible", args->min_visible,
-                  "ground truth counts when at least this fraction is visible")
+                  "ground truth counts when at least this fraction is visible; under it, it is an "
+                  "ignore region (MOTChallenge): a track on it is neither a true nor a false "
+                  "positive, and it is no miss")
       ->capture_default_str();
+  cmd->add_flag("--drop-below-visible", args->drop_below,
+                "leave ground truth under --min-visible out instead, as the evaluation did "
+                "before ignore regions: a track on it is a false positive");
   cmd->callback([args, exit_code] { *exit_code = RunEval(*args); });
 }
 
