@@ -1,5 +1,7 @@
 #include "pipeline/bench/scenario_trial.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -86,11 +88,38 @@ bool Holds(const TrackerFrame& f, const GroundTruth& target) {
   return false;
 }
 
+/// The floor position of what an image window shows: the median of the organized cloud's points in
+/// the window's central half, in the world frame. False without an organized cloud, a pose, or a
+/// point.
+bool WindowFloorPosition(const Frame& frame, const cv::Rect& w, Eigen::Vector2f* out) {
+  const Cloud& cloud = *frame.cloud;
+  if (!frame.T_world_camera || cloud.height <= 1 || w.area() <= 0) return false;
+  std::vector<float> x, y, z;
+  for (int v = w.y + w.height / 4; v < w.y + 3 * w.height / 4; ++v)
+    for (int u = w.x + w.width / 4; u < w.x + 3 * w.width / 4; ++u) {
+      if (u < 0 || v < 0 || u >= int(cloud.width) || v >= int(cloud.height)) continue;
+      const auto& p = cloud.at(u, v);
+      if (!std::isfinite(p.z)) continue;
+      x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
+    }
+  if (z.empty()) return false;
+  auto median = [](std::vector<float>& v) {
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const Eigen::Vector3f c(median(x), median(y), median(z));
+  *out = (*frame.T_world_camera * c).head<2>();
+  return true;
+}
+
 /// Per frame of a trial: does each method (pptrack, the motion-only filter in `also`, CamShift
-/// on the image) hold the target while it is visible?
+/// on the image) hold the target while it is visible? And everyone's ground truth and each
+/// method's hypotheses, for CLEAR MOT / IDF1 (CamShift: one hypothesis, the target, at the floor
+/// position its window shows).
 class TrialTally final : public RunSink {
  public:
   bool Add(const RunFrame& f, std::string*) override {
+    const int k = f.frame->index;
     const GroundTruth& target = (*f.truth)[0];
     const TrackingResult& r = *f.result;
     const bool visible = target.has_box && target.visible_fraction >= 0.25f;
@@ -103,70 +132,55 @@ class TrialTally final : public RunSink {
       timelines[m].visible.push_back(visible);
       timelines[m].held.push_back(held[m]);
     }
+    for (const auto& g : *f.truth) {
+      MotObject o;
+      if (GroundTruthObject(k, g.id, g.position, g.has_box ? g.visible_fraction : 0.0f, kMinVisible,
+                            BelowVisible::kIgnore, &o))
+        gt.push_back(o);
+    }
+    const TrackerFrame* fs[2] = {&r.tracks, &r.also[0]};
+    for (int m = 0; m < 2; ++m)
+      for (const auto& t : fs[m]->tracks)
+        if (t.state == TrackState::kConfirmed || t.state == TrackState::kOccluded)
+          hyp[m].push_back({k, t.id, t.x.head<2>()});
+    Eigen::Vector2f p;
+    if (WindowFloorPosition(*f.frame, w, &p)) hyp[2].push_back({k, 1, p});
     return true;
   }
   std::array<Timeline, 3> timelines;
+  std::vector<MotObject> gt, hyp[3];
 
  private:
   CamShiftBaseline camshift_;
 };
 
-/// The ground truth and both trackers' confirmed tracks of a run, for CLEAR MOT / IDF1.
-class MotTally final : public RunSink {
- public:
-  bool Add(const RunFrame& f, std::string*) override {
-    const int k = f.frame->index;
-    for (const auto& g : *f.truth)
-      if (g.has_box && g.visible_fraction >= 0.25f) gt.push_back({k, g.id, g.position});
-    const TrackerFrame* fs[2] = {&f.result->tracks, &f.result->also[0]};
-    for (int m = 0; m < 2; ++m)
-      for (const auto& t : fs[m]->tracks)
-        if (t.state == TrackState::kConfirmed || t.state == TrackState::kOccluded)
-          hyp[m].push_back({k, t.id, t.x.head<2>()});
-    return true;
-  }
-  std::vector<MotObject> gt, hyp[2];
-};
+}  // namespace
 
-/// Runs scenario `name` (seed) through pptrack with the motion-only filter beside it.
-bool RunWithBaseline(const std::string& name, std::uint32_t seed, RunSink* tally, double* fps,
-                     std::string* error) {
+TrialResult RunScenarioTrial(const std::string& spec, std::uint32_t seed) {
+  TrialResult out;
+  std::string name;
   SimOptions o;
+  if (!ParseSimSpec("sim:" + spec, &name, &o, &out.error)) return out;
   o.seed = seed;
-  auto sim = Simulator::Create(name, o, error);
-  if (!sim) return false;
+  auto sim = Simulator::Create(name, o, &out.error);
+  if (!sim) return out;
   SimulatorSource source(std::move(sim));
   TrackingConfig cfg;
-  auto joint = PeopleTracking::Create(cfg, error);
-  if (!joint) return false;
+  auto joint = PeopleTracking::Create(cfg, &out.error);
+  if (!joint) return out;
   TrackerConfig motion_cfg = cfg.tracker;
   motion_cfg.use_appearance = false;
   Tracker motion(motion_cfg);
   RunOptions run;
   run.also = {&motion};
-  RunTracking(source, *joint, nullptr, {tally}, run);
-  *fps = source.simulator().scenario().fps;
-  return true;
-}
-
-}  // namespace
-
-TrialResult RunScenarioTrial(const std::string& name, std::uint32_t seed) {
-  TrialResult out;
   TrialTally tally;
-  double fps = 30;
-  if (!RunWithBaseline(name, seed, &tally, &fps, &out.error)) return out;
-  for (int m = 0; m < 3; ++m) out.ok[m] = Succeeded(tally.timelines[m], fps, &out.held[m]);
+  RunTracking(source, *joint, nullptr, {&tally}, run);
+  const double fps = source.simulator().scenario().fps;
+  for (int m = 0; m < 3; ++m) {
+    out.ok[m] = Succeeded(tally.timelines[m], fps, &out.held[m]);
+    out.mot[m] = EvaluateMot(tally.gt, tally.hyp[m], kMatchRadiusM);
+  }
   return out;
-}
-
-bool RunMotTrial(const std::string& name, std::uint32_t seed, std::array<MotMetrics, 2>* results,
-                 std::string* error) {
-  MotTally mot;
-  double fps = 30;
-  if (!RunWithBaseline(name, seed, &mot, &fps, error)) return false;
-  for (int m = 0; m < 2; ++m) (*results)[std::size_t(m)] = EvaluateMot(mot.gt, mot.hyp[m], 0.5f);
-  return true;
 }
 
 }  // namespace pptrack

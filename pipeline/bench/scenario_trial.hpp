@@ -25,19 +25,22 @@ struct Timeline {
 /// (re)acquisition inside that grace are not counted). *held_fraction: the held share.
 bool Succeeded(const Timeline& timeline, double fps, double* held_fraction);
 
-/// @brief One trial: did each method succeed, and what fraction of the visible frames did it hold?
+/// @brief How a trial's CLEAR MOT / IDF1 are scored: matched within this on the floor, ground
+/// truth under this visible fraction an ignore region (as `pptrack eval`'s defaults).
+inline constexpr float kMatchRadiusM = 0.5f;
+inline constexpr float kMinVisible = 0.25f;
+
+/// @brief One trial: did each method succeed, what fraction of the visible frames did it hold, and
+/// its CLEAR MOT / IDF1 over everyone (CamShift follows the target only: one hypothesis).
 struct TrialResult {
   std::array<bool, 3> ok{};
   std::array<double, 3> held{};
+  std::array<MotMetrics, 3> mot{};
   std::string error;  ///< non-empty: the trial could not run
 };
 
-/// @brief Scenario `name` with `seed` through all three methods.
-TrialResult RunScenarioTrial(const std::string& name, std::uint32_t seed);
-
-/// @brief CLEAR MOT / IDF1 (match radius 0.5 m) of pptrack's filter [0] and the motion-only
-/// filter [1] on scenario `name` with `seed`; false + *error when it cannot run.
-bool RunMotTrial(const std::string& name, std::uint32_t seed, std::array<MotMetrics, 2>* results,
-                 std::string* error);
+/// @brief Scenario `spec` (a name with optional sim: parameters, e.g. `crowd?people=12`) with
+/// `seed` through all three methods.
+TrialResult RunScenarioTrial(const std::string& spec, std::uint32_t seed);
 
 }  // namespace pptrack

@@ -10,7 +10,7 @@
 
 #include "pipeline/bench/parallel.hpp"
 #include "pipeline/bench/scenario_trial.hpp"
-#include "pipeline/sim/scenario.hpp"
+#include "pipeline/sim/simulator.hpp"
 #include "tools/cli_common.hpp"
 
 namespace pptrack::cli {
@@ -27,10 +27,15 @@ int Run(const Args& a) {
   std::vector<std::string> names;
   std::stringstream ss(a.scenarios);
   for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
+  // The crowds have no one target to hold (pptrack's is the first person it confirms): they are
+  // in the CLEAR MOT table only.
+  const std::vector<std::string> table2 = names;
+  if (a.crowd)
+    for (const char* n : {"crowd", "crowd?people=12", "crowd?people=20"}) names.push_back(n);
   for (const std::string& n : names) {  // fail before hours of work, not after
-    Scenario probe;
-    std::string error;
-    if (!MakeScenario(n, 1, &probe, &error)) {
+    std::string error, name;
+    SimOptions o;
+    if (!ParseSimSpec("sim:" + n, &name, &o, &error) || !Simulator::Create(name, o, &error)) {
       std::cerr << "pptrack bench scenarios: " << error << "\n";
       return 2;
     }
@@ -39,6 +44,7 @@ int Run(const Args& a) {
   std::map<std::string, std::array<int, 3>> wins;
   std::map<std::string, std::array<double, 3>> held_sum;
   std::map<std::string, std::array<std::string, 3>> failed;  // the seeds each method failed
+  std::map<std::string, std::array<std::vector<MotMetrics>, 3>> mot;
   const auto start = std::chrono::steady_clock::now();
   // Trials are independent: a pool of `jobs` threads takes them in order.
   std::vector<std::pair<std::string, int>> work;
@@ -62,6 +68,7 @@ int Run(const Args& a) {
       wins[work[i].first][m] += r.ok[m];
       held_sum[work[i].first][m] += r.held[m];
       if (!r.ok[m]) failed[work[i].first][m] += " " + std::to_string(work[i].second);
+      mot[work[i].first][m].push_back(r.mot[m]);
     }
   }
   std::cerr << "\n";
@@ -78,7 +85,7 @@ int Run(const Args& a) {
   std::printf("  %-14s", "scenario");
   for (const char* m : methods) std::printf(" %30s", m);
   std::printf("\n");
-  for (const std::string& name : names) {
+  for (const std::string& name : table2) {
     std::printf("  %-14s", name.c_str());
     for (int m = 0; m < 3; ++m) {
       char cell[64];
@@ -89,20 +96,29 @@ int Run(const Args& a) {
     }
     std::printf("\n");
   }
-  for (const std::string& name : names)
+  for (const std::string& name : table2)
     for (int m = 0; m < 3; ++m)
       if (!failed[name][m].empty())
         std::printf("  %s, %s failed seeds:%s\n", name.c_str(), methods[m],
                     failed[name][m].c_str());
-  if (a.crowd) {  // MOTA / IDF1 on the crowd, seed 1
-    std::string error;
-    std::array<MotMetrics, 2> mot;
-    if (!RunMotTrial("crowd", 1, &mot, &error)) {
-      std::cerr << "pptrack bench scenarios: " << error << "\n";
-      return 2;
+  std::printf(
+      "\nCLEAR MOT / IDF1 of everyone, seeds 1-%d summed: MOTA, IDF1, identity switches per 100 "
+      "ground-truth tracks (matched within %.1f m on the floor; ground truth under %.0f %% visible "
+      "is an ignore region; CamShift follows the target only)\n",
+      a.trials, kMatchRadiusM, 100 * kMinVisible);
+  std::printf("  %-16s", "scenario");
+  for (const char* m : methods) std::printf(" %30s", m);
+  std::printf("\n");
+  for (const std::string& name : names) {
+    std::printf("  %-16s", name.c_str());
+    for (int m = 0; m < 3; ++m) {
+      const MotMetrics t = CombineMot(mot[name][m]);
+      char cell[64];
+      std::snprintf(cell, sizeof(cell), "%.3f %.3f %5.1f", t.mota, t.idf1,
+                    t.gt_tracks ? 100.0 * t.id_switches / t.gt_tracks : 0.0);
+      std::printf(" %30s", cell);
     }
-    for (int m = 0; m < 2; ++m)
-      std::printf("crowd, %s: %s\n", methods[m], mot[std::size_t(m)].BriefReport().c_str());
+    std::printf("\n");
   }
   std::printf("(%.0f s)\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -122,7 +138,9 @@ void AddScenariosBench(CLI::App* bench, int* exit_code) {
   cmd->add_option("--jobs", args->jobs, "trials run at once (threads)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_flag("!--no-crowd", args->crowd, "skip MOTA / IDF1 on the crowd");
+  cmd->add_flag("!--no-crowd", args->crowd,
+                "leave out the crowd with 6, 12 and 20 people (crowd, crowd?people=12, "
+                "crowd?people=20), which the scenarios are followed by");
   cmd->callback([args, exit_code] { *exit_code = Run(*args); });
 }
 
