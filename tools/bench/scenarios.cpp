@@ -1,6 +1,7 @@
 // `pptrack bench scenarios`: the experiment of robot-person-tracking.txt Table 2 on the simulator —
 // pptrack's joint likelihood, a motion-only particle filter, and OpenCV's CamShift
 // (pipeline/bench/scenario_trial).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -29,9 +30,12 @@ int Run(const Args& a) {
   for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
   // The crowds have no one target to hold (pptrack's is the first person it confirms): they are
   // in the CLEAR MOT table only.
-  const std::vector<std::string> table2 = names;
+  std::vector<std::string> table2;
+  for (const std::string& n : names)
+    if (n.rfind("crowd", 0) != 0) table2.push_back(n);
   if (a.crowd)
-    for (const char* n : {"crowd", "crowd?people=12", "crowd?people=20"}) names.push_back(n);
+    for (const char* n : {"crowd", "crowd?people=12", "crowd?people=20"})
+      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
   for (const std::string& n : names) {  // fail before hours of work, not after
     std::string error, name;
     SimOptions o;
