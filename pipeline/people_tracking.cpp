@@ -32,6 +32,16 @@ Eigen::Isometry3f FloorFrame(const GroundPlane& ground) {
   return T_camera_world.inverse();
 }
 
+bool TorsoInView(const TrackingConfig& config, const CameraIntrinsics& K,
+                 const Eigen::Isometry3f& T_camera_world, const Eigen::Vector2f& xy) {
+  const Eigen::Vector3f p = T_camera_world * Eigen::Vector3f(xy.x(), xy.y(), config.probe_height_m);
+  const VoxelGridConfig& range = config.detection.voxel;
+  if (p.z() < std::max(config.probe_min_depth_m, range.min_depth_m) || p.z() > range.max_depth_m)
+    return false;
+  const Eigen::Vector2f uv = K.Project(p);
+  return uv.x() >= 0 && uv.y() >= 0 && uv.x() < K.width && uv.y() < K.height;
+}
+
 std::unique_ptr<PeopleTracking> PeopleTracking::Create(const TrackingConfig& config,
                                                        std::string* error) {
   if (!config.IsValid(error)) return nullptr;
@@ -93,10 +103,7 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
     return T_camera_world * Eigen::Vector3f(xy.x(), xy.y(), config_.probe_height_m);
   };
   const Tracker::Probe in_view = [&](const Eigen::Vector2f& xy) {
-    const Eigen::Vector3f p = torso_in_camera(xy);
-    if (p.z() < config_.probe_min_depth_m) return false;
-    const Eigen::Vector2f uv = K.Project(p);
-    return uv.x() >= 0 && uv.y() >= 0 && uv.x() < K.width && uv.y() < K.height;
+    return TorsoInView(config_, K, T_camera_world, xy);
   };
   const Tracker::Probe occluded = [&](const Eigen::Vector2f& xy) {
     if (!organized) return false;

@@ -28,6 +28,13 @@ struct TrackingConfig {
   bool IsValid(std::string* error) const;
 };
 
+/// @brief Whether a camera sees a person standing on floor point `xy` (world): the torso, at
+/// probe_height_m, projects into the image and lies within the depth range the detector keeps
+/// (voxel min_depth_m / max_depth_m, and at least probe_min_depth_m). A person beyond the range
+/// is out of view, not hidden.
+bool TorsoInView(const TrackingConfig& config, const CameraIntrinsics& K,
+                 const Eigen::Isometry3f& T_camera_world, const Eigen::Vector2f& xy);
+
 /// @brief One frame through detection and tracking.
 struct TrackingResult {
   DetectionResult detection;

@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include "mapping/navigation.hpp"
 #include "pipeline/image_run.hpp"
+#include "pipeline/people_tracking.hpp"
 #include "pipeline/report/mot_io.hpp"
 #include "pipeline/report/track_outputs.hpp"
 #include "pipeline/sim/simulator.hpp"
@@ -287,6 +289,27 @@ TEST(RunTracking, RealtimeWaitsForEachFramesStamp) {
   for (int k = 0; k < 4; ++k)
     EXPECT_GE(std::chrono::duration<double>(sink.added_at[std::size_t(k)] - start).count(),
               0.2 * k - 1e-3);
+}
+
+// A person beyond the depth the detector keeps cannot be seen there: the tracker must not think
+// them hidden (an occluded track coasts on and can take someone else), but out of view.
+TEST(PeopleTracking, APersonBeyondTheDepthRangeIsOutOfViewNotHidden) {
+  Eigen::Isometry3f T_world_camera = Eigen::Isometry3f::Identity();
+  T_world_camera.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // optical z along the world's x
+  T_world_camera.translation() = Eigen::Vector3f(0.0f, 0.0f, 1.0f);
+  const Eigen::Isometry3f T_camera_world = T_world_camera.inverse();
+  const CameraIntrinsics K;
+  TrackingConfig c;
+  ASSERT_EQ(c.detection.voxel.max_depth_m, 5.0f);
+  EXPECT_TRUE(TorsoInView(c, K, T_camera_world, {4.9f, 0.0f}));
+  EXPECT_TRUE(TorsoInView(c, K, T_camera_world, {0.5f, 0.0f}));
+  EXPECT_FALSE(TorsoInView(c, K, T_camera_world, {5.1f, 0.0f})) << "beyond the 5 m crop";
+  EXPECT_FALSE(TorsoInView(c, K, T_camera_world, {3.0f, 3.0f})) << "outside the image";
+  EXPECT_FALSE(TorsoInView(c, K, T_camera_world, {-2.0f, 0.0f})) << "behind the camera";
+  c.detection.voxel.min_depth_m = 1.0f;
+  EXPECT_FALSE(TorsoInView(c, K, T_camera_world, {0.5f, 0.0f})) << "nearer than the crop";
+  c.detection.voxel.max_depth_m = std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(TorsoInView(c, K, T_camera_world, {9.0f, 0.0f}));
 }
 
 TEST(CheckPoses, RefusesTooFewAndUnorderedPoses) {
