@@ -15,6 +15,10 @@ struct Tracker::Track {
   ParticleFilter filter;
   ColorHistogram model;
   double last_seen = 0, lost_since = 0, born = 0;
+  Eigen::Vector2f seen_at = Eigen::Vector2f::Zero();  // the last detection it took
+  bool confirmed_now = false;                         // tentative → confirmed this frame
+  // The last time it was occluded or lost: last seen at gap_from, seen again at gap_to (−1: never).
+  double gap_from = -1, gap_to = -1;
   int hits = 1, age = 1;  // frames since creation
   float height_m = 1.7f, width_m = 0.5f;
   Track(int id_, const TrackerConfig& c) : id(id_), filter(c.filter, c.seed * 7919u + id_) {}
@@ -47,12 +51,16 @@ bool TrackerConfig::IsValid(std::string* error) const {
   if (!(body_sigma_m >= 0)) return Violation(error, "tracker body_sigma_m >= 0");
   if (confirm_hits < 1 || confirm_window < confirm_hits)
     return Violation(error, "1 <= tracker confirm_hits <= confirm_window");
+  if (!(occluded_max_s >= lost_after_s))
+    return Violation(error, "tracker occluded_max_s >= lost_after_s");
   if (!(lost_after_s > 0) || !(delete_after_s >= lost_after_s) ||
       !(target_forget_s >= lost_after_s))
     return Violation(error, "0 < lost_after_s <= delete_after_s, target_forget_s");
   if (!(model_rate >= 0 && model_rate <= 1))
     return Violation(error, "0 <= tracker model_rate <= 1");
   if (!(merge_distance_m >= 0)) return Violation(error, "tracker merge_distance_m >= 0");
+  if (!(weak_separation_m >= 0)) return Violation(error, "tracker weak_separation_m >= 0");
+  if (!(reid_speed_mps >= 0)) return Violation(error, "tracker reid_speed_mps >= 0");
   if (!(tentative_cost_penalty >= 0))
     return Violation(error, "tracker tentative_cost_penalty >= 0");
   if (target_id < -1 || target_id == 0)
@@ -73,12 +81,12 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
   std::vector<char> det_hidden(dets.size());
   for (std::size_t j = 0; j < dets.size(); ++j) det_hidden[j] = occluded(dets[j].position);
   const Costs costs = PairCosts(dets, det_hidden);
-  const std::vector<int> assigned = SolveAssignment(costs.cost, Costs::kForbidden);
+  const std::vector<int> assigned = Assign(dets, costs);
   TrackerFrame out;
   out.t = t;
   std::vector<char> taken(dets.size(), 0);
   Apply(t, dets, costs, assigned, occluded, in_view, &out, &taken);
-  const std::vector<char> merged = Merge(&out);
+  const std::vector<char> merged = Merge(dets, &out);
   Prune(t, assigned, merged, &out);
   Birth(t, dets, taken, &out);
   ChooseTarget(t, &out);
@@ -122,10 +130,12 @@ Tracker::Costs Tracker::PairCosts(const std::vector<TrackDetection>& dets,
       const float rho_c = colour ? BhattacharyyaCoefficient(tr.model, d.color) : 0.5f;
       const float dist_c = colour ? BhattacharyyaDistance(tr.model, d.color) : 0.5f;
       const float rho_h = std::isnan(d.rho_hog) ? 0.5f : float(d.rho_hog);
-      if (d.partial) {
-        // Only a person already tracked, within the gate, and (with colour) in its colours.
-        if (!Live(tr.state) || dm > c.gate_chi2 ||
-            (appearance && colour && dist_c > c.recover_max_color_distance))
+      if (d.Weak()) {
+        // Only a person already tracked, within the gate, and (with colour) in its colours; a
+        // low-confidence view (rejected by HOG: often a mixed view of people passing each other)
+        // only for a track in view, not for one coming out of an occlusion.
+        if (!Live(tr.state) || (d.low_confidence && tr.state != TrackState::kConfirmed) ||
+            dm > c.gate_chi2 || (appearance && colour && dist_c > c.recover_max_color_distance))
           continue;
       } else if (appearance && tr.state == TrackState::kLost) {
         // Recovery: colour first, then HOG (§4.2 ③); motion is not trusted.
@@ -151,6 +161,35 @@ Tracker::Costs Tracker::PairCosts(const std::vector<TrackDetection>& dets,
   return out;
 }
 
+std::vector<int> Tracker::Assign(const std::vector<TrackDetection>& dets,
+                                 const Costs& costs) const {
+  // Two stages, as ByteTrack (Zhang et al. 2022) matches: the confident detections first, then
+  // the weak ones to the tracks left without a detection.
+  std::vector<std::vector<double>> first = costs.cost;
+  for (auto& row : first)
+    for (std::size_t j = 0; j < dets.size(); ++j)
+      if (dets[j].Weak()) row[j] = Costs::kForbidden;
+  std::vector<int> assigned = SolveAssignment(first, Costs::kForbidden);
+  std::vector<std::size_t> rows, cols;
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    if (assigned[i] < 0) rows.push_back(i);
+  for (std::size_t j = 0; j < dets.size(); ++j) {
+    if (!dets[j].Weak()) continue;
+    const bool part_of_another = std::any_of(dets.begin(), dets.end(), [&](const auto& d) {
+      return !d.Weak() && (d.position - dets[j].position).norm() < config_.weak_separation_m;
+    });
+    if (!part_of_another) cols.push_back(j);
+  }
+  if (rows.empty() || cols.empty()) return assigned;
+  std::vector<std::vector<double>> second(rows.size(), std::vector<double>(cols.size()));
+  for (std::size_t a = 0; a < rows.size(); ++a)
+    for (std::size_t b = 0; b < cols.size(); ++b) second[a][b] = costs.cost[rows[a]][cols[b]];
+  const std::vector<int> weak = SolveAssignment(second, Costs::kForbidden);
+  for (std::size_t a = 0; a < rows.size(); ++a)
+    if (weak[a] >= 0) assigned[rows[a]] = int(cols[std::size_t(weak[a])]);
+  return assigned;
+}
+
 void Tracker::Apply(double t, const std::vector<TrackDetection>& dets, const Costs& costs,
                     const std::vector<int>& assigned, const Probe& occluded, const Probe& in_view,
                     TrackerFrame* out, std::vector<char>* taken) {
@@ -158,6 +197,7 @@ void Tracker::Apply(double t, const std::vector<TrackDetection>& dets, const Cos
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& tr = *tracks_[i];
     const int j = assigned[i];
+    tr.confirmed_now = false;
     TrackReport report;
     if (j >= 0) {
       (*taken)[j] = 1;
@@ -165,16 +205,20 @@ void Tracker::Apply(double t, const std::vector<TrackDetection>& dets, const Cos
       report.detection = j;
       const TrackDetection& d = dets[j];
       const Eigen::Matrix2f R = ObservationNoise(c.voxel_m, d.range_m, c.body_sigma_m);
+      if (tr.state == TrackState::kOccluded || tr.state == TrackState::kLost)
+        tr.gap_from = tr.last_seen, tr.gap_to = t;
       if (tr.state == TrackState::kLost && c.use_appearance) {
         tr.filter.Init(d.position, R);  // back after a loss: the old motion says nothing
       } else {
         tr.filter.Update(d.position, R);
       }
-      if (report.rho_color >= c.model_min_rho && !d.partial) tr.model.Blend(d.color, c.model_rate);
+      if (report.rho_color >= c.model_min_rho && !d.Weak()) tr.model.Blend(d.color, c.model_rate);
       tr.last_seen = t;
+      tr.seen_at = d.position;
       tr.height_m = d.height_m;
       tr.width_m = d.width_m;
       ++tr.hits;
+      tr.confirmed_now = tr.state == TrackState::kTentative && tr.hits >= c.confirm_hits;
       if (tr.state != TrackState::kTentative || tr.hits >= c.confirm_hits)
         tr.state = TrackState::kConfirmed;
     } else if (tr.state != TrackState::kTentative) {
@@ -191,9 +235,10 @@ void Tracker::Apply(double t, const std::vector<TrackDetection>& dets, const Cos
 void Tracker::Missed(double t, const Probe& occluded, const Probe& in_view, Track* tr) {
   if (tr->state == TrackState::kLost) return;
   const Eigen::Vector2f p = tr->filter.Mean().head<2>();
-  if (in_view(p) && occluded(p)) {
+  const double unseen = t - tr->last_seen;
+  if (in_view(p) && occluded(p) && unseen <= config_.occluded_max_s) {
     tr->state = TrackState::kOccluded;  // the model is frozen while occluded
-  } else if (t - tr->last_seen > config_.lost_after_s) {
+  } else if (unseen > config_.lost_after_s) {
     tr->state = TrackState::kLost;
     tr->lost_since = t;
     if (tr->id == target_) {
@@ -204,7 +249,7 @@ void Tracker::Missed(double t, const Probe& occluded, const Probe& in_view, Trac
   }
 }
 
-std::vector<char> Tracker::Merge(TrackerFrame* out) {
+std::vector<char> Tracker::Merge(const std::vector<TrackDetection>& dets, TrackerFrame* out) {
   // One person seen as two tracks (a duplicate started while its track missed a manoeuvre, then
   // the old one taken back): two live tracks on the same spot with similar colour. The target,
   // else the older track, keeps the person.
@@ -213,23 +258,59 @@ std::vector<char> Tracker::Merge(TrackerFrame* out) {
   // target come back, and the target takes it over (§4.2 ③, colour first; motion is not trusted).
   const TrackerConfig& c = config_;
   std::vector<char> merged(tracks_.size(), 0);
+  const auto take_over = [&](std::size_t i, std::size_t k) {
+    Track &old = *tracks_[i], &back = *tracks_[k];
+    old.gap_from = old.last_seen;
+    old.gap_to = back.last_seen;
+    old.filter = back.filter;
+    old.state = back.state;
+    old.last_seen = back.last_seen;
+    old.seen_at = back.seen_at;
+    old.height_m = back.height_m;
+    old.width_m = back.width_m;
+    out->tracks[i] = out->tracks[k];
+    out->tracks[i].id = old.id;
+    merged[k] = 1;
+  };
+  // Re-identification: a track confirmed this frame, born after an occluded or lost track was
+  // last seen, within the distance a hidden person can walk since, and in that track's colours, is
+  // that person come out (the prediction coasting on while the person turned behind the
+  // occluder): the old track takes it over, the nearest in colour if several could.
+  for (std::size_t k = 0; k < tracks_.size() && c.use_appearance; ++k) {
+    Track& back = *tracks_[k];
+    if (!back.confirmed_now || back.model.mass <= 0) continue;
+    std::size_t best = tracks_.size();
+    float best_distance = c.recover_max_color_distance;
+    for (std::size_t i = 0; i < tracks_.size(); ++i) {
+      const Track& old = *tracks_[i];
+      if (i == k || merged[i] ||
+          (old.state != TrackState::kOccluded &&
+           (old.state != TrackState::kLost || old.id == target_)))
+        continue;
+      const double hidden = back.born - old.last_seen;
+      const float reach = c.reid_speed_mps * float(std::max(0.0, hidden)) + c.merge_distance_m;
+      if (hidden <= 0 || old.model.mass <= 0 || (back.seen_at - old.seen_at).norm() > reach)
+        continue;
+      // Both the new track's young model and the view it took now: either may be mixed with
+      // whoever the person came out from behind.
+      float colour = BhattacharyyaDistance(old.model, back.model);
+      const int j = out->tracks[k].detection;
+      if (j >= 0 && dets[std::size_t(j)].color.mass > 0)
+        colour = std::max(colour, BhattacharyyaDistance(old.model, dets[std::size_t(j)].color));
+      if (colour <= best_distance) best = i, best_distance = colour;
+    }
+    if (best < tracks_.size()) take_over(best, k);
+  }
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& lost = *tracks_[i];
     if (lost.id != target_ || lost.state != TrackState::kLost || !c.use_appearance) continue;
     for (std::size_t k = 0; k < tracks_.size(); ++k) {
       Track& back = *tracks_[k];
-      if (k == i || !Live(back.state) || back.born <= lost.last_seen || back.model.mass <= 0 ||
-          lost.model.mass <= 0 ||
+      if (k == i || merged[k] || !Live(back.state) || back.born <= lost.last_seen ||
+          back.model.mass <= 0 || lost.model.mass <= 0 ||
           BhattacharyyaDistance(lost.model, back.model) > c.recover_max_color_distance)
         continue;
-      lost.filter = back.filter;
-      lost.state = back.state;
-      lost.last_seen = back.last_seen;
-      lost.height_m = back.height_m;
-      lost.width_m = back.width_m;
-      out->tracks[i] = out->tracks[k];
-      out->tracks[i].id = lost.id;
-      merged[k] = 1;
+      take_over(i, k);
       break;
     }
   }
@@ -239,6 +320,19 @@ std::vector<char> Tracker::Merge(TrackerFrame* out) {
       if (merged[i] || merged[k] || !Live(a.state) || !Live(b.state)) continue;
       if ((a.filter.Mean().head<2>() - b.filter.Mean().head<2>()).norm() > c.merge_distance_m)
         continue;
+      // A track started on a person while their track was hidden, now coasting on the spot where
+      // that track has just taken them back: its first views were mixed (it failed the colour
+      // test of re-identification above), and it is the duplicate.
+      const auto started_while_hidden = [&](const Track& young, std::size_t y, const Track& old,
+                                            std::size_t o) {
+        return young.id != target_ && out->tracks[y].detection < 0 &&
+               out->tracks[o].detection >= 0 && old.gap_from >= 0 && young.born > old.gap_from &&
+               young.born <= old.gap_to;
+      };
+      if (started_while_hidden(a, i, b, k) || started_while_hidden(b, k, a, i)) {
+        merged[started_while_hidden(a, i, b, k) ? i : k] = 1;
+        continue;
+      }
       const bool colour = c.use_appearance && a.model.mass > 0 && b.model.mass > 0;
       if (colour && BhattacharyyaDistance(a.model, b.model) > c.recover_max_color_distance)
         continue;
@@ -275,11 +369,12 @@ void Tracker::Birth(double t, const std::vector<TrackDetection>& dets,
   // New tentative tracks for the detections nobody took.
   const TrackerConfig& c = config_;
   for (std::size_t j = 0; j < dets.size(); ++j) {
-    if (taken[j] || dets[j].partial) continue;
+    if (taken[j] || dets[j].Weak()) continue;
     auto tr = std::make_unique<Track>(next_id_++, c);
     tr->filter.Init(dets[j].position, ObservationNoise(c.voxel_m, dets[j].range_m, c.body_sigma_m));
     tr->model = dets[j].color;
     tr->last_seen = tr->born = t;
+    tr->seen_at = dets[j].position;
     tr->height_m = dets[j].height_m;
     tr->width_m = dets[j].width_m;
     if (c.confirm_hits <= 1) tr->state = TrackState::kConfirmed;

@@ -19,10 +19,14 @@ struct TrackDetection {
   float height_m = 1.7f, width_m = 0.5f;
   double rho_hog = std::numeric_limits<double>::quiet_NaN();  ///< Eq. (18); NaN: no HOG
   ColorHistogram color;  ///< empty (mass 0) when the frame has no colour
-  /// A view of part of a person (cut by the image border, unconfirmed by HOG): it may update a
-  /// live track with the track's colour, but never starts, confirms or recovers one, and never
-  /// adapts a colour model.
+  /// A view of part of a person (cut by the image border, unconfirmed by HOG).
   bool partial = false;
+  /// A candidate the HOG stage rejected: ByteTrack's low-confidence detection.
+  bool low_confidence = false;
+  /// Partial and low-confidence detections are weak: they are matched in a second stage, to the
+  /// live tracks that no other detection took, within the gate and (with colour) in the track's
+  /// colours; they never start, confirm or recover a track, and never adapt a colour model.
+  bool Weak() const { return partial || low_confidence; }
 };
 
 /// @brief Settings of the multi-person tracker (robot-person-tracking.txt §3–§5).
@@ -31,10 +35,13 @@ struct TrackerConfig {
   float gamma = 0.9f, alpha = 0.9f, beta = 0.7f;  ///< Eq. (20) weights of motion, colour, HOG
   float gate_chi2 = 9.21f;                        ///< D_M gate: χ²(2 dof) at 99 %
   float voxel_m = 0.06f;                          ///< σ_v of Eq. (7) is voxel / √12
-  float body_sigma_m = 0.08f;      ///< σ_b added to Eq. (7): a walking body's position jitter [m]
-  int confirm_hits = 3;            ///< tentative → confirmed after this many hits ...
-  int confirm_window = 5;          ///< ... within this many frames
-  double lost_after_s = 0.5;       ///< confirmed and unseen (not occluded) this long → lost [s]
+  float body_sigma_m = 0.08f;  ///< σ_b added to Eq. (7): a walking body's position jitter [m]
+  int confirm_hits = 3;        ///< tentative → confirmed after this many hits ...
+  int confirm_window = 5;      ///< ... within this many frames
+  double lost_after_s = 0.5;   ///< confirmed and unseen (not occluded) this long → lost [s]
+  /// Occluded and unseen this long → lost: its prediction has drifted (behind a wall, out of the
+  /// room), and as lost it is searched for and recovered by colour, not taken by motion [s].
+  double occluded_max_s = 3.0;
   double delete_after_s = 3.0;     ///< other people unseen this long are deleted [s]
   double target_forget_s = 120.0;  ///< the target is kept lost this long [s]
   double search_alert_s = 8.0;     ///< lost this long: the first search layer failed → alert [s]
@@ -45,6 +52,13 @@ struct TrackerConfig {
   /// Two confirmed tracks closer than this, of similar colour, are one person seen twice: the
   /// target (else the older track) keeps it and the other is dropped [m].
   float merge_distance_m = 0.35f;
+  /// A weak detection this close to a confident one is a part of that person (a fragment the
+  /// sub-clustering split off), not someone else: it is left out [m].
+  float weak_separation_m = 0.5f;
+  /// A hidden person walks at most this fast: a track confirmed within this reach (plus
+  /// merge_distance_m) of where an occluded or lost track was last seen, since then, in its
+  /// colours, is that person out again and takes the old track's id [m/s].
+  float reid_speed_mps = 2.0f;
   /// Added to a tentative track's Eq. (20) cost in the assignment, so that confirmed tracks are
   /// served first: larger than any gated cost.
   double tentative_cost_penalty = 100.0;
@@ -113,12 +127,13 @@ class Tracker {
   void Predict(double t);
   Costs PairCosts(const std::vector<TrackDetection>& dets,
                   const std::vector<char>& det_hidden) const;
+  std::vector<int> Assign(const std::vector<TrackDetection>& dets, const Costs& costs) const;
   void Apply(double t, const std::vector<TrackDetection>& dets, const Costs& costs,
              const std::vector<int>& assigned, const Probe& occluded, const Probe& in_view,
              TrackerFrame* out, std::vector<char>* taken);
   /// A live track that took no detection: occluded, or lost after lost_after_s (§5 search).
   void Missed(double t, const Probe& occluded, const Probe& in_view, Track* tr);
-  std::vector<char> Merge(TrackerFrame* out);
+  std::vector<char> Merge(const std::vector<TrackDetection>& dets, TrackerFrame* out);
   void Prune(double t, const std::vector<int>& assigned, const std::vector<char>& merged,
              TrackerFrame* out);
   void Birth(double t, const std::vector<TrackDetection>& dets, const std::vector<char>& taken,

@@ -79,10 +79,14 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
     std::vector<const PersonCandidate*> seen;
     for (const PersonCandidate& p : out.detection.people) seen.push_back(&p);
     for (const PersonCandidate& p : out.detection.partial) seen.push_back(&p);
-    for (const PersonCandidate* c : seen) {
-      const PersonCandidate& p = *c;
+    const std::size_t rejected_from = seen.size();
+    if (config_.track_rejected)
+      for (const PersonCandidate& p : out.detection.rejected) seen.push_back(&p);
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+      const PersonCandidate& p = *seen[k];
       TrackDetection d;
       d.partial = p.partial;
+      d.low_confidence = k >= rejected_from;
       const Eigen::Vector3f w = out.T_world_camera * p.foot;
       const Eigen::Vector2f ray = w.head<2>() - out.T_world_camera.translation().head<2>();
       d.position = w.head<2>();

@@ -25,6 +25,9 @@ struct TrackingConfig {
   /// the camera's ray. Moving detections by this much improves the position error of one person
   /// but costs MOTA in a crowd, so the default leaves them (docs/BENCHMARKS.md) [m].
   float body_offset_m = 0.0f;
+  /// The candidates HOG rejected go to the tracker as low-confidence detections, matched after the
+  /// confirmed ones to the tracks left without one (ByteTrack's second stage).
+  bool track_rejected = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -38,7 +41,8 @@ bool TorsoInView(const TrackingConfig& config, const CameraIntrinsics& K,
 /// @brief One frame through detection and tracking.
 struct TrackingResult {
   DetectionResult detection;
-  /// The detections in the world frame, as tracked: detection.people, then detection.partial.
+  /// The detections in the world frame, as tracked: detection.people, then detection.partial,
+  /// then (with track_rejected) detection.rejected.
   std::vector<TrackDetection> inputs;
   TrackerFrame tracks;
   std::vector<TrackerFrame> also;  ///< the extra trackers' results, same detections and probes

@@ -417,6 +417,10 @@ std::vector<SettingField> MakeFields() {
   v.push_back(Value(
       "tracker", "body-sigma",
       "sigma_b added to Eq. 7 [m]", [tr](Settings & s) -> auto& { return tr(s).body_sigma_m; }));
+  v.push_back(Negated(
+      "tracker", "no-low-confidence",
+      "do not give the candidates HOG rejected to the tracker's second matching stage (ByteTrack)",
+      [](Settings & s) -> auto& { return s.tracking.track_rejected; }));
   v.push_back(Value(
       "tracker", "body-offset",
       "a body's centre lies this far beyond its visible side, along the ray [m]",
@@ -435,6 +439,15 @@ std::vector<SettingField> MakeFields() {
         return tr(s).lost_after_s;
       }));
   v.push_back(Value(
+      "tracker", "reid-speed",
+      "a hidden person walks at most this fast: how far from an occluded or lost track a new one "
+      "can be that person back [m/s]",
+      [tr](Settings & s) -> auto& { return tr(s).reid_speed_mps; }));
+  v.push_back(Value(
+      "tracker", "occluded-for-at-most",
+      "occluded and unseen this long: lost (its prediction has drifted) [s]",
+      [tr](Settings & s) -> auto& { return tr(s).occluded_max_s; }));
+  v.push_back(Value(
       "tracker", "delete-after",
       "others unseen this long: deleted [s]", [tr](Settings & s) -> auto& {
         return tr(s).delete_after_s;
@@ -448,6 +461,11 @@ std::vector<SettingField> MakeFields() {
       "tracker", "merge-distance",
       "two live tracks this close with similar colour are one person [m]; 0: off",
       [tr](Settings & s) -> auto& { return tr(s).merge_distance_m; }));
+  v.push_back(Value(
+      "tracker", "weak-separation",
+      "a weak (HOG-rejected or partial) detection this close to a confirmed one is part of that "
+      "person and left out [m]",
+      [tr](Settings & s) -> auto& { return tr(s).weak_separation_m; }));
   v.push_back(Value(
       "tracker", "alert-after",
       "target lost this long: search failed, alert [s]", [tr](Settings & s) -> auto& {

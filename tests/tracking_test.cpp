@@ -474,6 +474,117 @@ TEST(Tracker, PartialViewsKeepATrackButNeverStartOrRecoverOne) {
   EXPECT_EQ(target, 1);
 }
 
+TEST(Tracker, LowConfidenceDetectionsAreMatchedSecondToTracksLeftWithoutOne) {
+  // ByteTrack's two stages. A (red) and B (blue) walk side by side, confirmed. Then for 2 s HOG
+  // rejects A (low confidence only), B's confident detection is 0.15 m off its path and a
+  // low-confidence blue candidate lies on the path, nearer to B's prediction; a grey chair is a
+  // low-confidence candidate throughout.
+  Tracker tracker(TrackerConfig{});
+  auto det = [](Eigen::Vector2f at, ColorHistogram c, bool low) {
+    TrackDetection d;
+    d.position = at;
+    d.color = c;
+    d.rho_hog = low ? 0.0 : 0.7;
+    d.low_confidence = low;
+    return d;
+  };
+  int a = -1, b = -1;
+  for (int k = 0; k < 120; ++k) {
+    const float t = k / 30.0f;
+    const bool rejected = t >= 1.0f && t < 3.0f;
+    const Eigen::Vector2f pa(3.0f + 0.5f * t, 0.0f), pb(3.0f + 0.5f * t, 1.0f);
+    const Eigen::Vector2f off(0.0f, rejected ? 0.15f : 0.0f);
+    std::vector<TrackDetection> d = {det(pa, Solid(220, 30, 30), rejected),
+                                     det(pb + off, Solid(30, 30, 220), false),
+                                     det({6.0f, -1.5f}, Solid(128, 128, 128), true)};
+    if (rejected) d.push_back(det(pb, Solid(30, 30, 220), true));
+    const TrackerFrame f = tracker.Update(t, d, kNever, kAlways);
+    const auto ids = TrackIdsOf(f);
+    if (k == 10) a = ids.at(0), b = ids.at(1);
+    if (k <= 10) continue;
+    EXPECT_EQ(ids.count(0) ? ids.at(0) : -1, a) << "frame " << k << ": A kept by its weak views";
+    EXPECT_EQ(ids.count(1) ? ids.at(1) : -1, b) << "frame " << k << ": B takes its confident one";
+    EXPECT_EQ(ids.count(2), 0u) << "frame " << k << ": the chair starts nothing";
+    for (const auto& r : f.tracks) {
+      EXPECT_TRUE(r.id == a || r.id == b) << "frame " << k << ": track " << r.id;
+      EXPECT_EQ(r.state, TrackState::kConfirmed) << "frame " << k;
+    }
+  }
+}
+
+TEST(Tracker, AnOccludedTrackUnseenTooLongIsLost) {
+  // Walking, then behind something for 5 s (the probe always finds it hidden): occluded for 3 s,
+  // then lost — its prediction has drifted 3 m and is no gate to trust.
+  TrackerConfig c;
+  Tracker tracker(c);
+  for (int k = 0; k < 210; ++k) {
+    const float t = k / 30.0f;
+    std::vector<TrackDetection> d;
+    if (t < 1.0f) {
+      d.resize(1);
+      d[0].position = {3.0f + 1.0f * t, 0.0f};
+      d[0].color = Solid(220, 30, 30);
+      d[0].rho_hog = 0.7;
+    }
+    const TrackerFrame f = tracker.Update(t, d, kAlways, kAlways);
+    if (t < 1.0f) continue;
+    ASSERT_EQ(f.tracks.size(), 1u) << k;
+    const double unseen = t - (1.0 - 1.0 / 30.0);
+    if (unseen < c.occluded_max_s - 0.05) {
+      EXPECT_EQ(f.tracks[0].state, TrackState::kOccluded) << "frame " << k;
+    }
+    if (unseen > c.occluded_max_s + 0.05) {
+      EXPECT_EQ(f.tracks[0].state, TrackState::kLost) << "frame " << k;
+      EXPECT_TRUE(f.target_lost) << "frame " << k;
+    }
+  }
+}
+
+// Re-identification after an occlusion. A (red) and B (blue) walk side by side at 1 m/s and go
+// behind something at t = 1 s; A turns round behind it and comes out at t = 1.8 s walking back, 1 m
+// from where its coasting track predicts it, so out of that track's gate: a new track starts on A.
+// Once confirmed it is A out again (in reach of where A was last seen, in A's colours) and A's
+// track takes it over; B's track, as near but blue, does not. A green bystander is the target.
+std::map<int, int> ReidRun(const TrackerConfig& c, int* a_id, int* b_id) {
+  Tracker tracker(c);
+  auto det = [](Eigen::Vector2f at, ColorHistogram colour) {
+    TrackDetection d;
+    d.position = at;
+    d.color = colour;
+    d.rho_hog = 0.7;
+    return d;
+  };
+  std::map<int, int> red_ids;  // track id on A's detection → frames
+  for (int k = 0; k < 120; ++k) {
+    const float t = k / 30.0f;
+    const float ax = t < 1.2f ? 3.0f + t : 4.2f - (t - 1.2f);
+    std::vector<TrackDetection> d = {det({2.0f, -2.0f}, Solid(30, 200, 30))};
+    if (t < 1.0f || t >= 1.8f) d.push_back(det({ax, 0.0f}, Solid(220, 30, 30)));
+    if (t < 1.0f) d.push_back(det({3.0f + t, 0.8f}, Solid(30, 30, 220)));
+    const Tracker::Probe hidden = [t](const Eigen::Vector2f& p) {
+      return p.y() > 0.3f || p.x() > 4.2f || (t >= 1.0f && t < 1.8f);
+    };
+    const TrackerFrame f = tracker.Update(t, d, hidden, kAlways);
+    const auto ids = TrackIdsOf(f);
+    if (k == 20) *a_id = ids.at(1), *b_id = ids.at(2);
+    if (t >= 2.0f && d.size() > 1 && ids.count(1)) ++red_ids[ids.at(1)];
+  }
+  return red_ids;
+}
+
+TEST(Tracker, AnOccludedTrackTakesOverTheNewTrackOfItsPersonComingOutTurnedRound) {
+  TrackerConfig c;
+  int a = -1, b = -1;
+  const std::map<int, int> red = ReidRun(c, &a, &b);
+  EXPECT_NE(a, b);
+  EXPECT_EQ(red, (std::map<int, int>{{a, 60}}))
+      << "from t = 2 s on, A's detections go to A's track";
+  c.reid_speed_mps = 0.0f;  // reach 0.35 m: A came out 0.4 m from where it was last seen
+  const std::map<int, int> without = ReidRun(c, &a, &b);
+  EXPECT_EQ(without.count(a), 0u) << "without re-identification a new track keeps A (the case)";
+  EXPECT_EQ(without.count(b), 0u);
+}
+
 TEST(TrackerConfig, Validation) {
   TrackerConfig c;
   std::string error;
