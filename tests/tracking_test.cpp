@@ -210,6 +210,15 @@ ColorHistogram Solid(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
 const Tracker::Probe kNever = [](const Eigen::Vector2f&) { return false; };
 const Tracker::Probe kAlways = [](const Eigen::Vector2f&) { return true; };
 
+/// A detection at `at` in `colour` with HOG's ρ (NaN: none).
+TrackDetection Seen(Eigen::Vector2f at, ColorHistogram colour, double rho_hog = 0.7) {
+  TrackDetection d;
+  d.position = at;
+  d.color = colour;
+  d.rho_hog = rho_hog;
+  return d;
+}
+
 std::map<int, int> TrackIdsOf(const TrackerFrame& f) {  // detection index → track id
   std::map<int, int> m;
   for (const auto& r : f.tracks)
@@ -437,10 +446,7 @@ TEST(Tracker, PartialViewsKeepATrackButNeverStartOrRecoverOne) {
   // then leaves for 2 s and comes back partial; a stranger seen only partially stays untracked.
   Tracker tracker(TrackerConfig{});
   auto det = [](Eigen::Vector2f at, ColorHistogram c, bool partial) {
-    TrackDetection d;
-    d.position = at;
-    d.color = c;
-    d.rho_hog = partial ? std::numeric_limits<double>::quiet_NaN() : 0.7;
+    TrackDetection d = Seen(at, c, partial ? std::numeric_limits<double>::quiet_NaN() : 0.7);
     d.partial = partial;
     return d;
   };
@@ -481,10 +487,7 @@ TEST(Tracker, LowConfidenceDetectionsAreMatchedSecondToTracksLeftWithoutOne) {
   // low-confidence candidate throughout.
   Tracker tracker(TrackerConfig{});
   auto det = [](Eigen::Vector2f at, ColorHistogram c, bool low) {
-    TrackDetection d;
-    d.position = at;
-    d.color = c;
-    d.rho_hog = low ? 0.0 : 0.7;
+    TrackDetection d = Seen(at, c, low ? 0.0 : 0.7);
     d.low_confidence = low;
     return d;
   };
@@ -547,20 +550,13 @@ TEST(Tracker, AnOccludedTrackUnseenTooLongIsLost) {
 // track takes it over; B's track, as near but blue, does not. A green bystander is the target.
 std::map<int, int> ReidRun(const TrackerConfig& c, int* a_id, int* b_id) {
   Tracker tracker(c);
-  auto det = [](Eigen::Vector2f at, ColorHistogram colour) {
-    TrackDetection d;
-    d.position = at;
-    d.color = colour;
-    d.rho_hog = 0.7;
-    return d;
-  };
   std::map<int, int> red_ids;  // track id on A's detection → frames
   for (int k = 0; k < 120; ++k) {
     const float t = k / 30.0f;
     const float ax = t < 1.2f ? 3.0f + t : 4.2f - (t - 1.2f);
-    std::vector<TrackDetection> d = {det({2.0f, -2.0f}, Solid(30, 200, 30))};
-    if (t < 1.0f || t >= 1.8f) d.push_back(det({ax, 0.0f}, Solid(220, 30, 30)));
-    if (t < 1.0f) d.push_back(det({3.0f + t, 0.8f}, Solid(30, 30, 220)));
+    std::vector<TrackDetection> d = {Seen({2.0f, -2.0f}, Solid(30, 200, 30))};
+    if (t < 1.0f || t >= 1.8f) d.push_back(Seen({ax, 0.0f}, Solid(220, 30, 30)));
+    if (t < 1.0f) d.push_back(Seen({3.0f + t, 0.8f}, Solid(30, 30, 220)));
     const Tracker::Probe hidden = [t](const Eigen::Vector2f& p) {
       return p.y() > 0.3f || p.x() > 4.2f || (t >= 1.0f && t < 1.8f);
     };
