@@ -77,8 +77,16 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
   std::mt19937 rng(config.seed);
   std::uniform_int_distribution<int> pick(0, n - 1);
   Eigen::Vector3f best_centroid = Eigen::Vector3f::Zero();  // of the best hypothesis' inliers
+  bool best_floor_like = false;
 
-  for (int it = 0; it < config.ransac_iterations; ++it) {
+  // A floor has nothing under it: a hypothesis with more than a tenth of its inlier count lying
+  // well below it (2 bands) cuts through the room (a diagonal through floor, table top and sofa
+  // seat in a cluttered room outnumbers a floor seen as a strip at the image's bottom). Such a
+  // plane loses to any floor-like one; while none has been drawn, up to 10x the hypotheses are
+  // tried (a floor of a tenth of the points is drawn with p ~ 1e-3 per triple).
+  const long max_iterations = 10L * config.ransac_iterations;
+  for (long it = 0; it < max_iterations; ++it) {
+    if (it >= config.ransac_iterations && best_floor_like) break;
     const Eigen::Vector3f a = cloud[pick(rng)].getVector3fMap();
     const Eigen::Vector3f b = cloud[pick(rng)].getVector3fMap();
     const Eigen::Vector3f c = cloud[pick(rng)].getVector3fMap();
@@ -92,13 +100,16 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
     abcd << normal, -normal.dot(a);
     if (!GroundPlane::FromCoefficients(abcd, &plane)) continue;
     if (plane.Normal().dot(up) < 0) continue;  // floor below the camera, not a ceiling above it
-    std::size_t count = 0;
+    std::size_t count = 0, under = 0;
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
     for (const auto& p : cloud) {
       const Eigen::Vector3f q = p.getVector3fMap();
-      if (std::fabs(plane.HeightOf(q)) <= config.inlier_band_m) {
+      const float h = plane.HeightOf(q);
+      if (std::fabs(h) <= config.inlier_band_m) {
         ++count;
         sum += q;
+      } else if (h < -2.0f * config.inlier_band_m) {
+        ++under;
       }
     }
     if (int(count) < config.min_inliers) continue;
@@ -107,12 +118,16 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
     // plane crossing the floor (tilted through a floor–wall corner) does not pass for a floor
     // below the real one: the hypothesis' support must lie under the best plane while the best
     // plane's support does not lie under the hypothesis; otherwise more inliers win.
+    const bool floor_like = under * 10 <= count;
     bool better = !best.found;
-    if (best.found) {
+    if (best.found && floor_like != best_floor_like) {
+      better = floor_like;
+    } else if (best.found) {
       const bool this_under_best = best.plane.HeightOf(centroid) < -config.inlier_band_m;
       const bool best_under_this = plane.HeightOf(best_centroid) < -config.inlier_band_m;
       better = this_under_best != best_under_this ? this_under_best : count > best.inliers;
     }
+    if (better) best_floor_like = floor_like;
     if (better) {
       best.found = true;
       best.plane = plane;

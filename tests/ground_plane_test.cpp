@@ -52,6 +52,29 @@ TEST(Ground, PrefersTheFloorUnderALargeTableTop) {
   ExpectNear(est.plane, test::TrueFloor(s), 1.0f, 0.03f);
 }
 
+// A living room seen from sofa height: the floor shows as a strip near the camera and in gaps
+// between the furniture beyond, while a plane tilted 20° through the floor's far edge, the table
+// top and the seats behind gathers more points. The floor has nothing under it; the diagonal has
+// the far floor under it.
+TEST(Ground, AFloorSeenAsAStripBeatsADiagonalThroughTheClutter) {
+  Cloud cloud;
+  auto add = [&cloud](float x, float y, float z) {
+    PointT p;
+    p.x = x, p.y = y, p.z = z;
+    cloud.push_back(p);
+  };
+  const float floor_y = 0.6f, step = 0.06f, slope = std::tan(20.0f * float(M_PI) / 180.0f);
+  for (int i = 0; i * step <= 2.0f; ++i)  // floor: dense up to 2.6 m, every other row beyond
+    for (int j = 0; 1.5f + j * step <= 4.5f; ++j)
+      if (1.5f + j * step < 2.6f || j % 2 == 0) add(-1.0f + i * step, floor_y, 1.5f + j * step);
+  for (int i = 0; i * step <= 4.0f; ++i)  // the diagonal, twice the floor's points
+    for (int j = 0; 2.6f + j * step <= 4.5f; ++j)
+      add(-2.0f + i * step, floor_y - slope * j * step, 2.6f + j * step);
+  const GroundEstimate est = EstimateGroundRansac(cloud, GroundConfig{});
+  ASSERT_TRUE(est.found);
+  ExpectNear(est.plane, {0.0f, -1.0f, 0.0f, floor_y}, 1.0f, 0.03f);
+}
+
 TEST(Ground, NoFloorInViewIsNotFound) {
   SyntheticSceneConfig s;
   s.camera_pitch_deg = -30.0f;  // looking up at the wall: no floor in view
@@ -139,6 +162,25 @@ TEST(Ground, AutomaticPlaneMatchesPclsManualPlaneOnRealFrame) {
   ASSERT_TRUE(est.found);
   // PCL's test plane, picked by hand.
   ExpectNear(est.plane, {-0.0103586f, 0.997011f, 0.0765573f, -1.26614f}, 2.0f, 0.03f);
+}
+
+// uc3m's living room (real Kinect, camera at sofa height pitched up): floor pixels picked by eye
+// at the image's bottom lie on the automatic plane, and the person is her height above it.
+TEST(Ground, AutomaticPlaneIsTheFloorOfARealLivingRoom) {
+  PPTRACK_REQUIRE_DATA(path, "rgbd/uc3m-breast/frame_2013-10-05_15-46-05-027.pcd");
+  Frame f;
+  std::string error;
+  ASSERT_TRUE(LoadPcdFrame(path, CameraIntrinsics{}, &f, &error)) << error;
+  const Cloud cloud = VoxelGridFilter(*f.cloud, VoxelGridConfig{}).cloud;
+  const GroundEstimate est = EstimateGroundRansac(cloud, GroundConfig{});
+  ASSERT_TRUE(est.found);
+  for (const auto& [u, v] : {std::pair{300, 470}, {100, 470}, {190, 440}, {300, 420}}) {
+    const Eigen::Vector3f p = f.cloud->at(u, v).getVector3fMap();
+    ASSERT_TRUE(p.allFinite()) << u << "," << v;
+    EXPECT_LT(std::fabs(est.plane.HeightOf(p)), GroundConfig{}.inlier_band_m)
+        << "floor pixel " << u << "," << v << " at " << p.transpose() << "; plane "
+        << est.plane.coeffs.transpose();
+  }
 }
 
 }  // namespace
