@@ -22,6 +22,50 @@ bool CutByTopEdge(const Cloud& cloud, const PersonCandidate& p, const CameraIntr
   return false;
 }
 
+/// An occluder is at least this much nearer than what it hides [m] (a hand on a person's head is
+/// not; someone between the camera and the wall 2 m behind is).
+constexpr float kOccluderGapM = 0.5f;
+
+/// True when a nearer surface hides the candidate's head: along most of its outline's top (the
+/// highest of its top-eighth points in each image column) the organized cloud one voxel (+2 px)
+/// above is at least `gap_m` nearer. Its top is then the occluder's edge, not a head (a strip of
+/// wall seen between a person's arm and body, 2 m behind her, scored like her): HOG's score on
+/// its box is the occluder's.
+bool HeadHidden(const Frame& frame, const Cloud& voxels, const GroundPlane& ground,
+                const PersonCandidate& p, float leaf_m, float gap_m) {
+  const Cloud& full = *frame.cloud;
+  if (!full.isOrganized() || int(full.width) != frame.intrinsics.width ||
+      int(full.height) != frame.intrinsics.height)
+    return false;
+  const float head_floor = p.height_m - p.height_m / 8.0f;
+  struct Top {
+    int u;
+    float v;
+    Eigen::Vector3f point;
+  };
+  std::vector<Top> top;  // the highest head point of each image column
+  for (int i : p.indices) {
+    const Eigen::Vector3f q = voxels[i].getVector3fMap();
+    if (!(q.z() > 0.1f) || ground.HeightOf(q) < head_floor) continue;
+    const Eigen::Vector2f px = frame.intrinsics.Project(q);
+    const int u = int(std::lround(px.x()));
+    auto it = std::find_if(top.begin(), top.end(), [u](const Top& t) { return t.u == u; });
+    if (it == top.end())
+      top.push_back({u, px.y(), q});
+    else if (px.y() < it->v)
+      *it = {u, px.y(), q};
+  }
+  int hidden = 0;
+  for (const Top& t : top) {
+    const float z = t.point.z();
+    const int v = int(std::lround(t.v - (frame.intrinsics.fy * leaf_m / z + 2.0f)));
+    if (t.u < 0 || v < 0 || t.u >= int(full.width) || v >= int(full.height)) continue;
+    const float z_above = full.at(t.u, v).z;
+    if (std::isfinite(z_above) && z_above < z - gap_m) ++hidden;
+  }
+  return !top.empty() && 2 * hidden > int(top.size());
+}
+
 /// A partial view as a person: the part at least partial_min_height high of the whole cluster
 /// it came from (a person near the robot is often one cluster with the table they pass, which is
 /// lower; a wall cut by the image's top edge splits into head-like strips, but its cluster is
@@ -206,6 +250,10 @@ void PeopleDetector::Confirm(const Frame& frame, const std::vector<std::vector<i
         if (!TakePartial(frame, clusters, p, r)) r->rejected.push_back(std::move(p));
         continue;
       }
+    }
+    if (HeadHidden(frame, *r->filtered, *ground_, p, config_.voxel.leaf_size_m, kOccluderGapM)) {
+      r->rejected.push_back(std::move(p));
+      continue;
     }
     r->people.push_back(std::move(p));
   }

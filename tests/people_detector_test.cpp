@@ -4,6 +4,9 @@
 #include <pcl/common/io.h>
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "pipeline/bench/pcl_reference.hpp"
 #include "pipeline/io/pcd_source.hpp"
@@ -202,6 +205,47 @@ TEST(PeopleDetector, APersonTooNearToBeSeenWholeIsAPartialView) {
   ASSERT_TRUE(wall.ok) << wall.error;
   EXPECT_TRUE(wall.people.empty());
   EXPECT_TRUE(wall.partial.empty());
+}
+
+// uc3m's living room (22 real Kinect frames, a camera at sofa height pitched up, one woman
+// 1.52 m tall, ground truth from the sensor's user mask). The automatic plane used to be a
+// diagonal through table and seats (false people on the back wall in 8 frames, boxes ending at
+// her knees), and a strip of wall seen between her arm and body scored like her (frames 9, 11).
+TEST(PeopleDetector, RealLivingRoomHasOneWomanAndNoFalsePeople) {
+  PPTRACK_REQUIRE_DATA(dir, "rgbd/uc3m-breast");
+  std::ifstream gt_file(dir + "/gt.csv");
+  std::string line;
+  std::getline(gt_file, line);  // name,id,u,v,w,h,x,y,z,points
+  auto detector = Make(PipelineConfig{});
+  int frames = 0, found = 0;
+  std::vector<float> heights;
+  while (std::getline(gt_file, line)) {
+    std::istringstream row(line);
+    std::vector<std::string> f;
+    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    ASSERT_EQ(f.size(), 10u) << line;
+    const Eigen::Vector3f truth(std::stof(f[6]), std::stof(f[7]), std::stof(f[8]));
+    Frame frame;
+    std::string error;
+    ASSERT_TRUE(LoadPcdFrame(dir + "/frame_" + f[0] + ".pcd", CameraIntrinsics{}, &frame, &error))
+        << error;
+    const DetectionResult r = detector->Detect(frame);
+    ASSERT_TRUE(r.ok) << f[0] << ": " << r.error;
+    ++frames;
+    EXPECT_LE(r.people.size(), 1u) << f[0];
+    for (const auto& p : r.people) {
+      const Eigen::Vector3f d = p.centroid - truth;
+      EXPECT_LT(std::hypot(d.x(), d.z()), 0.3f) << f[0] << " at " << p.centroid.transpose();
+      heights.push_back(p.height_m);
+    }
+    found += !r.people.empty();
+  }
+  EXPECT_EQ(frames, 22);
+  // Measured: 17 (the five misses are her bent over, 1.2-1.3 m high, or HOG at -0.5 to -0.6).
+  EXPECT_GE(found, 16);
+  ASSERT_FALSE(heights.empty());
+  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+  EXPECT_NEAR(heights[heights.size() / 2], 1.52f, 0.10f);
 }
 
 TEST(PipelineConfig, DerivesFromVoxelAndValidates) {
