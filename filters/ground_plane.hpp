@@ -50,11 +50,13 @@ struct GroundEstimate {
   std::size_t inliers = 0;  ///< points within the band of `plane`
 };
 
-/// @brief Automatic ground: RANSAC over planes whose normal is within max_tilt_deg of camera_up;
-/// of those with at least min_inliers inliers the lowest wins — a hypothesis replaces the best one
-/// when its inliers lie more than one band below it while the best one's do not lie below the
-/// hypothesis (a floor under a table top), otherwise when it has more inliers; then two
-/// least-squares refits on the inliers.
+/// @brief Automatic ground: RANSAC over planes whose normal is within max_tilt_deg of camera_up,
+/// with at least min_inliers inliers. A floor has nothing under it: a hypothesis with more than a
+/// tenth of its inlier count two bands or more below it loses to any that has not, and while none
+/// has been drawn up to 10 × ransac_iterations are tried. Otherwise the lowest wins — a hypothesis
+/// replaces the best one when its inliers lie more than one band below it while the best one's
+/// do not lie below the hypothesis (a floor under a table top), else when it has more inliers;
+/// then two least-squares refits on the inliers.
 GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& config);
 
 /// @brief Per-frame update (what PCL's people app does): least-squares refit on the points within

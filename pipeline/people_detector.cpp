@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "people/euclidean_clustering.hpp"
 #include "pipeline/timing.hpp"
@@ -98,6 +99,36 @@ bool AsPartialPerson(const Cloud& cloud, const GroundPlane& ground, const Subclu
   return true;
 }
 
+/// What the automatic search tried, and what to give instead. The plane it would take with any
+/// tilt is named: a camera pitched steeply down sees its floor tilted that much (as a camera
+/// pitched up sees a wall ahead), which only the user can tell apart.
+std::string NoGroundError(const Cloud& cloud, const GroundConfig& config) {
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "no ground plane found: no plane within %g deg of the camera's up axis has %d "
+                "inliers (%g m band) and nothing under it, in %d-%d RANSAC hypotheses",
+                double(config.max_tilt_deg), config.min_inliers, double(config.inlier_band_m),
+                config.ransac_iterations, 10 * config.ransac_iterations);
+  std::string error = text;
+  GroundConfig any_tilt = config;
+  any_tilt.max_tilt_deg = 89.0f;
+  const GroundEstimate wide = config.max_tilt_deg < any_tilt.max_tilt_deg
+                                  ? EstimateGroundRansac(cloud, any_tilt)
+                                  : GroundEstimate{};
+  if (wide.found) {
+    const float tilt =
+        std::acos(std::clamp(wide.plane.Normal().dot(config.camera_up.normalized()), -1.0f, 1.0f)) *
+        180.0f / float(M_PI);
+    std::snprintf(
+        text, sizeof text,
+        "; allowing any tilt it finds a plane tilted %.0f deg, %.2f m from the camera: if "
+        "that is the floor (a camera pitched that much), give --ground-max-tilt %.0f",
+        double(tilt), double(wide.plane.coeffs[3]), double(std::ceil(tilt + 10.0f)));
+    error += text;
+  }
+  return error + "; or give the plane with --ground a,b,c,d";
+}
+
 }  // namespace
 
 std::unique_ptr<PeopleDetector> PeopleDetector::Create(const PipelineConfig& config,
@@ -175,8 +206,7 @@ bool PeopleDetector::RemoveGround(DetectionResult* r, std::vector<int>* above) {
   if (!ground_) {
     const GroundEstimate est = EstimateGroundRansac(cloud, config_.ground);
     if (!est.found) {
-      r->error = "no ground plane found (no roughly horizontal plane with " +
-                 std::to_string(config_.ground.min_inliers) + " inliers; give --ground a,b,c,d)";
+      r->error = NoGroundError(cloud, config_.ground);
       return false;
     }
     ground_ = anchor_ = est.plane;

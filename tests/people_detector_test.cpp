@@ -124,6 +124,32 @@ TEST(PeopleDetector, BuiltInSceneCandidatesWithoutHog) {
   }
 }
 
+// A camera pitched 46° down (at a desk) sees its floor tilted beyond the 30° prior: the error
+// says what was searched and names the tilt to allow, and that tilt finds the floor.
+TEST(PeopleDetector, AFloorBeyondTheTiltPriorIsNamedInTheError) {
+  auto s = DefaultSyntheticScene();
+  s.camera_pitch_deg = 46.0f;
+  s.camera_height_m = 1.4f;
+  const Frame frame = test::RenderFrame(s);
+  PipelineConfig cfg;
+  cfg.use_hog = false;
+  const DetectionResult r = Make(cfg)->Detect(frame);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("within 30 deg of the camera's up axis"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("tilted 46 deg"), std::string::npos) << r.error;
+  const std::string flag = "give --ground-max-tilt ";
+  const auto at = r.error.find(flag);
+  ASSERT_NE(at, std::string::npos) << r.error;
+  cfg.ground.max_tilt_deg = std::stof(r.error.substr(at + flag.size()));
+  EXPECT_GT(cfg.ground.max_tilt_deg, 50.0f);
+  EXPECT_LT(cfg.ground.max_tilt_deg, 60.0f);
+  const DetectionResult again = Make(cfg)->Detect(frame);
+  ASSERT_TRUE(again.ok) << again.error;
+  GroundPlane truth;
+  GroundPlane::FromCoefficients(test::TrueFloor(s), &truth);
+  EXPECT_LT(PlaneAngleDeg(again.ground, truth), 1.0f);
+}
+
 TEST(PeopleDetector, GroundIsCarriedFromFrameToFrame) {
   auto s = DefaultSyntheticScene();
   PipelineConfig cfg;
