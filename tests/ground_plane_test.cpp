@@ -152,27 +152,30 @@ TEST(Ground, FromCoefficientsOrientsAndRejectsBadPlanes) {
   EXPECT_FALSE(GroundPlane::FromCoefficients({0, NAN, 0, 1}, &p));
 }
 
+// The automatic plane of a real frame's voxels (the frame in *f).
+GroundEstimate RealFrameGround(const std::string& path, Frame* f) {
+  std::string error;
+  EXPECT_TRUE(LoadPcdFrame(path, CameraIntrinsics{}, f, &error)) << error;
+  if (!f->cloud) return {};
+  return EstimateGroundRansac(VoxelGridFilter(*f->cloud, VoxelGridConfig{}).cloud, GroundConfig{});
+}
+
 TEST(Ground, AutomaticPlaneMatchesPclsManualPlaneOnRealFrame) {
   PPTRACK_REQUIRE_DATA(path, "pcl/five_people.pcd");
   Frame f;
-  std::string error;
-  ASSERT_TRUE(LoadPcdFrame(path, CameraIntrinsics{}, &f, &error)) << error;
-  const Cloud cloud = VoxelGridFilter(*f.cloud, VoxelGridConfig{}).cloud;
-  const GroundEstimate est = EstimateGroundRansac(cloud, GroundConfig{});
+  const GroundEstimate est = RealFrameGround(path, &f);
   ASSERT_TRUE(est.found);
   // PCL's test plane, picked by hand.
   ExpectNear(est.plane, {-0.0103586f, 0.997011f, 0.0765573f, -1.26614f}, 2.0f, 0.03f);
 }
 
 // uc3m's living room (real Kinect, camera at sofa height pitched up): floor pixels picked by eye
-// at the image's bottom lie on the automatic plane, and the person is her height above it.
+// at the image's bottom lie on the automatic plane (the old rule's plane, carried to this frame,
+// missed them by 0.1-0.4 m).
 TEST(Ground, AutomaticPlaneIsTheFloorOfARealLivingRoom) {
   PPTRACK_REQUIRE_DATA(path, "rgbd/uc3m-breast/frame_2013-10-05_15-46-05-027.pcd");
   Frame f;
-  std::string error;
-  ASSERT_TRUE(LoadPcdFrame(path, CameraIntrinsics{}, &f, &error)) << error;
-  const Cloud cloud = VoxelGridFilter(*f.cloud, VoxelGridConfig{}).cloud;
-  const GroundEstimate est = EstimateGroundRansac(cloud, GroundConfig{});
+  const GroundEstimate est = RealFrameGround(path, &f);
   ASSERT_TRUE(est.found);
   for (const auto& [u, v] : {std::pair{300, 470}, {100, 470}, {190, 440}, {300, 420}}) {
     const Eigen::Vector3f p = f.cloud->at(u, v).getVector3fMap();
