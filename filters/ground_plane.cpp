@@ -84,8 +84,8 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
   // seat in a cluttered room outnumbers a floor seen as a strip at the image's bottom). Such a
   // plane loses to any floor-like one; while none has been drawn, up to 10x the hypotheses are
   // tried (a floor of a tenth of the points is drawn with p ~ 1e-3 per triple).
-  const long max_iterations = 10L * config.ransac_iterations;
-  for (long it = 0; it < max_iterations; ++it) {
+  const int max_iterations = config.MaxRansacIterations();
+  for (int it = 0; it < max_iterations; ++it) {
     if (it >= config.ransac_iterations && best_floor_like) break;
     const Eigen::Vector3f a = cloud[pick(rng)].getVector3fMap();
     const Eigen::Vector3f b = cloud[pick(rng)].getVector3fMap();

@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -31,8 +32,13 @@ struct GroundConfig {
   float inlier_band_m = 0.12f;  ///< |height| <= band is ground [m]; default 2 × voxel (PCL app)
   float max_tilt_deg = 30.0f;   ///< RANSAC prior: normal within this of camera_up [deg]
   int ransac_iterations = 400;  ///< plane hypotheses tried by the automatic estimate
-  int min_inliers = 300;        ///< fewer inliers: no plane / keep the previous; default 300
-  std::uint32_t seed = 42;      ///< RANSAC random seed (runs are reproducible)
+  /// @brief Hypotheses tried at most while none is floor-like (nothing under it): 10 × the
+  /// iterations, but no more than 10 000 beyond them (a search stays under a second).
+  int MaxRansacIterations() const {
+    return std::max(ransac_iterations, std::min(10 * ransac_iterations, 10000));
+  }
+  int min_inliers = 300;    ///< fewer inliers: no plane / keep the previous; default 300
+  std::uint32_t seed = 42;  ///< RANSAC random seed (runs are reproducible)
   Eigen::Vector3f camera_up{0.0f, -1.0f, 0.0f};  ///< "up" in the camera frame (y is down)
   /// A per-frame refit that leaves the anchor (the first estimate, or the user's plane) by more
   /// than this is refused and the previous plane kept: a robot's camera is mounted rigidly, and a

@@ -108,7 +108,7 @@ std::string NoGroundError(const Cloud& cloud, const GroundConfig& config) {
                 "no ground plane found: no plane within %g deg of the camera's up axis has %d "
                 "inliers (%g m band) and nothing under it, in %d-%d RANSAC hypotheses",
                 double(config.max_tilt_deg), config.min_inliers, double(config.inlier_band_m),
-                config.ransac_iterations, 10 * config.ransac_iterations);
+                config.ransac_iterations, config.MaxRansacIterations());
   std::string error = text;
   GroundConfig any_tilt = config;
   any_tilt.max_tilt_deg = 89.0f;
@@ -281,7 +281,8 @@ void PeopleDetector::Confirm(const Frame& frame, const std::vector<std::vector<i
         continue;
       }
     }
-    if (HeadHidden(frame, *r->filtered, *ground_, p, config_.voxel.leaf_size_m, kOccluderGapM)) {
+    if (r->hog_applied &&
+        HeadHidden(frame, *r->filtered, *ground_, p, config_.voxel.leaf_size_m, kOccluderGapM)) {
       r->rejected.push_back(std::move(p));
       continue;
     }

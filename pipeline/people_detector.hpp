@@ -22,8 +22,8 @@ struct DetectionResult {
   bool ground_refit = false;            ///< false: too few inliers, the previous plane was kept
   Cloud::Ptr filtered;                  ///< voxel cloud; candidates' indices point into it
   std::vector<PersonCandidate> people;  ///< confirmed (or all candidates when HOG is off)
-  /// Candidates the HOG stage rejected, and those whose head a nearer surface hides (their top
-  /// is the occluder's edge; HOG's score on their box is the occluder's).
+  /// Candidates the HOG stage rejected, and, when HOG is on, those whose head a nearer surface
+  /// hides (their top is the occluder's edge; HOG's score on their box is the occluder's).
   std::vector<PersonCandidate> rejected;
   /// People cut by the image's top edge (too near to be seen whole): lower than min_height, or
   /// rejected by HOG, which needs the whole body. Not confirmed; `partial` is set.
