@@ -238,9 +238,9 @@ std::vector<SettingField> MakeFields() {
       [det](Settings & s) -> auto& { return det(s).ground.max_tilt_deg; }));
   v.push_back(Value(
       "ground", "ground-iterations",
-      "RANSAC plane hypotheses of the automatic estimate", [det](Settings & s) -> auto& {
-        return det(s).ground.ransac_iterations;
-      }));
+      "RANSAC plane hypotheses of the automatic estimate (up to 10x, at most 10000 more, while "
+      "none has nothing under it)",
+      [det](Settings & s) -> auto& { return det(s).ground.ransac_iterations; }));
   v.push_back(Value(
       "ground", "ground-seed",
       "RANSAC seed", [det](Settings & s) -> auto& { return det(s).ground.seed; }));
