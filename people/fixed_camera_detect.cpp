@@ -1,6 +1,7 @@
 #include "people/fixed_camera_detect.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 #include <opencv2/video/background_segm.hpp>
@@ -62,12 +63,31 @@ std::vector<ImageBox> BlobDetector::Apply(const cv::Mat& frame) {
   return out;
 }
 
-HogPeopleDetector::HogPeopleDetector(double scale)
-    : scale_(scale), hog_(std::make_unique<cv::HOGDescriptor>()) {
+namespace {
+
+constexpr double kHogLevelStep = 1.05;  // detectMultiScale's scale0 here
+constexpr int kHogGroupHits = 2;        // its finalThreshold
+// OpenCV's peopledetect sample tightens each 64 × 128 window to its middle 80 % across and 80 %
+// down from 7 % below its top: the person inside the window's margin.
+constexpr double kTightX = 0.1, kTightY = 0.07, kTightSize = 0.8;
+
+}  // namespace
+
+HogPeopleDetector::HogPeopleDetector(double scale, double upscale)
+    : scale_(scale), upscale_(std::max(1.0, upscale)), hog_(std::make_unique<cv::HOGDescriptor>()) {
   hog_->setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  if (upscale_ > 1.0) {
+    hog_up_ = std::make_unique<cv::HOGDescriptor>();
+    hog_up_->setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+    hog_up_->nlevels = int(std::ceil(std::log(upscale_) / std::log(kHogLevelStep)));
+  }
 }
 
 HogPeopleDetector::~HogPeopleDetector() = default;
+
+double HogPeopleDetector::MinPersonHeight() const {
+  return kTightSize * hog_->winSize.height / upscale_ / scale_;
+}
 
 std::vector<ImageBox> HogPeopleDetector::Detect(const cv::Mat& frame) const {
   cv::Mat small;
@@ -77,13 +97,26 @@ std::vector<ImageBox> HogPeopleDetector::Detect(const cv::Mat& frame) const {
     small = frame;
   std::vector<cv::Rect> found;
   std::vector<double> weights;
-  hog_->detectMultiScale(small, found, weights, 0, cv::Size(8, 8), cv::Size(), 1.05, 2.0);
+  // Ungrouped hits (group threshold 0), grouped below with the upscaled pyramid's.
+  hog_->detectMultiScale(small, found, weights, 0, cv::Size(8, 8), cv::Size(), kHogLevelStep, 0);
+  if (hog_up_) {
+    cv::Mat big;
+    cv::resize(small, big, cv::Size(), upscale_, upscale_, cv::INTER_LINEAR);
+    std::vector<cv::Rect> up;
+    std::vector<double> up_weights;
+    hog_up_->detectMultiScale(big, up, up_weights, 0, cv::Size(8, 8), cv::Size(), kHogLevelStep, 0);
+    for (std::size_t i = 0; i < up.size(); ++i) {
+      found.emplace_back(cvRound(up[i].x / upscale_), cvRound(up[i].y / upscale_),
+                         cvRound(up[i].width / upscale_), cvRound(up[i].height / upscale_));
+      weights.push_back(up_weights[i]);
+    }
+  }
+  hog_->groupRectangles(found, weights, kHogGroupHits, 0.2);
   std::vector<ImageBox> out;
-  // The 64 × 128 window has a margin around the person; OpenCV's peopledetect sample tightens
-  // each box to its middle 80 % across and 80 % down from 7 % below its top: so here.
   for (const cv::Rect& r : found)
-    out.push_back({float((r.x + 0.1 * r.width) / scale_), float((r.y + 0.07 * r.height) / scale_),
-                   float(0.8 * r.width / scale_), float(0.8 * r.height / scale_)});
+    out.push_back({float((r.x + kTightX * r.width) / scale_),
+                   float((r.y + kTightY * r.height) / scale_), float(kTightSize * r.width / scale_),
+                   float(kTightSize * r.height / scale_)});
   return out;
 }
 

@@ -47,15 +47,24 @@ class BlobDetector {
 
 /// @brief OpenCV's HOG people detector (Dalal–Triggs, cv::HOGDescriptor's default linear SVM) on
 /// the frame scaled by `scale`, boxes in the frame's pixels.
+///
+/// OpenCV's detectMultiScale only shrinks the image, so nobody shorter than its 64 × 128 window
+/// (a person of about 100 px in it) is found. With `upscale` U > 1 the pyramid also goes up: the
+/// frame enlarged U times is searched at the levels 1.05^-i that cover the scales [1, U), i.e.
+/// windows of 128 / U to 128 px. The hits of both pyramids are grouped together as
+/// detectMultiScale groups its own (HOGDescriptor::groupRectangles, 2 hits, eps 0.2), so U = 1
+/// is exactly OpenCV's detector. The pyramid's area, and so its cost, grows about as U².
 class HogPeopleDetector {
  public:
-  explicit HogPeopleDetector(double scale = 1.0);
+  explicit HogPeopleDetector(double scale = 1.0, double upscale = 1.0);
   ~HogPeopleDetector();
   std::vector<ImageBox> Detect(const cv::Mat& frame) const;
+  /// @brief The shortest person (tight box) the pyramid reaches, in the frame's pixels.
+  double MinPersonHeight() const;
 
  private:
-  double scale_;
-  std::unique_ptr<cv::HOGDescriptor> hog_;
+  double scale_, upscale_;
+  std::unique_ptr<cv::HOGDescriptor> hog_, hog_up_;
 };
 
 }  // namespace pptrack

@@ -136,8 +136,11 @@ DetectionScore& DetectionScore::operator+=(const DetectionScore& o) {
   return *this;
 }
 
-DetectionScore ScoreDetections(const std::vector<ImageBox>& truth,
-                               const std::vector<ImageBox>& detected, double min_iou) {
+namespace {
+
+// Greedy one-to-one matching, the best IoU first: the detection matched to each truth (-1: none).
+std::vector<int> MatchDetections(const std::vector<ImageBox>& truth,
+                                 const std::vector<ImageBox>& detected, double min_iou) {
   struct Pair {
     double iou;
     std::size_t t, d;
@@ -149,15 +152,42 @@ DetectionScore ScoreDetections(const std::vector<ImageBox>& truth,
       if (iou >= min_iou) pairs.push_back({iou, t, d});
     }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
-  std::vector<bool> t_used(truth.size()), d_used(detected.size());
-  DetectionScore s;
+  std::vector<int> match(truth.size(), -1);
+  std::vector<bool> d_used(detected.size());
   for (const Pair& p : pairs) {
-    if (t_used[p.t] || d_used[p.d]) continue;
-    t_used[p.t] = d_used[p.d] = true;
-    ++s.true_positives;
+    if (match[p.t] >= 0 || d_used[p.d]) continue;
+    match[p.t] = int(p.d);
+    d_used[p.d] = true;
   }
+  return match;
+}
+
+}  // namespace
+
+DetectionScore ScoreDetections(const std::vector<ImageBox>& truth,
+                               const std::vector<ImageBox>& detected, double min_iou) {
+  const std::vector<int> match = MatchDetections(truth, detected, min_iou);
+  DetectionScore s;
+  s.true_positives = int(std::count_if(match.begin(), match.end(), [](int d) { return d >= 0; }));
   s.false_positives = int(detected.size()) - s.true_positives;
   s.false_negatives = int(truth.size()) - s.true_positives;
+  return s;
+}
+
+DetectionScore ScoreDetectionsByHeight(const std::vector<ImageBox>& truth,
+                                       const std::vector<ImageBox>& detected, float min_height,
+                                       float max_height, double min_iou) {
+  const std::vector<int> match = MatchDetections(truth, detected, min_iou);
+  auto in_band = [&](const ImageBox& b) { return b.height >= min_height && b.height < max_height; };
+  std::vector<bool> d_used(detected.size());
+  DetectionScore s;
+  for (std::size_t t = 0; t < truth.size(); ++t) {
+    if (match[t] >= 0) d_used[std::size_t(match[t])] = true;
+    if (!in_band(truth[t])) continue;
+    ++(match[t] >= 0 ? s.true_positives : s.false_negatives);
+  }
+  for (std::size_t d = 0; d < detected.size(); ++d)
+    if (!d_used[d] && in_band(detected[d])) ++s.false_positives;
   return s;
 }
 

@@ -63,6 +63,13 @@ struct DetectionScore {
 };
 DetectionScore ScoreDetections(const std::vector<ImageBox>& truth,
                                const std::vector<ImageBox>& detected, double min_iou = 0.5);
+/// @brief ScoreDetections for the people `min_height`..`max_height` px tall (Caltech's height
+/// ranges): all boxes are matched as there, then a truth outside the band and the detection
+/// matched to it are ignored, and an unmatched detection is false only when its height is in
+/// the band.
+DetectionScore ScoreDetectionsByHeight(const std::vector<ImageBox>& truth,
+                                       const std::vector<ImageBox>& detected, float min_height,
+                                       float max_height, double min_iou = 0.5);
 
 /// @brief The boxes of one Pascal VOC annotation file (`<object>` / `<bndbox>` with xmin, ymin,
 /// xmax, ymax) whose `<name>` is `label`; false + *error for an unreadable file or a box that

@@ -1136,6 +1136,8 @@ TEST_F(CliTest, FixedCamFindsBlobsWithMapPositionsAndRefusesBadCalibrations) {
   fails("fixedcam " + Path("nothing.avi"), "neither a directory of images nor a video file", 1);
   fails("fixedcam", "give a video file", 2);
   fails("fixedcam eval " + Path("nothing"), "cannot open", 1);
+  fails("fixedcam eval " + Path("nothing") + " --hog-upscale 0.5", "--hog-upscale", 2);
+  fails("fixedcam eval " + Path("nothing") + " --hog-scale 0", "--hog-scale", 2);
   // The surveillance processes: bad worlds and settings exit 2, no broker exits 1 in time.
   fails("fixedcam " + Path("cam.avi") + " --mqtt 127.0.0.1:1883", "--mqtt is for sim:surveil", 2);
   fails("fixedcam 'sim:surveil?seed=0'", "seed must be an integer 1..1000000", 2);

@@ -186,5 +186,59 @@ TEST(FixedCameraMot17, HogFindsAThirdOfThePedestriansMostlyRightly) {
   EXPECT_GE(s.recall(), 0.3);
 }
 
+// The same real frames at half size (960 × 540), where the pedestrians are 48–125 px tall,
+// most of them shorter than HOG's 128-px window: OpenCV's pyramid, which only shrinks the
+// frame, finds a sixth of those 60–128 px tall; enlarging it up to 2× finds more than twice as
+// many, as rightly. Measured on all 8 frames (`fixedcam eval --hog-scale 0.5 [--hog-upscale 2]`):
+// P 0.629 R 0.175 → P 0.731 R 0.391.
+TEST(FixedCameraMot17, AnUpscaledPyramidFindsTwiceThePeopleShorterThanTheWindow) {
+  PPTRACK_REQUIRE_DATA(gt, "fixedcam/MOT17-04/gt/gt.txt");
+  const std::string dir = gt.substr(0, gt.size() - std::string("/gt/gt.txt").size());
+  std::map<int, std::vector<ImageBox>> truth;
+  std::string error;
+  ASSERT_TRUE(ReadMotChallengeBoxes(gt, &truth, &error)) << error;
+  const HogPeopleDetector opencv(0.5, 1.0), upscaled(0.5, 2.0);
+  EXPECT_NEAR(upscaled.MinPersonHeight(), 2 * 0.8 * 128 / 2.0, 1e-9) << "in full-size pixels";
+  DetectionScore plain, up, plain_all, up_all;
+  for (int frame : {1, 8}) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "/img1/%06d.jpg", frame);
+    const cv::Mat img = cv::imread(dir + name);
+    ASSERT_FALSE(img.empty()) << dir << name;
+    // 60–128 px tall in the half-size frame HOG sees: 120–256 px in gt.txt's pixels.
+    const std::vector<ImageBox> a = opencv.Detect(img), b = upscaled.Detect(img);
+    plain += ScoreDetectionsByHeight(truth[frame], a, 120, 256);
+    up += ScoreDetectionsByHeight(truth[frame], b, 120, 256);
+    plain_all += ScoreDetections(truth[frame], a);
+    up_all += ScoreDetections(truth[frame], b);
+  }
+  std::printf(
+      "MOT17-04 frames 1, 8 at half size, people 60-128 px: P %.3f R %.3f -> P %.3f R %.3f\n",
+      plain.precision(), plain.recall(), up.precision(), up.recall());
+  EXPECT_GE(plain.true_positives + plain.false_negatives, 60) << "most people are in the band";
+  EXPECT_GT(plain.true_positives, 0);
+  EXPECT_GE(up.recall(), 2 * plain.recall());
+  EXPECT_GE(up.precision(), 0.6);
+  EXPECT_GE(up_all.true_positives, 2 * plain_all.true_positives) << "over all heights too";
+}
+
+// The height bands: a truth outside the band and the detection matched to it are ignored; an
+// unmatched detection counts against the band it is in.
+TEST(FixedCameraMot17, ScoresByHeightIgnoreTheOtherBand) {
+  const std::vector<ImageBox> truth = {{0, 0, 40, 100}, {100, 0, 80, 200}, {300, 0, 30, 90}};
+  const std::vector<ImageBox> found = {{2, 0, 40, 100},     // the short one
+                                       {100, 2, 80, 200},   // the tall one
+                                       {500, 0, 30, 80},    // nobody, short
+                                       {700, 0, 60, 150}};  // nobody, tall
+  const DetectionScore small = ScoreDetectionsByHeight(truth, found, 60, 128);
+  EXPECT_EQ(small.true_positives, 1);
+  EXPECT_EQ(small.false_negatives, 1);  // the one at x 300
+  EXPECT_EQ(small.false_positives, 1);  // the one at x 500
+  const DetectionScore tall = ScoreDetectionsByHeight(truth, found, 128, 1e9f);
+  EXPECT_EQ(tall.true_positives, 1);
+  EXPECT_EQ(tall.false_negatives, 0);
+  EXPECT_EQ(tall.false_positives, 1);  // the one at x 700
+}
+
 }  // namespace
 }  // namespace pptrack

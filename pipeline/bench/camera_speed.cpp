@@ -51,14 +51,16 @@ bool MeasureCameraSpeed(const std::string& video, int hog_frames, CameraSpeedFig
 }
 
 bool EvaluateFixedCamDetectors(const std::string& mot_dir, const BlobConfig& blob_config,
-                               double hog_scale, FixedCamEvalResult* result, std::string* error) {
+                               double hog_scale, double hog_upscale, FixedCamEvalResult* result,
+                               std::string* error) {
   std::map<int, std::vector<ImageBox>> truth;
   const std::filesystem::path root(mot_dir);
   if (!ReadMotChallengeBoxes((root / "gt" / "gt.txt").string(), &truth, error)) return false;
   auto seq = ImageSequence::Open((root / "img1").string(), GreyScaling{}, error);
   if (!seq) return false;
   BlobDetector blobs(blob_config);
-  HogPeopleDetector hog(hog_scale);
+  HogPeopleDetector hog(hog_scale, hog_upscale);
+  const float px = float(1.0 / hog_scale);  // one pixel of HOG's frame in the frame's
   FixedCamEvalResult& r = *result;
   r.frames = seq->size();
   for (std::size_t i = 0; i < seq->size(); ++i) {
@@ -71,8 +73,11 @@ bool EvaluateFixedCamDetectors(const std::string& mot_dir, const BlobConfig& blo
     r.blobs += ScoreDetections(t, blobs.Apply(bgr));
     r.blob_ms += MsSince(t0);
     t0 = std::chrono::steady_clock::now();
-    r.hog += ScoreDetections(t, hog.Detect(bgr));
+    const std::vector<ImageBox> found = hog.Detect(bgr);
     r.hog_ms += MsSince(t0);
+    r.hog += ScoreDetections(t, found);
+    r.hog_small += ScoreDetectionsByHeight(t, found, kSmallPersonPx * px, 128 * px);
+    r.hog_tall += ScoreDetectionsByHeight(t, found, 128 * px, 1e9f);
   }
   return true;
 }

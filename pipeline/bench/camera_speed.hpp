@@ -23,16 +23,22 @@ struct CameraSpeedFigures {
 bool MeasureCameraSpeed(const std::string& video, int hog_frames, CameraSpeedFigures* figures,
                         std::string* error);
 
-/// @brief MOG2 blobs and OpenCV's HOG people detector (on the frame scaled by `hog_scale`)
-/// scored against a MOT sequence's pedestrians (`mot_dir`/img1, `mot_dir`/gt/gt.txt) at IoU >= 0.5;
-/// times summed over the frames [ms] (`pptrack fixedcam eval`).
+/// @brief MOG2 blobs and OpenCV's HOG people detector (on the frame scaled by `hog_scale`, its
+/// pyramid up to `hog_upscale`: HogPeopleDetector) scored against a MOT sequence's pedestrians
+/// (`mot_dir`/img1, `mot_dir`/gt/gt.txt) at IoU >= 0.5; times summed over the frames [ms] (`pptrack
+/// fixedcam eval`).
+constexpr float kSmallPersonPx = 60;  ///< the shortest people HOG is asked to find (issue 24)
 struct FixedCamEvalResult {
   std::size_t frames = 0;
   int people = 0;
   DetectionScore blobs, hog;
+  /// HOG's score on the people under and over its 128-px window (kSmallPersonPx..128, 128.. px
+  /// tall in the frame HOG sees, i.e. scaled by `hog_scale`): ScoreDetectionsByHeight.
+  DetectionScore hog_small, hog_tall;
   double blob_ms = 0, hog_ms = 0;
 };
 bool EvaluateFixedCamDetectors(const std::string& mot_dir, const BlobConfig& blobs,
-                               double hog_scale, FixedCamEvalResult* result, std::string* error);
+                               double hog_scale, double hog_upscale, FixedCamEvalResult* result,
+                               std::string* error);
 
 }  // namespace pptrack

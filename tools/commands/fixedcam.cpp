@@ -32,7 +32,7 @@ namespace {
 struct FixedCamArgs {
   std::string source, calib, camera, out = "out/fixedcam";
   int frames = 0;  // 0: all
-  double hog_scale = 1.0;
+  double hog_scale = 1.0, hog_upscale = 1.0;
   BlobConfig blobs;
   std::string mqtt;  // sim:surveil: publish the sightings on this broker
   double pace = 1.0, start_at = 0;
@@ -109,7 +109,8 @@ int RunFixedCam(const FixedCamArgs& a) {
 int RunFixedCamEval(const FixedCamArgs& a) {
   std::string error;
   FixedCamEvalResult r;
-  if (!EvaluateFixedCamDetectors(a.source, a.blobs, a.hog_scale, &r, &error)) {
+  cv::setNumThreads(1);  // ms per frame on one core, as every figure of pptrack's
+  if (!EvaluateFixedCamDetectors(a.source, a.blobs, a.hog_scale, a.hog_upscale, &r, &error)) {
     std::cerr << "pptrack fixedcam eval: " << error << "\n";
     return 1;
   }
@@ -126,7 +127,16 @@ int RunFixedCamEval(const FixedCamArgs& a) {
   std::printf("%-26s %9.3f %7.3f %5d %5d %5d %10.1f\n", "OpenCV HOG people detector",
               sh.precision(), sh.recall(), sh.true_positives, sh.false_positives,
               sh.false_negatives, hog_ms / n);
-  std::printf("(IoU >= 0.5, one to one; the background model starts at the first frame)\n");
+  for (const auto& [label, sc] : {std::pair{"  people 60-128 px tall", r.hog_small},
+                                  std::pair{"  people >= 128 px tall", r.hog_tall}})
+    std::printf("%-26s %9.3f %7.3f %5d %5d %5d\n", label, sc.precision(), sc.recall(),
+                sc.true_positives, sc.false_positives, sc.false_negatives);
+  std::printf(
+      "(IoU >= 0.5, one to one; the background model starts at the first frame. HOG on the "
+      "frame scaled by %.2f, its pyramid up to %.2fx: people from %.0f px tall; heights in the "
+      "pixels of the scaled frame; one core)\n",
+      a.hog_scale, a.hog_upscale,
+      a.hog_scale * HogPeopleDetector(a.hog_scale, a.hog_upscale).MinPersonHeight());
   return 0;
 }
 
@@ -156,6 +166,12 @@ void AddFixedCamCommand(CLI::App* app, int* exit_code) {
       "eval", "Precision / recall of the blobs and of OpenCV's HOG against MOT ground truth");
   eval->add_option("mot_dir", args->source, "a MOT sequence (img1/, gt/gt.txt)")->required();
   eval->add_option("--hog-scale", args->hog_scale, "HOG on the frame scaled by this")
+      ->check(CLI::Range(0.05, 4.0))
+      ->capture_default_str();
+  eval->add_option("--hog-upscale", args->hog_upscale,
+                   "HOG's pyramid also enlarges the frame up to this: people down to 100/U px "
+                   "tall (1: OpenCV's detectMultiScale, which only shrinks it)")
+      ->check(CLI::Range(1.0, 4.0))
       ->capture_default_str();
   eval->callback([args, exit_code] { *exit_code = RunFixedCamEval(*args); });
   cmd->callback([cmd, args, exit_code] {
