@@ -32,7 +32,8 @@ endif()
 # Only the PCL modules pptrack really uses, so that VTK & co. are not dragged into every target.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters sample_consensus search kdtree segmentation people
   visualization)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect video videoio calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect video videoio calib3d
+  tracking)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -1,5 +1,6 @@
 // Image sequences as real sets lay them out: images in DIR/, DIR/img/ or DIR/img1/ (MOT), and
-// ground truth whose NaN rows mean "not visible" and whose file may end in a blank line.
+// ground truth whose NaN rows mean "not visible" and whose file may end in a blank line; VOT's
+// groundtruth.txt with polygons, on its birds sequence.
 #include "pipeline/io/image_sequence.hpp"
 
 #include <gtest/gtest.h>
@@ -7,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+
+#include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
 
@@ -65,6 +68,52 @@ TEST_F(ImageSequenceTest, NanRowsAreFramesWithoutTheTargetAndATrailingBlankLineI
   EXPECT_FALSE(Open(&error));
   EXPECT_NE(error.find("groundtruth_rect.txt:2: a blank line between boxes"), std::string::npos)
       << error;
+}
+
+// VOT's groundtruth.txt: 8 numbers, the corners of a polygon, read as their bounding box; 4 are
+// a box as in OTB's file; 8 NaN: not visible; any other count names the line.
+TEST_F(ImageSequenceTest, VotPolygonsAreReadAsTheirBoundingBoxes) {
+  Frames("img", 3);
+  std::ofstream(dir_ / "groundtruth.txt")
+      << "10,50,12,20,40,22,38,52\n1,2,3,4\nnan,nan,nan,nan,nan,nan,nan,nan\n";
+  std::string error;
+  auto seq = Open(&error);
+  ASSERT_TRUE(seq) << error;
+  ASSERT_EQ(seq->truth().size(), 3u);
+  const ImageBox& b = seq->truth()[0];  // a slightly rotated quadrilateral
+  EXPECT_FLOAT_EQ(b.x, 10);
+  EXPECT_FLOAT_EQ(b.y, 20);
+  EXPECT_FLOAT_EQ(b.width, 30);
+  EXPECT_FLOAT_EQ(b.height, 32);
+  EXPECT_FLOAT_EQ(seq->truth()[1].width, 3);
+  EXPECT_TRUE(seq->truth()[2].empty());
+  std::ofstream(dir_ / "groundtruth.txt") << "1,2,3,4\n1,2,3,4,5,6\n1,2,3,4\n";
+  EXPECT_FALSE(Open(&error));
+  EXPECT_NE(error.find("groundtruth.txt:2: expected x,y,w,h (4 numbers) or a VOT polygon"),
+            std::string::npos)
+      << error;
+  // OTB's file wins when both are there.
+  Truth("5,6,7,8\n5,6,7,8\n5,6,7,8\n");
+  seq = Open(&error);
+  ASSERT_TRUE(seq) << error;
+  EXPECT_FLOAT_EQ(seq->truth()[0].x, 5);
+}
+
+// The real VOT-TIR "birds": 270 frames, one polygon each; the first is the box the trackers
+// start from (corners 337.6477,289.8474 … 381.9343,130.8871).
+TEST(ImageSequenceVot, BirdsHasOneBoxPerFrame) {
+  PPTRACK_REQUIRE_DATA(gt, "thermal/vot-tir-birds/groundtruth.txt");
+  std::string error;
+  auto seq = ImageSequence::Open(fs::path(gt).parent_path().string(), GreyScaling{}, &error);
+  ASSERT_TRUE(seq) << error;
+  ASSERT_EQ(seq->size(), 270u);
+  ASSERT_EQ(seq->truth().size(), 270u);
+  const ImageBox& b = seq->truth()[0];
+  EXPECT_NEAR(b.x, 337.6477, 1e-3);
+  EXPECT_NEAR(b.y, 130.8871, 1e-3);
+  EXPECT_NEAR(b.width, 381.9343 - 337.6477, 1e-3);
+  EXPECT_NEAR(b.height, 289.8474 - 130.8871, 1e-3);
+  for (const ImageBox& t : seq->truth()) EXPECT_FALSE(t.empty());
 }
 
 }  // namespace

@@ -10,4 +10,4 @@ add_library(pptrack_bench STATIC scenario_trial.cpp follow_trial.cpp map_bench.c
   render_bench.cpp detect_bench.cpp)
 target_link_libraries(pptrack_bench PUBLIC pptrack_run pptrack_report pptrack_pcl_reference pptrack_surveil pptrack_sim
   pptrack_io
-  PRIVATE opencv_imgproc opencv_video)
+  PRIVATE opencv_imgproc opencv_video opencv_tracking)

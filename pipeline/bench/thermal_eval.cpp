@@ -10,6 +10,7 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/tracking.hpp>
 #include <sstream>
 
 #include "pipeline/files.hpp"
@@ -59,7 +60,71 @@ std::vector<Candidate> Candidates() {
                          [t](const cv::Mat& f) { return t->Track(f); });
                    }});
     }
+  // OpenCV's discriminative correlation-filter trackers (the contrib tracking module), default
+  // parameters, on the grey frame as BGR (CSRT needs three channels; the conversion is in their
+  // time); a frame they report no target in keeps the last box.
+  auto contrib = [](std::function<cv::Ptr<cv::Tracker>()> create) {
+    return [create](const cv::Mat& g, const ImageBox& b) {
+      cv::Ptr<cv::Tracker> t = create();
+      auto box = std::make_shared<ImageBox>(b);
+      cv::Mat bgr;
+      cv::cvtColor(g, bgr, cv::COLOR_GRAY2BGR);
+      t->init(bgr, cv::Rect(int(std::lround(b.x)), int(std::lround(b.y)), int(std::lround(b.width)),
+                            int(std::lround(b.height))));
+      return std::function<ImageBox(const cv::Mat&)>([t, box](const cv::Mat& f) {
+        cv::Mat colour;
+        cv::cvtColor(f, colour, cv::COLOR_GRAY2BGR);
+        cv::Rect r;
+        if (t->update(colour, r)) *box = {float(r.x), float(r.y), float(r.width), float(r.height)};
+        return *box;
+      });
+    };
+  };
+  c.push_back({"OpenCV CSRT", contrib([] { return cv::TrackerCSRT::create(); })});
+  c.push_back({"OpenCV KCF", contrib([] { return cv::TrackerKCF::create(); })});
   return c;
+}
+
+// Every candidate over the sequences (frames[k][0] and truths[k][0] start it): Eq. (31)'s mean
+// error and the IoU >= 0.5 share over the frames after the first whose truth is not empty, the
+// frames with an error over 30 px, the median over `repeats` of the mean time per frame.
+std::vector<ThermalTrackerFigures> Compare(const std::vector<const std::vector<cv::Mat>*>& frames,
+                                           const std::vector<const std::vector<ImageBox>*>& truths,
+                                           int repeats) {
+  std::vector<ThermalTrackerFigures> out;
+  for (const Candidate& candidate : Candidates()) {
+    double error = 0;
+    int far = 0, success = 0, scored = 0;
+    std::vector<double> times;  // per repeat: ms per frame over all sequences
+    for (int rep = 0; rep < repeats; ++rep) {
+      double total_ms = 0;
+      int n = 0;
+      for (std::size_t q = 0; q < frames.size(); ++q) {
+        const std::vector<cv::Mat>& f = *frames[q];
+        const std::vector<ImageBox>& truth = *truths[q];
+        auto track = candidate.make(f[0], truth[0]);
+        for (std::size_t k = 1; k < f.size(); ++k) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const ImageBox b = track(f[k]);
+          total_ms += MsSince(t0);
+          ++n;
+          if (rep > 0 || k >= truth.size() || truth[k].empty()) continue;
+          const double e = BoxError(truth[k], b);
+          error += e, far += e > 30, ++scored;
+          success += IntersectionOverUnion(truth[k], b) >= 0.5;
+        }
+      }
+      times.push_back(total_ms / std::max(1, n));
+    }
+    ThermalTrackerFigures r;
+    r.name = candidate.name;
+    r.mae_px = error / std::max(1, scored);
+    r.success = double(success) / std::max(1, scored);
+    r.ms_per_frame = Median(times);
+    r.far_frames = far;
+    out.push_back(r);
+  }
+  return out;
 }
 
 }  // namespace
@@ -160,39 +225,27 @@ bool RunThermalDetectors(ImageSequence& seq, const ThermalDetectOptions& o,
 std::vector<ThermalTrackerFigures> CompareThermalTrackers(ThermalCondition condition, int seeds,
                                                           int frames, int repeats,
                                                           std::string* sequence) {
-  const std::vector<Candidate> candidates = Candidates();
   std::vector<ThermalSequence> seqs;
   for (int seed = 1; seed <= seeds; ++seed)
     seqs.push_back(MakeThermalSequence(condition, std::uint64_t(seed), frames));
   *sequence = seqs[0].name;
-  std::vector<ThermalTrackerFigures> out;
-  for (std::size_t c = 0; c < candidates.size(); ++c) {
-    double mae = 0;
-    int far = 0;
-    std::vector<double> times;  // per repeat: ms per frame over all seeds
-    for (int rep = 0; rep < repeats; ++rep) {
-      double total_ms = 0;
-      int n = 0;
-      for (const ThermalSequence& s : seqs) {
-        auto track = candidates[c].make(s.frames[0], s.truth[0]);
-        for (std::size_t k = 1; k < s.frames.size(); ++k) {
-          const auto t0 = std::chrono::steady_clock::now();
-          const ImageBox b = track(s.frames[k]);
-          total_ms += MsSince(t0);
-          ++n;
-          if (rep == 0) {
-            const double e = BoxError(s.truth[k], b);
-            mae += e;
-            far += e > 30;
-          }
-        }
-      }
-      times.push_back(total_ms / n);
-    }
-    const double all = double(seqs.size() * (seqs[0].frames.size() - 1));
-    out.push_back({candidates[c].name, mae / all, Median(times), far});
+  std::vector<const std::vector<cv::Mat>*> f;
+  std::vector<const std::vector<ImageBox>*> t;
+  for (const ThermalSequence& s : seqs) f.push_back(&s.frames), t.push_back(&s.truth);
+  return Compare(f, t, repeats);
+}
+
+bool CompareThermalTrackers(ImageSequence& seq, int repeats,
+                            std::vector<ThermalTrackerFigures>* rows, std::string* error) {
+  if (seq.truth().empty() || seq.truth()[0].empty()) {
+    *error = "no ground truth with the target in the first frame to start the trackers from";
+    return false;
   }
-  return out;
+  std::vector<cv::Mat> frames(seq.size());
+  for (std::size_t i = 0; i < seq.size(); ++i)
+    if (!seq.Read(i, &frames[i], error)) return false;
+  *rows = Compare({&frames}, {&seq.truth()}, repeats);
+  return true;
 }
 
 std::vector<PoseTableRow> PoseDistanceTable(const PoseModel& model,

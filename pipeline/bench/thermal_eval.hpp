@@ -51,21 +51,29 @@ bool RunThermalDetectors(ImageSequence& seq, const ThermalDetectOptions& options
                          const std::string& csv_path, const std::string& strip_path,
                          ThermalDetectResult* result, std::string* error);
 
-/// @brief One tracker of `pptrack bench thermal` on one condition: Eq. (31) error against the
-/// truth (mean over the seeds' frames), frames with an error over 30 px, median time per frame.
+/// @brief One tracker of `pptrack bench thermal` on one condition or sequence: Eq. (31) error
+/// against the truth (mean over the frames after the first where the target is visible), the
+/// share of those with IoU >= 0.5 (success), frames with an error over 30 px, median time per
+/// frame.
 struct ThermalTrackerFigures {
   std::string name;  ///< pptrack's mean shift or OpenCV's cv::meanShift / cv::CamShift, with
-                     ///< the multi- or the single-feature histogram
-  double mae_px = 0, ms_per_frame = 0;
+                     ///< the multi- or the single-feature histogram, or OpenCV's CSRT / KCF
+  double mae_px = 0, success = 0, ms_per_frame = 0;
   int far_frames = 0;
 };
 
-/// @brief pptrack's thermal tracker beside OpenCV's cv::meanShift and cv::CamShift on the same
-/// synthetic frames of `condition` (seeds 1..`seeds`, `frames` each), `repeats` timing repeats;
-/// pptrack multi-feature first.
+/// @brief pptrack's thermal tracker beside OpenCV's cv::meanShift and cv::CamShift (on the same
+/// feature bins) and OpenCV's CSRT and KCF, on the same synthetic frames of `condition` (seeds
+/// 1..`seeds`, `frames` each), `repeats` timing repeats; pptrack multi-feature first.
 std::vector<ThermalTrackerFigures> CompareThermalTrackers(ThermalCondition condition, int seeds,
                                                           int frames, int repeats,
                                                           std::string* sequence);
+
+/// @brief The same trackers on a real sequence, started from its first ground-truth box (every
+/// frame is read into memory first); false + *error when it has no such box or a frame cannot
+/// be read.
+bool CompareThermalTrackers(ImageSequence& seq, int repeats,
+                            std::vector<ThermalTrackerFigures>* rows, std::string* error);
 
 /// @brief One row of the paper's Table 2: the mean Mahalanobis distance (Eq. 24) of the test
 /// images of one pose to each of the model's poses, how many there are, how many were named

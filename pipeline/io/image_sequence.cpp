@@ -32,25 +32,32 @@ bool ReadGroundTruthRects(const std::string& path, std::vector<ImageBox>* boxes,
     }
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream ss(line);
-    std::string t[4], rest;
-    double v[4];
-    int nans = 0;
-    bool numbers = bool(ss >> t[0] >> t[1] >> t[2] >> t[3]) && !(ss >> rest);
-    for (int k = 0; numbers && k < 4; ++k) {
+    std::vector<double> v;
+    bool numbers = true;
+    for (std::string t; numbers && ss >> t;) {
       char* end = nullptr;
-      v[k] = std::strtod(t[k].c_str(), &end);
-      numbers = *end == '\0' && (std::isnan(v[k]) || std::fabs(v[k]) < 1e6);
-      nans += std::isnan(v[k]);
+      v.push_back(std::strtod(t.c_str(), &end));
+      numbers = *end == '\0' && (std::isnan(v.back()) || std::fabs(v.back()) < 1e6);
     }
-    if (!numbers || (nans != 0 && nans != 4)) {
-      *error = LineError(path, line_no, "expected x,y,w,h (4 numbers, or 4 NaN: not visible)");
+    const auto nans = std::count_if(v.begin(), v.end(), [](double x) { return std::isnan(x); });
+    if (!numbers || (v.size() != 4 && v.size() != 8) || (nans != 0 && nans != long(v.size()))) {
+      *error = LineError(path, line_no,
+                         "expected x,y,w,h (4 numbers) or a VOT polygon x1,y1,...,x4,y4 (8), or "
+                         "as many NaN: not visible");
       return false;
     }
-    // NaN,NaN,NaN,NaN: the target is not visible in this frame (an empty box).
-    if (nans == 4)
+    if (nans != 0) {  // the target is not visible in this frame (an empty box)
       boxes->push_back(ImageBox{});
-    else
+    } else if (v.size() == 4) {
       boxes->push_back({float(v[0]), float(v[1]), float(v[2]), float(v[3])});
+    } else {  // VOT: the polygon's axis-aligned bounding box
+      double x0 = v[0], x1 = v[0], y0 = v[1], y1 = v[1];
+      for (int k = 2; k < 8; k += 2) {
+        x0 = std::min(x0, v[k]), x1 = std::max(x1, v[k]);
+        y0 = std::min(y0, v[k + 1]), y1 = std::max(y1, v[k + 1]);
+      }
+      boxes->push_back({float(x0), float(y0), float(x1 - x0), float(y1 - y0)});
+    }
     return true;
   };
   return ReadLines(path, box, error);
@@ -151,7 +158,9 @@ std::unique_ptr<ImageSequence> ImageSequence::Open(const std::string& dir,
     *error = images.string() + ": no PNG, JPEG or BMP images";
     return nullptr;
   }
-  const fs::path gt = fs::path(dir) / "groundtruth_rect.txt";
+  // OTB's groundtruth_rect.txt (x,y,w,h), else VOT's groundtruth.txt (polygons or x,y,w,h).
+  fs::path gt = fs::path(dir) / "groundtruth_rect.txt";
+  if (!fs::exists(gt, ec)) gt = fs::path(dir) / "groundtruth.txt";
   if (fs::exists(gt, ec)) {
     if (!ReadGroundTruthRects(gt.string(), &s->truth_, error)) return nullptr;
     if (s->truth_.size() != s->files_.size()) {

@@ -1,8 +1,9 @@
 #pragma once
 /// @file Image sequences for the image-space branches (thermal): a directory of PNG / JPEG / BMP
 /// frames in name order — or its `img/` folder, the tracking benchmarks' layout — with
-/// `groundtruth_rect.txt` (one `x,y,w,h` line per frame, comma- or whitespace-separated) when
-/// there is one; or a video file (anything cv::VideoCapture decodes).
+/// `groundtruth_rect.txt` (OTB: one `x,y,w,h` line per frame, comma- or whitespace-separated)
+/// or `groundtruth.txt` (VOT: the same or one polygon x1,y1,…,x4,y4 per line, read as its
+/// bounding box) when there is one; or a video file (anything cv::VideoCapture decodes).
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -26,8 +27,9 @@ struct GreyScaling {
   std::optional<double> low, high;
 };
 
-/// @brief Reads `groundtruth_rect.txt`: one box a line, 4 numbers, commas or white space; false
-/// + *error naming the line otherwise.
+/// @brief Reads `groundtruth_rect.txt` / VOT's `groundtruth.txt`: one box a line, 4 numbers
+/// (x,y,w,h) or 8 (a VOT polygon: its corners' bounding box), commas or white space, all NaN for
+/// a frame without the target; false + *error naming the line otherwise.
 bool ReadGroundTruthRects(const std::string& path, std::vector<ImageBox>* boxes,
                           std::string* error);
 

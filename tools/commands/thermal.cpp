@@ -199,7 +199,8 @@ int RunEval(const ThermalArgs& a) {
     return 2;
   }
   auto seq = ImageSequence::Open(a.seq, scaling, &error);
-  if (seq && seq->truth().empty()) error = a.seq + ": no groundtruth_rect.txt to evaluate against";
+  if (seq && seq->truth().empty())
+    error = a.seq + ": no groundtruth_rect.txt (OTB) or groundtruth.txt (VOT) to evaluate against";
   if (seq && !seq->truth().empty() && seq->truth()[0].empty())
     error = a.seq + ": the target is not visible in the first frame (a NaN row), where the " +
             "trackers start from its box";
