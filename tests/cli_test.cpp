@@ -1049,6 +1049,11 @@ TEST_F(CliTest, ThermalPosesAndDetectionAndTheirBadInputs) {
   EXPECT_NE(r.out.find("not scored"), std::string::npos) << r.out;
   // Two people apart in frames 1 and 3; in frame 2 they cross (one region or two).
   EXPECT_GE(CountLines(FileText(Path("det/detections.csv")), ",warm,"), 5);
+  // The sequence's own ground truth marks the target only: its recall, no precision.
+  r = Pptrack("thermal detect " + Path("s3") + " --detector warm --out " + Path("det2"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("the target in 3 frames of its ground truth"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("warm              -"), std::string::npos) << r.out;
 
   auto fails = [&](const std::string& cmd, const std::string& message, int code) {
     const RunResult b = Pptrack(cmd);

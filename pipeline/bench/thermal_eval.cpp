@@ -182,6 +182,8 @@ bool RunThermalDetectors(ImageSequence& seq, const ThermalDetectOptions& o,
     if (scored && !ReadVocBoxes((fs::path(o.annotations_dir) / (stem + ".xml")).string(), "person",
                                 &truth, error))
       return false;
+    if (!scored && o.target_only && i < seq.truth().size() && !seq.truth()[i].empty())
+      truth = {seq.truth()[i]};
     r.truths += int(truth.size());
     if (o.warm) {
       const auto t0 = std::chrono::steady_clock::now();

@@ -29,13 +29,15 @@ std::vector<double> TrackErrors(const std::vector<ImageBox>& truth, const Tracke
 bool TrackWithEach(ImageSequence& seq, const std::vector<MeanShiftConfig>& configs,
                    const ImageBox& init, std::vector<TrackerRun>* runs, std::string* error);
 
-/// @brief Which detectors run, and where the annotations are (`annotations_dir`/<frame>.xml;
-/// empty: not scored).
+/// @brief Which detectors run, and where the annotations are (`annotations_dir`/<frame>.xml:
+/// every person annotated; else, with `target_only`, the sequence's own ground truth, one
+/// tracked target a frame: only its recall means anything; neither: not scored).
 struct ThermalDetectOptions {
   bool warm = true;
   WarmRegionConfig warm_config;
   CascadePeopleDetector* cascade = nullptr;  ///< null: the cascade does not run
   std::string annotations_dir;
+  bool target_only = false;
 };
 
 /// @brief Scores and times [ms, summed over the frames] of both detectors.

@@ -260,6 +260,8 @@ int RunDetect(const ThermalArgs& a) {
     std::cerr << "pptrack thermal detect: " << error << "\n";
     return 1;
   }
+  // A tracking sequence's ground truth (OTB / VOT) marks one target a frame, not everyone.
+  const bool target_only = !scored && !seq->truth().empty();
   std::string lock_error;
   const auto lock = OutputLock::Acquire(a.out, &lock_error);  // makes the folder; one run in it
   if (!lock) {
@@ -271,6 +273,7 @@ int RunDetect(const ThermalArgs& a) {
   options.warm_config = a.warm;
   options.cascade = cascade.get();
   if (scored) options.annotations_dir = notes.string();
+  options.target_only = target_only;
   ThermalDetectResult d;
   if (!RunThermalDetectors(*seq, options, (fs::path(a.out) / "detections.csv").string(),
                            (fs::path(a.out) / "strip.png").string(), &d, &error)) {
@@ -280,14 +283,21 @@ int RunDetect(const ThermalArgs& a) {
   const int truths = d.truths;
   const double n = double(seq->size());
   std::printf("thermal detect: %zu frames of %s%s\n", seq->size(), frames.string().c_str(),
-              scored ? (", " + std::to_string(truths) + " people in the annotations").c_str()
-                     : " (no annotations/: not scored)");
+              scored        ? (", " + std::to_string(truths) + " people in the annotations").c_str()
+              : target_only ? (", the target in " + std::to_string(truths) +
+                               " frames of its ground truth (other people are not annotated: "
+                               "recall only)")
+                                  .c_str()
+                            : " (no annotations/: not scored)");
   std::printf("%-9s %9s %7s %5s %5s %5s %10s\n", "detector", "precision", "recall", "TP", "FP",
               "FN", "ms/frame");
   auto row = [&](const char* name, const DetectionScore& s, double ms) {
     if (scored)
       std::printf("%-9s %9.3f %7.3f %5d %5d %5d %10.1f\n", name, s.precision(), s.recall(),
                   s.true_positives, s.false_positives, s.false_negatives, ms / n);
+    else if (target_only)
+      std::printf("%-9s %9s %7.3f %5d %5s %5d %10.1f\n", name, "-", s.recall(), s.true_positives,
+                  "-", s.false_negatives, ms / n);
     else
       std::printf("%-9s %9s %7s %5s %5d %5s %10.1f\n", name, "-", "-", "-", s.false_positives, "-",
                   ms / n);
