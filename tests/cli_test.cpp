@@ -1081,6 +1081,17 @@ TEST_F(CliTest, ThermalPosesAndDetectionAndTheirBadInputs) {
 TEST_F(CliTest, BenchThermalRefusesTooShortASequence) {
   // The comparison is tested in-process (bench_test, ThermalTrackers).
   EXPECT_EQ(Pptrack("bench thermal --frames 1").code, 2);
+  // A real sequence that is not there, or has no ground truth, is named before any run.
+  RunResult r = Pptrack("bench thermal " + Path("nothing"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("nothing: "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("S1 "), std::string::npos) << r.out;
+  fs::create_directories(dir_ / "bare" / "img");
+  cv::imwrite(Path("bare/img/00000001.png"), cv::Mat(24, 32, CV_8UC1, cv::Scalar(9)));
+  r = Pptrack("bench thermal " + Path("bare"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("no ground truth with the target in the first frame"), std::string::npos)
+      << r.out;
 }
 
 TEST_F(CliTest, FixedCamFindsBlobsWithMapPositionsAndRefusesBadCalibrations) {

@@ -23,11 +23,12 @@ struct CameraSpeedFigures {
 bool MeasureCameraSpeed(const std::string& video, int hog_frames, CameraSpeedFigures* figures,
                         std::string* error);
 
+constexpr float kSmallPersonPx = 60;  ///< the shortest people HOG is asked to find (issue 24)
+
 /// @brief MOG2 blobs and OpenCV's HOG people detector (on the frame scaled by `hog_scale`, its
 /// pyramid up to `hog_upscale`: HogPeopleDetector) scored against a MOT sequence's pedestrians
 /// (`mot_dir`/img1, `mot_dir`/gt/gt.txt) at IoU >= 0.5; times summed over the frames [ms] (`pptrack
 /// fixedcam eval`).
-constexpr float kSmallPersonPx = 60;  ///< the shortest people HOG is asked to find (issue 24)
 struct FixedCamEvalResult {
   std::size_t frames = 0;
   int people = 0;

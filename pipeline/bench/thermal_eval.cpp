@@ -69,8 +69,10 @@ std::vector<Candidate> Candidates() {
       auto box = std::make_shared<ImageBox>(b);
       cv::Mat bgr;
       cv::cvtColor(g, bgr, cv::COLOR_GRAY2BGR);
+      // The box clipped to the image: they throw on one that reaches out of it.
       t->init(bgr, cv::Rect(int(std::lround(b.x)), int(std::lround(b.y)), int(std::lround(b.width)),
-                            int(std::lround(b.height))));
+                            int(std::lround(b.height))) &
+                       cv::Rect(0, 0, g.cols, g.rows));
       return std::function<ImageBox(const cv::Mat&)>([t, box](const cv::Mat& f) {
         cv::Mat colour;
         cv::cvtColor(f, colour, cv::COLOR_GRAY2BGR);

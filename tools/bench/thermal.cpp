@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <opencv2/core/utility.hpp>
 #include <string>
 #include <vector>
@@ -36,6 +37,18 @@ int RunThermalBench(const ThermalBenchArgs& a) {
     std::cerr << "pptrack bench thermal: --seeds >= 1, --frames >= 2, --repeats >= 1\n";
     return 2;
   }
+  // The real sequences are opened first: a bad one is named before minutes of synthetic runs.
+  std::vector<std::unique_ptr<ImageSequence>> real;
+  for (const std::string& dir : a.sequences) {
+    std::string error;
+    real.push_back(ImageSequence::Open(dir, GreyScaling{}, &error));
+    if (real.back() && (real.back()->truth().empty() || real.back()->truth()[0].empty()))
+      error = "no ground truth with the target in the first frame", real.back().reset();
+    if (!real.back()) {
+      std::cerr << "pptrack bench thermal: " << dir << ": " << error << "\n";
+      return 1;
+    }
+  }
   cv::setNumThreads(1);  // CSRT and KCF would use both cores
   std::printf(
       "bench thermal: S1-S3 at 320x240, %d frames, seeds 1-%d, %zu real sequences; %d timing "
@@ -49,15 +62,14 @@ int RunThermalBench(const ThermalBenchArgs& a) {
     const auto rows = CompareThermalTrackers(cond, a.seeds, a.frames, a.repeats, &name);
     PrintRows(name, rows);
   }
-  for (const std::string& dir : a.sequences) {
+  for (std::size_t k = 0; k < real.size(); ++k) {
     std::string error;
     std::vector<ThermalTrackerFigures> rows;
-    auto seq = ImageSequence::Open(dir, GreyScaling{}, &error);
-    if (!seq || !CompareThermalTrackers(*seq, a.repeats, &rows, &error)) {
-      std::cerr << "pptrack bench thermal: " << dir << ": " << error << "\n";
+    if (!CompareThermalTrackers(*real[k], a.repeats, &rows, &error)) {
+      std::cerr << "pptrack bench thermal: " << a.sequences[k] << ": " << error << "\n";
       return 1;
     }
-    PrintRows(std::filesystem::path(dir).filename().string(), rows);
+    PrintRows(std::filesystem::path(a.sequences[k]).lexically_normal().filename().string(), rows);
   }
   std::printf(
       "(MAE: Eq. 31 against the truth, mean over the seeds' frames; success: share of them with "
