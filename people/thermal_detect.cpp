@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
@@ -162,21 +163,23 @@ std::vector<int> MatchDetections(const std::vector<ImageBox>& truth,
   return match;
 }
 
+bool InIgnored(const ImageBox& d, const std::vector<ImageBox>& ignore, double min_iou) {
+  return std::any_of(ignore.begin(), ignore.end(),
+                     [&](const ImageBox& g) { return IntersectionOverUnion(d, g) >= min_iou; });
+}
+
 }  // namespace
 
 DetectionScore ScoreDetections(const std::vector<ImageBox>& truth,
-                               const std::vector<ImageBox>& detected, double min_iou) {
-  const std::vector<int> match = MatchDetections(truth, detected, min_iou);
-  DetectionScore s;
-  s.true_positives = int(std::count_if(match.begin(), match.end(), [](int d) { return d >= 0; }));
-  s.false_positives = int(detected.size()) - s.true_positives;
-  s.false_negatives = int(truth.size()) - s.true_positives;
-  return s;
+                               const std::vector<ImageBox>& detected, double min_iou,
+                               const std::vector<ImageBox>& ignore) {
+  return ScoreDetectionsByHeight(truth, detected, -1, INFINITY, min_iou, ignore);
 }
 
 DetectionScore ScoreDetectionsByHeight(const std::vector<ImageBox>& truth,
                                        const std::vector<ImageBox>& detected, float min_height,
-                                       float max_height, double min_iou) {
+                                       float max_height, double min_iou,
+                                       const std::vector<ImageBox>& ignore) {
   const std::vector<int> match = MatchDetections(truth, detected, min_iou);
   auto in_band = [&](const ImageBox& b) { return b.height >= min_height && b.height < max_height; };
   std::vector<bool> d_used(detected.size());
@@ -187,7 +190,8 @@ DetectionScore ScoreDetectionsByHeight(const std::vector<ImageBox>& truth,
     ++(match[t] >= 0 ? s.true_positives : s.false_negatives);
   }
   for (std::size_t d = 0; d < detected.size(); ++d)
-    if (!d_used[d] && in_band(detected[d])) ++s.false_positives;
+    if (!d_used[d] && in_band(detected[d]) && !InIgnored(detected[d], ignore, min_iou))
+      ++s.false_positives;
   return s;
 }
 

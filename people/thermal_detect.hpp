@@ -61,15 +61,19 @@ struct DetectionScore {
   double recall() const;     ///< 1 when there was nothing to find
   DetectionScore& operator+=(const DetectionScore& o);
 };
+/// `ignore`: regions (MOTChallenge's distractors: static people, reflections, ...) where an
+/// unmatched detection with IoU >= `min_iou` is neither true nor false.
 DetectionScore ScoreDetections(const std::vector<ImageBox>& truth,
-                               const std::vector<ImageBox>& detected, double min_iou = 0.5);
+                               const std::vector<ImageBox>& detected, double min_iou = 0.5,
+                               const std::vector<ImageBox>& ignore = {});
 /// @brief ScoreDetections for the people `min_height`..`max_height` px tall (Caltech's height
 /// ranges): all boxes are matched as there, then a truth outside the band and the detection
 /// matched to it are ignored, and an unmatched detection is false only when its height is in
-/// the band.
+/// the band (and it lies in no `ignore` region).
 DetectionScore ScoreDetectionsByHeight(const std::vector<ImageBox>& truth,
                                        const std::vector<ImageBox>& detected, float min_height,
-                                       float max_height, double min_iou = 0.5);
+                                       float max_height, double min_iou = 0.5,
+                                       const std::vector<ImageBox>& ignore = {});
 
 /// @brief The boxes of one Pascal VOC annotation file (`<object>` / `<bndbox>` with xmin, ymin,
 /// xmax, ymax) whose `<name>` is `label`; false + *error for an unreadable file or a box that

@@ -238,6 +238,34 @@ TEST(FixedCameraMot17, ScoresByHeightIgnoreTheOtherBand) {
   EXPECT_EQ(tall.true_positives, 1);
   EXPECT_EQ(tall.false_negatives, 0);
   EXPECT_EQ(tall.false_positives, 1);  // the one at x 700
+  // On a distractor (a static person, a reflection) a detection is neither true nor false.
+  const DetectionScore all = ScoreDetections(truth, found, 0.5, {{702, 0, 60, 150}});
+  EXPECT_EQ(all.true_positives, 2);
+  EXPECT_EQ(all.false_positives, 1);  // only the one at x 500
+  EXPECT_EQ(ScoreDetections(truth, found).false_positives, 2);
+}
+
+// MOTChallenge's gt.txt: pedestrians (conf 1, class 1) are the truth; its distractor classes (2
+// person on a vehicle, 7 static person, 8 distractor, 12 reflection) regions to ignore; cars,
+// occluders and conf-0 pedestrians neither.
+TEST(FixedCameraMot17, GroundTruthKeepsDistractorsApart) {
+  const std::string path = ::testing::TempDir() + "/mot_gt.txt";
+  std::ofstream(path) << "1,1,11,21,30,60,1,1,0.9\n"
+                         "1,2,101,21,30,60,1,7,1\n"   // static person
+                         "1,3,201,21,30,60,1,12,1\n"  // reflection
+                         "1,4,301,21,80,40,0,3,1\n"   // car
+                         "1,5,401,21,30,60,0,1,1\n"   // pedestrian not to consider
+                         "2,1,12,21,30,60,1,1,0.9\n";
+  std::map<int, std::vector<ImageBox>> truth, ignore;
+  std::string error;
+  ASSERT_TRUE(ReadMotChallengeBoxes(path, &truth, &error, &ignore)) << error;
+  ASSERT_EQ(truth[1].size(), 1u);
+  EXPECT_FLOAT_EQ(truth[1][0].x, 10);  // 1-based
+  ASSERT_EQ(ignore[1].size(), 2u);
+  EXPECT_FLOAT_EQ(ignore[1][0].x, 100);
+  EXPECT_FLOAT_EQ(ignore[1][1].x, 200);
+  EXPECT_EQ(truth[2].size(), 1u);
+  EXPECT_TRUE(ignore[2].empty());
 }
 
 }  // namespace

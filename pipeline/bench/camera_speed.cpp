@@ -53,9 +53,10 @@ bool MeasureCameraSpeed(const std::string& video, int hog_frames, CameraSpeedFig
 bool EvaluateFixedCamDetectors(const std::string& mot_dir, const BlobConfig& blob_config,
                                double hog_scale, double hog_upscale, FixedCamEvalResult* result,
                                std::string* error) {
-  std::map<int, std::vector<ImageBox>> truth;
+  std::map<int, std::vector<ImageBox>> truth, ignore;
   const std::filesystem::path root(mot_dir);
-  if (!ReadMotChallengeBoxes((root / "gt" / "gt.txt").string(), &truth, error)) return false;
+  if (!ReadMotChallengeBoxes((root / "gt" / "gt.txt").string(), &truth, error, &ignore))
+    return false;
   auto seq = ImageSequence::Open((root / "img1").string(), GreyScaling{}, error);
   if (!seq) return false;
   BlobDetector blobs(blob_config);
@@ -68,16 +69,17 @@ bool EvaluateFixedCamDetectors(const std::string& mot_dir, const BlobConfig& blo
     if (!seq->ReadColour(i, &bgr, error)) return false;
     const int frame = std::atoi(std::filesystem::path(seq->file(i)).stem().string().c_str());
     const std::vector<ImageBox>& t = truth[frame];
+    const std::vector<ImageBox>& no = ignore[frame];  // static people, reflections, ...
     r.people += int(t.size());
     auto t0 = std::chrono::steady_clock::now();
-    r.blobs += ScoreDetections(t, blobs.Apply(bgr));
+    r.blobs += ScoreDetections(t, blobs.Apply(bgr), 0.5, no);
     r.blob_ms += MsSince(t0);
     t0 = std::chrono::steady_clock::now();
     const std::vector<ImageBox> found = hog.Detect(bgr);
     r.hog_ms += MsSince(t0);
-    r.hog += ScoreDetections(t, found);
-    r.hog_small += ScoreDetectionsByHeight(t, found, kSmallPersonPx * px, 128 * px);
-    r.hog_tall += ScoreDetectionsByHeight(t, found, 128 * px, 1e9f);
+    r.hog += ScoreDetections(t, found, 0.5, no);
+    r.hog_small += ScoreDetectionsByHeight(t, found, kSmallPersonPx * px, 128 * px, 0.5, no);
+    r.hog_tall += ScoreDetectionsByHeight(t, found, 128 * px, 1e9f, 0.5, no);
   }
   return true;
 }

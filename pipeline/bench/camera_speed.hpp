@@ -27,8 +27,9 @@ constexpr float kSmallPersonPx = 60;  ///< the shortest people HOG is asked to f
 
 /// @brief MOG2 blobs and OpenCV's HOG people detector (on the frame scaled by `hog_scale`, its
 /// pyramid up to `hog_upscale`: HogPeopleDetector) scored against a MOT sequence's pedestrians
-/// (`mot_dir`/img1, `mot_dir`/gt/gt.txt) at IoU >= 0.5; times summed over the frames [ms] (`pptrack
-/// fixedcam eval`).
+/// (`mot_dir`/img1, `mot_dir`/gt/gt.txt) at IoU >= 0.5, a detection on one of its distractors
+/// (static people, reflections, ...) neither true nor false, as MOTChallenge scores; times summed
+/// over the frames [ms] (`pptrack fixedcam eval`).
 struct FixedCamEvalResult {
   std::size_t frames = 0;
   int people = 0;

@@ -110,7 +110,7 @@ bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::st
 }
 
 bool ReadMotChallengeBoxes(const std::string& path, std::map<int, std::vector<ImageBox>>* truth,
-                           std::string* error) {
+                           std::string* error, std::map<int, std::vector<ImageBox>>* ignore) {
   auto row = [&](int line_no, std::string line) {
     if (line.empty()) return true;
     std::replace(line.begin(), line.end(), ',', ' ');
@@ -131,8 +131,10 @@ bool ReadMotChallengeBoxes(const std::string& path, std::map<int, std::vector<Im
       return false;
     }
     const bool considered = got < 8 || (v[6] == 1 && v[7] == 1);
-    if (considered)  // MOT boxes are 1-based
-      (*truth)[int(v[0])].push_back({float(v[2] - 1), float(v[3] - 1), float(v[4]), float(v[5])});
+    const bool distractor = got >= 8 && (v[7] == 2 || v[7] == 7 || v[7] == 8 || v[7] == 12);
+    const ImageBox box{float(v[2] - 1), float(v[3] - 1), float(v[4]), float(v[5])};  // 1-based
+    if (considered) (*truth)[int(v[0])].push_back(box);
+    if (distractor && ignore) (*ignore)[int(v[0])].push_back(box);
     return true;
   };
   return ReadLines(path, row, error);

@@ -26,8 +26,12 @@ bool ReadTracksCsv(const std::string& path, std::vector<MotObject>* out, std::st
 
 /// @brief A MOTChallenge ground truth (`gt/gt.txt`: frame,id,x,y,w,h[,conf,class,visibility],
 /// boxes 1-based): frame → the boxes of the people it counts (conf 1 and class 1, pedestrians;
-/// every box when the file has no class column). False + *error naming a malformed line.
+/// every box when the file has no class column), and into `ignore` (when given) those of its
+/// distractor classes, which MOTChallenge's evaluation neither counts nor holds against a
+/// detection: 2 person on a vehicle, 7 static person, 8 distractor, 12 reflection. False +
+/// *error naming a malformed line.
 bool ReadMotChallengeBoxes(const std::string& path, std::map<int, std::vector<ImageBox>>* truth,
-                           std::string* error);
+                           std::string* error,
+                           std::map<int, std::vector<ImageBox>>* ignore = nullptr);
 
 }  // namespace pptrack
