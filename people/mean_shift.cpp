@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -25,29 +26,45 @@ bool MeanShiftConfig::IsValid(std::string* error) const {
 }
 
 cv::Mat FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config) {
+  cv::Mat features, dx, dy;
+  FeatureImage(grey, config, &features, &dx, &dy);
+  return features;
+}
+
+void FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config, cv::Mat* out, cv::Mat* dx_out,
+                  cv::Mat* dy_out) {
   CV_Assert(grey.type() == CV_8UC1);
   const int shift = 8 - config.grey_bits;
-  cv::Mat features(grey.size(), CV_16UC1);
-  cv::Mat dx, dy;
+  out->create(grey.size(), CV_16UC1);  // reallocates only when the size or type differs
+  cv::Mat& features = *out;
+  cv::Mat& dx = *dx_out;
+  cv::Mat& dy = *dy_out;
   if (config.edge_feature) {
     cv::Sobel(grey, dx, CV_16S, 1, 0, 3);  // ∂I/∂x, ∂I/∂y by Sobel operators (§3.3)
     cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
   }
+  // Eqs. (25), (27): G(x) = |∇I| > Th sets the edge bit, compared squared. The squares are whole
+  // numbers (|∂I| ≤ 4 · 255), so "> Th²" is "> floor(Th²)" in integers, which the compiler
+  // vectorises (the float form cost 1.1 ms of a 640 × 480 frame, against 0.1 ms per Sobel).
+  // (Th² as a float, as the float form compared with: m < 2^24 is exact in a float, so m > Th² ⟺
+  // m > floor(Th²) holds bit for bit.)
   const float th2 = config.edge_threshold * config.edge_threshold;
+  const std::int32_t th = th2 >= 2.1e9f ? INT32_MAX : std::int32_t(std::floor(th2));
   const std::uint16_t edge_bin = std::uint16_t(1u << config.grey_bits);
   for (int v = 0; v < grey.rows; ++v) {
     const std::uint8_t* g = grey.ptr<std::uint8_t>(v);
     std::uint16_t* f = features.ptr<std::uint16_t>(v);
-    const std::int16_t* gx = config.edge_feature ? dx.ptr<std::int16_t>(v) : nullptr;
-    const std::int16_t* gy = config.edge_feature ? dy.ptr<std::int16_t>(v) : nullptr;
+    if (!config.edge_feature) {
+      for (int u = 0; u < grey.cols; ++u) f[u] = std::uint16_t(g[u] >> shift);
+      continue;
+    }
+    const std::int16_t* gx = dx.ptr<std::int16_t>(v);
+    const std::int16_t* gy = dy.ptr<std::int16_t>(v);
     for (int u = 0; u < grey.cols; ++u) {
-      std::uint16_t bin = std::uint16_t(g[u] >> shift);
-      // Eqs. (25), (27): G(x) = |∇I| > Th sets the edge bit (compared squared).
-      if (gx && float(gx[u]) * gx[u] + float(gy[u]) * gy[u] > th2) bin |= edge_bin;
-      f[u] = bin;
+      const std::int32_t m = std::int32_t(gx[u]) * gx[u] + std::int32_t(gy[u]) * gy[u];
+      f[u] = std::uint16_t((g[u] >> shift) | (m > th ? edge_bin : 0));
     }
   }
-  return features;
 }
 
 namespace {
@@ -181,7 +198,8 @@ MeanShiftResult MeanShiftTracker::Track(const cv::Mat& grey) {
     best.lost = true;
     return best;
   }
-  const cv::Mat features = FeatureImage(grey, config_);
+  FeatureImage(grey, config_, &features_, &dx_, &dy_);
+  const cv::Mat& features = features_;
   best.rho = -1;
   const float px = box_.cx() + (config_.predict_motion ? vx_ : 0);
   const float py = box_.cy() + (config_.predict_motion ? vy_ : 0);

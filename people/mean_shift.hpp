@@ -47,6 +47,12 @@ struct MeanShiftResult {
 /// bit is set (Eq. 27: the MSB of an M+1-bit feature). `grey` is 8-bit, one channel; CV_16U out.
 cv::Mat FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config);
 
+/// @brief The same into `features`, with `dx`, `dy` the Sobel derivatives' buffers: a caller that
+/// keeps the three from frame to frame saves their allocation, whose first touch of fresh pages
+/// cost 0.7 ms of a 640 × 480 frame (three times the two Sobel passes themselves).
+void FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config, cv::Mat* features,
+                  cv::Mat* dx, cv::Mat* dy);
+
 /// @brief The kernel-weighted histogram of the ellipse inscribed in `box` (Eqs. 9–10 / 12–13):
 /// Epanechnikov profile k(r²) = 1 − r², normalised to sum 1; all zero when the ellipse holds no
 /// pixel of the image.
@@ -81,6 +87,7 @@ class MeanShiftTracker {
   ImageBox box_;
   float vx_ = 0, vy_ = 0;  // the last frame's motion of the centre [px / frame]
   cv::Size size_;
+  cv::Mat features_, dx_, dy_;  // kept from frame to frame (FeatureImage)
 };
 
 /// @brief OpenCV's trackers on the same feature bins, for comparison: the model is the plain
