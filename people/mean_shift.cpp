@@ -25,20 +25,14 @@ bool MeanShiftConfig::IsValid(std::string* error) const {
   return true;
 }
 
-cv::Mat FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config) {
-  cv::Mat features, dx, dy;
-  FeatureImage(grey, config, &features, &dx, &dy);
-  return features;
-}
+namespace {
 
-void FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config, cv::Mat* out, cv::Mat* dx_out,
-                  cv::Mat* dy_out) {
-  CV_Assert(grey.type() == CV_8UC1);
+// The bins of `grey` (a frame or a region of one) into `out` (the same size), with `dx`, `dy`
+// buffers for the Sobel derivatives. On a region, cv::Sobel reads the pixels around it from the
+// frame (no BORDER_ISOLATED), so each bin is the one FeatureImage gives on the whole frame.
+void ComputeFeatures(const cv::Mat& grey, const MeanShiftConfig& config, cv::Mat out, cv::Mat dx,
+                     cv::Mat dy) {
   const int shift = 8 - config.grey_bits;
-  out->create(grey.size(), CV_16UC1);  // reallocates only when the size or type differs
-  cv::Mat& features = *out;
-  cv::Mat& dx = *dx_out;
-  cv::Mat& dy = *dy_out;
   if (config.edge_feature) {
     cv::Sobel(grey, dx, CV_16S, 1, 0, 3);  // ∂I/∂x, ∂I/∂y by Sobel operators (§3.3)
     cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
@@ -53,7 +47,7 @@ void FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config, cv::Mat* o
   const std::uint16_t edge_bin = std::uint16_t(1u << config.grey_bits);
   for (int v = 0; v < grey.rows; ++v) {
     const std::uint8_t* g = grey.ptr<std::uint8_t>(v);
-    std::uint16_t* f = features.ptr<std::uint16_t>(v);
+    std::uint16_t* f = out.ptr<std::uint16_t>(v);
     if (!config.edge_feature) {
       for (int u = 0; u < grey.cols; ++u) f[u] = std::uint16_t(g[u] >> shift);
       continue;
@@ -65,6 +59,52 @@ void FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config, cv::Mat* o
       f[u] = std::uint16_t((g[u] >> shift) | (m > th ? edge_bin : 0));
     }
   }
+}
+
+}  // namespace
+
+cv::Mat FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config) {
+  CV_Assert(grey.type() == CV_8UC1);
+  cv::Mat features(grey.size(), CV_16UC1);
+  ComputeFeatures(grey, config, features, cv::Mat(), cv::Mat());
+  return features;
+}
+
+LazyFeatureImage::LazyFeatureImage(const LazyFeatureImage& o) : config_(o.config_) {}
+
+LazyFeatureImage& LazyFeatureImage::operator=(const LazyFeatureImage& o) {
+  if (this != &o) *this = LazyFeatureImage(o);
+  return *this;
+}
+
+void LazyFeatureImage::Reset(const cv::Mat& grey, const MeanShiftConfig& config) {
+  CV_Assert(grey.type() == CV_8UC1);
+  grey_ = grey;
+  config_ = config;
+  features_.create(grey.size(), CV_16UC1);  // kept while the frame size stays
+  dx_.create(kTileHeight, kTileWidth, CV_16SC1);
+  dy_.create(kTileHeight, kTileWidth, CV_16SC1);
+  tiles_x_ = (grey.cols + kTileWidth - 1) / kTileWidth;
+  tiles_y_ = (grey.rows + kTileHeight - 1) / kTileHeight;
+  done_.assign(std::size_t(tiles_x_) * std::size_t(tiles_y_), 0);
+  computed_ = 0;
+}
+
+const cv::Mat& LazyFeatureImage::Ensure(const cv::Rect& region) {
+  const cv::Rect r = region & cv::Rect(0, 0, grey_.cols, grey_.rows);
+  if (r.empty()) return features_;
+  for (int ty = r.y / kTileHeight; ty <= (r.y + r.height - 1) / kTileHeight; ++ty)
+    for (int tx = r.x / kTileWidth; tx <= (r.x + r.width - 1) / kTileWidth; ++tx) {
+      std::uint8_t& done = done_[std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx)];
+      if (done) continue;
+      const cv::Rect t = cv::Rect(tx * kTileWidth, ty * kTileHeight, kTileWidth, kTileHeight) &
+                         cv::Rect(0, 0, grey_.cols, grey_.rows);
+      const cv::Rect in_buffer(0, 0, t.width, t.height);
+      ComputeFeatures(grey_(t), config_, features_(t), dx_(in_buffer), dy_(in_buffer));
+      done = 1;
+      ++computed_;
+    }
+  return features_;
 }
 
 namespace {
@@ -89,6 +129,17 @@ void ForEachInEllipse(const cv::Mat& features, const ImageBox& box, Fn fn) {
       if (r2 < 1) fn(u, v, f[u], 1 - r2);
     }
   }
+}
+
+// The pixels ForEachInEllipse may visit (a superset; Ensure clips it to the frame).
+cv::Rect EllipseBounds(const ImageBox& box) {
+  const float a = box.width / 2, b = box.height / 2, cx = box.cx(), cy = box.cy();
+  if (!(a > 0 && b > 0) || !std::isfinite(cx) || !std::isfinite(cy)) return {};
+  const double u0 = std::floor(cx - a), v0 = std::floor(cy - b);
+  const double u1 = std::ceil(cx + a), v1 = std::ceil(cy + b);
+  if (u1 < 0 || v1 < 0 || u0 > 1e6 || v0 > 1e6) return {};
+  const int x = int(std::max(0.0, u0)), y = int(std::max(0.0, v0));
+  return {x, y, int(std::min(1e6, u1)) - x + 1, int(std::min(1e6, v1)) - y + 1};
 }
 
 ImageBox Centred(const ImageBox& b, float cx, float cy) {
@@ -150,9 +201,13 @@ bool MeanShiftTracker::Init(const cv::Mat& grey, const ImageBox& box, std::strin
   return true;
 }
 
-MeanShiftResult MeanShiftTracker::Search(const cv::Mat& features, ImageBox box) const {
+MeanShiftResult MeanShiftTracker::Search(LazyFeatureImage* lazy, ImageBox box) const {
   const int n = bins();
-  std::vector<float> p = EllipseHistogram(features, box, n);
+  // The bins of the pixels the ellipse of `b` covers (computed on first use).
+  auto features = [lazy](const ImageBox& b) -> const cv::Mat& {
+    return lazy->Ensure(EllipseBounds(b));
+  };
+  std::vector<float> p = EllipseHistogram(features(box), box, n);
   double rho = Bhattacharyya(p, model_);
   MeanShiftResult r;
   for (r.iterations = 0; r.iterations < config_.max_iterations; ++r.iterations) {
@@ -162,21 +217,21 @@ MeanShiftResult MeanShiftTracker::Search(const cv::Mat& features, ImageBox box) 
     for (int u = 0; u < n; ++u)
       if (p[u] > 0) w[u] = std::sqrt(model_[u] / p[u]);
     double sw = 0, sx = 0, sy = 0;
-    ForEachInEllipse(features, box, [&](int u, int v, std::uint16_t bin, float) {
+    ForEachInEllipse(features(box), box, [&](int u, int v, std::uint16_t bin, float) {
       sw += w[bin];
       sx += w[bin] * u;
       sy += w[bin] * v;
     });
     if (!(sw > 0)) break;
     ImageBox next = Centred(box, float(sx / sw), float(sy / sw));
-    std::vector<float> pn = EllipseHistogram(features, next, n);
+    std::vector<float> pn = EllipseHistogram(features(next), next, n);
     double rn = Bhattacharyya(pn, model_);
     // Comaniciu et al.'s step 5: while ρ fell, move half-way back.
     for (int k = 0; k < 5 && rn < rho; ++k) {
       const float dx = next.cx() - box.cx(), dy = next.cy() - box.cy();
       if (std::hypot(dx, dy) < config_.min_shift_px) break;
       next = Centred(box, box.cx() + dx / 2, box.cy() + dy / 2);
-      pn = EllipseHistogram(features, next, n);
+      pn = EllipseHistogram(features(next), next, n);
       rn = Bhattacharyya(pn, model_);
     }
     const float moved = std::hypot(next.cx() - box.cx(), next.cy() - box.cy());
@@ -198,15 +253,16 @@ MeanShiftResult MeanShiftTracker::Track(const cv::Mat& grey) {
     best.lost = true;
     return best;
   }
-  FeatureImage(grey, config_, &features_, &dx_, &dy_);
-  const cv::Mat& features = features_;
+  // Only the tiles the search's ellipses reach: on a 640 × 480 frame with one person, a few
+  // percent of the frame.
+  features_.Reset(grey, config_);
   best.rho = -1;
   const float px = box_.cx() + (config_.predict_motion ? vx_ : 0);
   const float py = box_.cy() + (config_.predict_motion ? vy_ : 0);
   for (float s : config_.scales) {  // ±10 % sizes around the last one; the best ρ kept
     const ImageBox start{px - box_.width * s / 2, py - box_.height * s / 2, box_.width * s,
                          box_.height * s};
-    const MeanShiftResult r = Search(features, start);
+    const MeanShiftResult r = Search(&features_, start);
     if (r.rho > best.rho) best = r;
   }
   const float g = config_.scale_gamma;
@@ -215,7 +271,8 @@ MeanShiftResult MeanShiftTracker::Track(const cv::Mat& grey) {
   vx_ = best.box.cx() - box_.cx(), vy_ = best.box.cy() - box_.cy();
   box_ = {best.box.cx() - w / 2, best.box.cy() - h / 2, w, h};
   best.box = box_;
-  best.rho = Bhattacharyya(EllipseHistogram(features, box_, bins()), model_);
+  best.rho =
+      Bhattacharyya(EllipseHistogram(features_.Ensure(EllipseBounds(box_)), box_, bins()), model_);
   best.distance = std::sqrt(std::max(0.0, 1 - best.rho));  // Eq. (30)
   best.lost = best.distance > config_.lost_distance;
   return best;

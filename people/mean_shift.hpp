@@ -1,6 +1,7 @@
 #pragma once
 /// @file Mean-shift tracking on a multi-feature (grey level + edge bit) histogram: the thermal
 /// branch's tracker (thermal-tracking.txt §2.4.1, §3.3–§3.4).
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -47,11 +48,32 @@ struct MeanShiftResult {
 /// bit is set (Eq. 27: the MSB of an M+1-bit feature). `grey` is 8-bit, one channel; CV_16U out.
 cv::Mat FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config);
 
-/// @brief The same into `features`, with `dx`, `dy` the Sobel derivatives' buffers: a caller that
-/// keeps the three from frame to frame saves their allocation, whose first touch of fresh pages
-/// cost 0.7 ms of a 640 × 480 frame (three times the two Sobel passes themselves).
-void FeatureImage(const cv::Mat& grey, const MeanShiftConfig& config, cv::Mat* features,
-                  cv::Mat* dx, cv::Mat* dy);
+/// @brief FeatureImage's bins computed on demand, a tile at a time: each bin equals FeatureImage's
+/// on the whole frame (Sobel on a tile reads the frame's pixels around it), but a tracker that
+/// looks at a few boxes pays only for the tiles they touch. The buffers are kept from frame to
+/// frame (fresh ones cost their pages' first touch: 0.7 ms for a 640 × 480 frame's three). A copy
+/// starts without a frame (buffers are never shared).
+class LazyFeatureImage {
+ public:
+  static constexpr int kTileWidth = 64, kTileHeight = 32;
+  LazyFeatureImage() = default;
+  LazyFeatureImage(const LazyFeatureImage& other);
+  LazyFeatureImage& operator=(const LazyFeatureImage& other);
+  LazyFeatureImage(LazyFeatureImage&&) = default;
+  LazyFeatureImage& operator=(LazyFeatureImage&&) = default;
+  /// @brief A new frame (8-bit grey, kept by reference until the next Reset): no tile computed.
+  void Reset(const cv::Mat& grey, const MeanShiftConfig& config);
+  /// @brief The frame's feature image, its bins valid at least over `region` (clipped to it).
+  const cv::Mat& Ensure(const cv::Rect& region);
+  /// @brief Tiles computed since Reset.
+  int computed_tiles() const { return computed_; }
+
+ private:
+  cv::Mat grey_, features_, dx_, dy_;
+  MeanShiftConfig config_;
+  std::vector<std::uint8_t> done_;
+  int tiles_x_ = 0, tiles_y_ = 0, computed_ = 0;
+};
 
 /// @brief The kernel-weighted histogram of the ellipse inscribed in `box` (Eqs. 9–10 / 12–13):
 /// Epanechnikov profile k(r²) = 1 − r², normalised to sum 1; all zero when the ellipse holds no
@@ -81,13 +103,13 @@ class MeanShiftTracker {
 
  private:
   /// Mean shift at one size from `start`; returns the converged box and its ρ.
-  MeanShiftResult Search(const cv::Mat& features, ImageBox start) const;
+  MeanShiftResult Search(LazyFeatureImage* features, ImageBox start) const;
   MeanShiftConfig config_;
   std::vector<float> model_;
   ImageBox box_;
   float vx_ = 0, vy_ = 0;  // the last frame's motion of the centre [px / frame]
   cv::Size size_;
-  cv::Mat features_, dx_, dy_;  // kept from frame to frame (FeatureImage)
+  LazyFeatureImage features_;  // this frame's bins, where the search has looked
 };
 
 /// @brief OpenCV's trackers on the same feature bins, for comparison: the model is the plain

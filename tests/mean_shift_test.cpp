@@ -51,6 +51,41 @@ TEST(MeanShift, FeatureBinsAreGreyBitsPlusAnEdgeBit) {
   EXPECT_EQ(FeatureImage(grey, c).at<std::uint16_t>(5, 10), 200 >> 4);
 }
 
+TEST(MeanShift, LazyFeaturesAreTheWholeFramesBinsWhereAsked) {
+  // Noise with strong edges everywhere, a size that is no multiple of the tiles: every tile a
+  // region touches must hold FeatureImage's bins, the frame's edges and the tiles' seams too.
+  cv::Mat grey(250, 333, CV_8UC1);
+  cv::RNG rng(7);
+  rng.fill(grey, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(grey, grey, cv::Size(3, 3), 0.8);
+  MeanShiftConfig c;
+  c.edge_threshold = 40;
+  const cv::Mat whole = FeatureImage(grey, c);
+  LazyFeatureImage lazy;
+  lazy.Reset(grey, c);
+  EXPECT_EQ(lazy.computed_tiles(), 0);
+  const cv::Rect regions[] = {{10, 5, 20, 30},
+                              {60, 25, 10, 10},
+                              {300, 200, 100, 100},
+                              {-20, -20, 30, 30},
+                              {0, 240, 333, 10}};
+  cv::Mat asked(grey.size(), CV_8UC1, cv::Scalar(0));
+  for (const cv::Rect& r : regions) {
+    const cv::Mat& f = lazy.Ensure(r);
+    asked(r & cv::Rect(0, 0, grey.cols, grey.rows)).setTo(1);
+    cv::Mat differ = (f != whole) & asked;
+    EXPECT_EQ(cv::countNonZero(differ), 0) << "after region " << r;
+  }
+  EXPECT_GT(lazy.computed_tiles(), 4);
+  EXPECT_LT(lazy.computed_tiles(), 6 * 8) << "only the tiles the regions touch";
+  // A copy starts without a frame and never writes into the original's bins.
+  LazyFeatureImage copy = lazy;
+  cv::Mat other(grey.size(), CV_8UC1, cv::Scalar(0));
+  copy.Reset(other, c);
+  copy.Ensure({0, 0, 333, 250});
+  EXPECT_EQ(cv::countNonZero((lazy.Ensure({10, 5, 20, 30}) != whole) & asked), 0);
+}
+
 TEST(MeanShift, TheEllipseHistogramIsKernelWeightedAndSumsToOne) {
   cv::Mat grey(41, 41, CV_8UC1, cv::Scalar(16));
   grey(cv::Rect(15, 15, 11, 11)).setTo(240);  // a bright square in the ellipse's middle
