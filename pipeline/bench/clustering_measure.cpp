@@ -129,7 +129,7 @@ bool MeasureClustering(const ClusteringInput& in, PipelineConfig config, const s
   }
   auto tracking = PeopleTracking::Create(tc, error);
   if (!tracking) return false;
-  std::vector<double> vox, gnd, clu, sub, hog, det, trk, map, part, pcl;
+  std::vector<double> vox, gnd, clu, sub, hog, det, trk, map, part, spread_all, pcl;
   TrackingResult r;
   std::vector<ReferencePerson> theirs;
   // The two detectors alternate repeat by repeat, so a slow spell of the machine falls on both;
@@ -173,13 +173,15 @@ bool MeasureClustering(const ClusteringInput& in, PipelineConfig config, const s
     const int steps = NavigationConfig{}.map_every;
     auto t1 = Clock::now();
     spread.BeginInsert(points, r.T_world_camera.translation(), {}, steps);
-    double longest = 0;
+    double longest = 0, all = 0;
     for (bool more = true; more;) {
       more = spread.Continue();
-      longest = std::max(longest, MsSince(t1));
+      const double ms = MsSince(t1);
+      longest = std::max(longest, ms), all += ms;
       t1 = Clock::now();
     }
     part.push_back(longest);
+    spread_all.push_back(all);
   }
   row->input = in.name;
   row->setting = setting;
@@ -192,6 +194,7 @@ bool MeasureClustering(const ClusteringInput& in, PipelineConfig config, const s
   row->voxel = Median(vox), row->ground = Median(gnd), row->cluster = Median(clu);
   row->subcluster = Median(sub), row->hog = Median(hog), row->detection = Median(det);
   row->tracking = Median(trk), row->map = Median(map), row->map_part = Median(part);
+  row->map_spread = Median(spread_all);
   // Floor positions: pptrack's feet and PCL's (above PCL's own confidence minimum).
   auto floor = [&](const Eigen::Vector3f& foot) {
     const Eigen::Vector3f w = r.T_world_camera * foot;
@@ -227,12 +230,13 @@ bool MeasureClustering(const ClusteringInput& in, PipelineConfig config, const s
 
 std::string ClusteringTableHeader() {
   char line[512];
-  std::snprintf(line, sizeof(line),
-                "%-24s %-14s %8s %7s %6s %6s %6s %6s %7s %6s %6s %6s %7s %6s %6s %6s %6s %7s %6s "
-                "%5s/%-4s %9s %9s\n",
-                "input", "setting", "points", "voxel", "above", "vox", "gnd", "clu", "sub", "hog",
-                "det", "trk", "map", "part", "frame", "PCL", "ratio", "people", "found", "PCL",
-                "both", "P/R ours", "P/R PCL");
+  std::snprintf(
+      line, sizeof(line),
+      "%-24s %-14s %8s %7s %6s %6s %6s %6s %7s %6s %6s %6s %7s %7s %5s %6s %6s %6s %6s %7s "
+      "%6s %5s/%-4s %9s %9s\n",
+      "input", "setting", "points", "voxel", "above", "vox", "gnd", "clu", "sub", "hog", "det",
+      "trk", "map", "spread", "/map", "part", "frame", "PCL", "ratio", "people", "found", "PCL",
+      "both", "P/R ours", "P/R PCL");
   return line;
 }
 
@@ -241,12 +245,13 @@ std::string ClusteringTableRow(const ClusteringRow& row) {
   char line[512];
   std::snprintf(
       line, sizeof(line),
-      "%-24s %-14s %8zu %7zu %6zu %6.2f %6.2f %6.2f %7.2f %6.2f %6.2f %6.2f %7.2f %6.2f "
-      "%6.2f %6s %6s %7s %6d %4s/%-4s %4s/%-4s %4s/%-4s\n",
+      "%-24s %-14s %8zu %7zu %6zu %6.2f %6.2f %6.2f %7.2f %6.2f %6.2f %6.2f %7.2f %7.2f %5.2f "
+      "%6.2f %6.2f %6s %6s %7s %6d %4s/%-4s %4s/%-4s %4s/%-4s\n",
       row.input.substr(std::size_t(std::max<int>(0, int(row.input.size()) - 24))).c_str(),
       row.setting.c_str(), row.points_in, row.points_voxel, row.points_above, row.voxel, row.ground,
-      row.cluster, row.subcluster, row.hog, row.detection, row.tracking, row.map, row.map_part,
-      row.frame_ms(), Num(row.pcl_ms, 2).c_str(), Num(ratio, 3).c_str(),
+      row.cluster, row.subcluster, row.hog, row.detection, row.tracking, row.map, row.map_spread,
+      row.map_spread / row.map, row.map_part, row.frame_ms(), Num(row.pcl_ms, 2).c_str(),
+      Num(ratio, 3).c_str(),
       row.truth >= 0 ? (std::to_string(row.truth) + "/" + std::to_string(row.people)).c_str() : "-",
       row.ours, row.pcl >= 0 ? std::to_string(row.pcl).c_str() : "-",
       row.both >= 0 ? std::to_string(row.both).c_str() : "-", Num(row.ours_precision, 2).c_str(),
@@ -258,7 +263,8 @@ std::string ClusteringTableRow(const ClusteringRow& row) {
 std::string ClusteringCsvHeader() {
   return "input,setting,points_in,points_voxel,points_above_ground,clusters,people_simulated,"
          "people_visible,found_pptrack,found_pcl,found_both,voxel_ms,ground_ms,cluster_ms,"
-         "subcluster_ms,hog_ms,detection_ms,tracking_ms,map_ms,map_part_ms,frame_ms,pcl_ms,ratio,"
+         "subcluster_ms,hog_ms,detection_ms,tracking_ms,map_ms,map_spread_ms,map_part_ms,frame_ms,"
+         "pcl_ms,ratio,"
          "precision_pptrack,"
          "recall_pptrack,precision_pcl,recall_pcl\n";
 }
@@ -270,9 +276,9 @@ std::string ClusteringCsvRow(const ClusteringRow& row) {
       << ',' << row.points_above << ',' << row.clusters << ',' << row.people << ',' << row.truth
       << ',' << row.ours << ',' << row.pcl << ',' << row.both << ',' << row.voxel << ','
       << row.ground << ',' << row.cluster << ',' << row.subcluster << ',' << row.hog << ','
-      << row.detection << ',' << row.tracking << ',' << row.map << ',' << row.map_part << ','
-      << row.frame_ms() << ',' << Num(row.pcl_ms, 4) << ',' << Num(ratio, 4) << ','
-      << Num(row.ours_precision, 3) << ',' << Num(row.ours_recall, 3) << ','
+      << row.detection << ',' << row.tracking << ',' << row.map << ',' << row.map_spread << ','
+      << row.map_part << ',' << row.frame_ms() << ',' << Num(row.pcl_ms, 4) << ',' << Num(ratio, 4)
+      << ',' << Num(row.ours_precision, 3) << ',' << Num(row.ours_recall, 3) << ','
       << Num(row.pcl_precision, 3) << ',' << Num(row.pcl_recall, 3) << "\n";
   return csv.str();
 }

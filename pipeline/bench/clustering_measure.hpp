@@ -48,7 +48,7 @@ struct ClusteringRow {
   std::size_t points_in = 0, points_voxel = 0, points_above = 0;
   int clusters = 0, ours = 0, pcl = -1, both = -1, truth = -1, people = -1;
   double voxel = 0, ground = 0, cluster = 0, subcluster = 0, hog = 0, detection = 0, tracking = 0,
-         map = 0, map_part = 0, pcl_ms = NAN;
+         map = 0, map_part = 0, map_spread = 0, pcl_ms = NAN;
   double ours_precision = NAN, ours_recall = NAN, pcl_precision = NAN, pcl_recall = NAN;
   /// @brief The worst frame of one core: detection, tracking and the longest map part.
   double frame_ms() const { return detection + tracking + map_part; }

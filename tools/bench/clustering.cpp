@@ -187,9 +187,11 @@ int RunClusteringBench(ClusteringArgs a) {
       "the people at least %.0f %% visible, within %.2f m on the floor; both: feet "
       "within %.2f m; det: pptrack's detection with building the colour image, as PCL's app "
       "does; ratio: det / PCL; trk: the tracker's update with this frame's detections; map: "
-      "OctoMap insertion of the voxel cloud, which track --map does every %dth frame, spread "
-      "over the frames until the next; part: the longest of those parts; frame: det + trk + "
-      "part, the worst frame of one core)\n",
+      "OctoMap's insertPointCloud of the voxel cloud (a fresh tree), which track --map does "
+      "every %dth frame; spread: pptrack's insertion of it, the same cells, spread over the "
+      "frames until the next as track does, all parts summed, and /map its ratio to OctoMap's; "
+      "part: the longest of those parts; frame: det + trk + part, the worst frame of one "
+      "core)\n",
       100 * a.measure.min_visible, a.measure.truth_m, a.measure.match_m,
       NavigationConfig{}.map_every);
   const std::string png = (fs::path(a.out) / "clustering.png").string();
