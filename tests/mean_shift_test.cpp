@@ -76,8 +76,9 @@ TEST(MeanShift, LazyFeaturesAreTheWholeFramesBinsWhereAsked) {
     cv::Mat differ = (f != whole) & asked;
     EXPECT_EQ(cv::countNonZero(differ), 0) << "after region " << r;
   }
-  EXPECT_GT(lazy.computed_tiles(), 4);
-  EXPECT_LT(lazy.computed_tiles(), 6 * 8) << "only the tiles the regions touch";
+  // Of the 6 x 8 tiles of 64 x 32: 4 at the top left, 4 at the bottom right, 4 more of the
+  // bottom row.
+  EXPECT_EQ(lazy.computed_tiles(), 12) << "only the tiles the regions touch";
   // A copy starts without a frame and never writes into the original's bins.
   LazyFeatureImage copy = lazy;
   cv::Mat other(grey.size(), CV_8UC1, cv::Scalar(0));
