@@ -1,16 +1,23 @@
 // Google Benchmark micro-benchmarks of pptrack's hot stages beside PCL's implementations of the
 // same stages, on the project's own synthetic scene (640 × 480, fixed seed) and, where the data is
 // there, on the real Kinect frame five_people.pcd — issue 9. Built with the project, run on
-// demand: build/tools/pptrack_microbench [--benchmark_filter=Voxel].
+// demand: build/tools/pptrack_microbench [--benchmark_filter=Voxel]. The thermal tracker's are on
+// the real VOT-TIR birds frames (skipped when absent).
 #include <benchmark/benchmark.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
+#include <cmath>
+#include <cstdint>
+#include <opencv2/core.hpp>
+
 #include "filters/ground_plane.hpp"
 #include "filters/voxel_grid.hpp"
 #include "people/euclidean_clustering.hpp"
+#include "people/mean_shift.hpp"
 #include "pipeline/frame.hpp"
+#include "pipeline/io/image_sequence.hpp"
 #include "pipeline/io/pcd_source.hpp"
 #include "pipeline/sim/synthetic_scene.hpp"
 #include "tools/cli_common.hpp"
@@ -70,6 +77,29 @@ void BM_VoxelGrid_pptrack(benchmark::State& state, bool real) {
 BENCHMARK_CAPTURE(BM_VoxelGrid_pptrack, synthetic, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_VoxelGrid_pptrack, five_people, true)->Unit(benchmark::kMillisecond);
 
+// The floor under any voxel grid: one pass over the cloud that reads each point, drops those out
+// of the depth range and computes its voxel's integer key (folded into a sum so that the pass
+// is not optimised away), with no grouping and no output (issue 23's "read + voxel key").
+void BM_CloudPass_floor(benchmark::State& state, bool real) {
+  const Cloud* in = Input(state, real);
+  if (!in) return;
+  const VoxelGridConfig c;
+  const float inv = 1.0f / c.leaf_size_m;
+  for (auto _ : state) {
+    std::uint64_t sum = 0;
+    for (const PointT& p : in->points) {
+      if (!(p.z >= c.min_depth_m && p.z <= c.max_depth_m)) continue;  // NaN fails too
+      const auto kx = std::int64_t(std::floor(p.x * inv)), ky = std::int64_t(std::floor(p.y * inv));
+      const auto kz = std::int64_t(std::floor(p.z * inv));
+      sum += std::uint64_t((kx & 0x1fffff) | (ky & 0x1fffff) << 21 | (kz & 0x1fffff) << 42);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["points"] = double(in->size());
+}
+BENCHMARK_CAPTURE(BM_CloudPass_floor, synthetic, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CloudPass_floor, five_people, true)->Unit(benchmark::kMillisecond);
+
 void BM_VoxelGrid_pcl(benchmark::State& state, bool real) {
   const Cloud* in = Input(state, real);
   if (!in) return;
@@ -123,6 +153,80 @@ void BM_EuclideanClusters_pcl(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EuclideanClusters_pcl)->Unit(benchmark::kMicrosecond);
+
+// VOT-TIR birds (640 x 480 LWIR) from $PPTRACK_DATA (or ../shared/data), frames and truth; empty
+// when it is not there.
+struct Birds {
+  std::vector<cv::Mat> frames;
+  ImageBox first;
+};
+const Birds& TheBirds() {
+  static const Birds b = [] {
+    Birds out;
+    std::string error;
+    auto seq =
+        ImageSequence::Open(cli::DataDir() + "/thermal/vot-tir-birds", GreyScaling{}, &error);
+    if (!seq || seq->truth().empty()) return out;
+    out.frames.resize(seq->size());
+    for (std::size_t i = 0; i < seq->size(); ++i)
+      if (!seq->Read(i, &out.frames[i], &error)) return Birds{};
+    out.first = seq->truth()[0];
+    return out;
+  }();
+  return b;
+}
+
+// The thermal tracker's frame (multi- or single-feature) along the real birds sequence, started
+// again from its first box at the end; `bench thermal` has the same beside OpenCV's trackers.
+void BM_MeanShiftTrack_birds(benchmark::State& state, bool edges) {
+  const Birds& b = TheBirds();
+  if (b.frames.size() < 2) {
+    state.SkipWithError("vot-tir-birds not found (set PPTRACK_DATA)");
+    return;
+  }
+  MeanShiftConfig c;
+  c.edge_feature = edges;
+  MeanShiftTracker tracker(c);
+  std::string error;
+  std::size_t k = b.frames.size();
+  for (auto _ : state) {
+    if (k == b.frames.size()) {
+      state.PauseTiming();
+      tracker.Init(b.frames[0], b.first, &error);
+      k = 1;
+      state.ResumeTiming();
+    }
+    benchmark::DoNotOptimize(tracker.Track(b.frames[k++]).rho);
+  }
+}
+BENCHMARK_CAPTURE(BM_MeanShiftTrack_birds, multi_feature, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_MeanShiftTrack_birds, single_feature, false)->Unit(benchmark::kMicrosecond);
+
+// The whole frame's feature bins against the lazy tiles one box needs (the birds target's size).
+void BM_FeatureImage_whole(benchmark::State& state) {
+  const Birds& b = TheBirds();
+  if (b.frames.empty()) {
+    state.SkipWithError("vot-tir-birds not found (set PPTRACK_DATA)");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(FeatureImage(b.frames[1], MeanShiftConfig{}).data);
+}
+BENCHMARK(BM_FeatureImage_whole)->Unit(benchmark::kMicrosecond);
+
+void BM_FeatureImage_lazy_box(benchmark::State& state) {
+  const Birds& b = TheBirds();
+  if (b.frames.empty()) {
+    state.SkipWithError("vot-tir-birds not found (set PPTRACK_DATA)");
+    return;
+  }
+  LazyFeatureImage lazy;
+  const cv::Rect box(int(b.first.x), int(b.first.y), int(b.first.width), int(b.first.height));
+  for (auto _ : state) {
+    lazy.Reset(b.frames[1], MeanShiftConfig{});
+    benchmark::DoNotOptimize(lazy.Ensure(box).data);
+  }
+}
+BENCHMARK(BM_FeatureImage_lazy_box)->Unit(benchmark::kMicrosecond);
 
 void BM_ImageFromCloud(benchmark::State& state) {
   const Scene& s = TheScene();
