@@ -176,14 +176,21 @@ const Birds& TheBirds() {
   return b;
 }
 
+// The birds frames, or nullptr with the benchmark skipped when they are not there (as Input).
+const Birds* BirdsInput(benchmark::State& state) {
+  if (TheBirds().frames.size() < 2) {
+    state.SkipWithError("vot-tir-birds not found (set PPTRACK_DATA)");
+    return nullptr;
+  }
+  return &TheBirds();
+}
+
 // The thermal tracker's frame (multi- or single-feature) along the real birds sequence, started
 // again from its first box at the end; `bench thermal` has the same beside OpenCV's trackers.
 void BM_MeanShiftTrack_birds(benchmark::State& state, bool edges) {
-  const Birds& b = TheBirds();
-  if (b.frames.size() < 2) {
-    state.SkipWithError("vot-tir-birds not found (set PPTRACK_DATA)");
-    return;
-  }
+  const Birds* in = BirdsInput(state);
+  if (!in) return;
+  const Birds& b = *in;
   MeanShiftConfig c;
   c.edge_feature = edges;
   MeanShiftTracker tracker(c);
@@ -204,21 +211,17 @@ BENCHMARK_CAPTURE(BM_MeanShiftTrack_birds, single_feature, false)->Unit(benchmar
 
 // The whole frame's feature bins against the lazy tiles one box needs (the birds target's size).
 void BM_FeatureImage_whole(benchmark::State& state) {
-  const Birds& b = TheBirds();
-  if (b.frames.empty()) {
-    state.SkipWithError("vot-tir-birds not found (set PPTRACK_DATA)");
-    return;
-  }
+  const Birds* in = BirdsInput(state);
+  if (!in) return;
+  const Birds& b = *in;
   for (auto _ : state) benchmark::DoNotOptimize(FeatureImage(b.frames[1], MeanShiftConfig{}).data);
 }
 BENCHMARK(BM_FeatureImage_whole)->Unit(benchmark::kMicrosecond);
 
 void BM_FeatureImage_lazy_box(benchmark::State& state) {
-  const Birds& b = TheBirds();
-  if (b.frames.empty()) {
-    state.SkipWithError("vot-tir-birds not found (set PPTRACK_DATA)");
-    return;
-  }
+  const Birds* in = BirdsInput(state);
+  if (!in) return;
+  const Birds& b = *in;
   LazyFeatureImage lazy;
   const cv::Rect box(int(b.first.x), int(b.first.y), int(b.first.width), int(b.first.height));
   for (auto _ : state) {
