@@ -10,8 +10,10 @@ namespace pptrack {
 
 /// @brief Which HOG + linear SVM confirms candidates.
 enum class HogClassifierKind {
-  kOpenCv,  ///< OpenCV's built-in Dalal–Triggs people detector (no file needed)
-  kPcl,     ///< pcl::people::PersonClassifier with a linear SVM file
+  kPptrack,  ///< pptrack's own HOG (DalalTriggsHog) with OpenCV's Dalal–Triggs SVM: OpenCV's
+             ///< scores, each block computed once
+  kOpenCv,   ///< OpenCV's built-in Dalal–Triggs people detector (no file needed)
+  kPcl,      ///< pcl::people::PersonClassifier with a linear SVM file
 };
 
 /// @brief Bounds of Eq. (18) on one classifier's confidence scale.
@@ -26,12 +28,13 @@ HogBounds DefaultHogBounds(HogClassifierKind kind);
 
 /// @brief Settings of HOG confirmation.
 struct HogConfig {
-  HogClassifierKind kind = HogClassifierKind::kOpenCv;  ///< classifier; default OpenCV's
+  HogClassifierKind kind = HogClassifierKind::kPptrack;  ///< classifier; default pptrack's HOG
   std::string svm_path;                                 ///< the PCL SVM file (kPcl only)
-  /// Window scales tried around the projected box (OpenCV only); 1 = person fills 75 % of it.
+  /// Window scales tried around the projected box (pptrack, OpenCV); 1 = person fills 75 % of it.
   std::vector<float> scales{0.85f, 1.0f, 1.15f};
   float search_margin = 0.2f;  ///< the search region is the window grown by this on each side
-  int stride_px = 8;           ///< window step inside the search region [px of the 64×128 window]
+  /// Window step inside the search region [px of the 64×128 window]; a multiple of 8 for kPptrack.
+  int stride_px = 8;
 
   bool IsValid(std::string* error) const;
 };
@@ -59,6 +62,8 @@ class HogClassifier {
 
 /// @brief OpenCV's people detector, searching scales and offsets inside the enlarged box.
 std::unique_ptr<HogClassifier> MakeOpenCvHogClassifier(const HogConfig& config);
+/// @brief The same search and SVM as MakeOpenCvHogClassifier, scored by pptrack's DalalTriggsHog.
+std::unique_ptr<HogClassifier> MakePptrackHogClassifier(const HogConfig& config);
 /// @brief PCL's PersonClassifier with the SVM of `config.svm_path`; nullptr + *error on a bad file.
 std::unique_ptr<HogClassifier> MakePclHogClassifier(const HogConfig& config, std::string* error);
 

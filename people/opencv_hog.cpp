@@ -1,4 +1,6 @@
-// The one translation unit of people/ that includes OpenCV's objdetect.
+// The one translation unit of people/ that includes OpenCV's objdetect: the search of a
+// candidate's box for the best Dalal–Triggs window, scored by OpenCV's HOGDescriptor or by
+// pptrack's own HOG (people/dalal_triggs_hog.hpp) with the same SVM.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -6,17 +8,17 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include "people/dalal_triggs_hog.hpp"
 #include "people/hog_classifier.hpp"
 
 namespace pptrack {
 namespace {
 
-class OpenCvHogClassifier final : public HogClassifier {
+// The windows of every scale around a candidate's projected box, each scaled to 64×128 px and
+// scored by BestWindow; the candidate's score is the best of them.
+class WindowSearchClassifier : public HogClassifier {
  public:
-  explicit OpenCvHogClassifier(const HogConfig& config) : config_(config) {
-    hog_.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
-  }
-  HogClassifierKind kind() const override { return HogClassifierKind::kOpenCv; }
+  explicit WindowSearchClassifier(const HogConfig& config) : config_(config) {}
 
   double Score(const RgbImage& image, const PersonCandidate& person) const override {
     return ScoreAll(image, {person}).front();
@@ -47,8 +49,6 @@ class OpenCvHogClassifier final : public HogClassifier {
     const float win_h = person_h / 0.75f, win_w = win_h / 2.0f;
     const float cx = person.center_px.x(), cy = person.center_px.y();
     double best = -std::numeric_limits<double>::infinity();
-    std::vector<cv::Point> hits;
-    std::vector<double> weights;
     cv::Mat scaled;
     for (float s : config_.scales) {
       // Region = window of scale s grown by the margin, mapped so the window becomes 64×128.
@@ -69,8 +69,7 @@ class OpenCvHogClassifier final : public HogClassifier {
                  cv::Size(std::max(64, int(std::lround(region.width * fl))),
                           std::max(128, int(std::lround(region.height * fl)))),
                  0, 0, fl < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
-      hog_.detect(scaled, hits, weights, -1e9, cv::Size(config_.stride_px, config_.stride_px));
-      for (double w : weights) best = std::max(best, w);
+      best = std::max(best, BestWindow(scaled));
     }
     return std::isfinite(best) ? best : std::numeric_limits<double>::quiet_NaN();
   }
@@ -88,14 +87,68 @@ class OpenCvHogClassifier final : public HogClassifier {
     return out;
   }
 
+ protected:
+  /// The best SVM score of the 64×128 windows at the configured stride in `patch`; −∞ for none.
+  virtual double BestWindow(const cv::Mat& patch) const = 0;
+
   HogConfig config_;
+};
+
+class OpenCvHogClassifier final : public WindowSearchClassifier {
+ public:
+  explicit OpenCvHogClassifier(const HogConfig& config) : WindowSearchClassifier(config) {
+    hog_.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  }
+  HogClassifierKind kind() const override { return HogClassifierKind::kOpenCv; }
+
+ private:
+  double BestWindow(const cv::Mat& patch) const override {
+    std::vector<cv::Point> hits;
+    std::vector<double> weights;
+    hog_.detect(patch, hits, weights, -1e9, cv::Size(config_.stride_px, config_.stride_px));
+    double best = -std::numeric_limits<double>::infinity();
+    for (double w : weights) best = std::max(best, w);
+    return best;
+  }
+
   cv::HOGDescriptor hog_;  // default: 64×128 window, 8 px cells, 16 px blocks, 9 bins
+};
+
+class PptrackHogClassifier final : public WindowSearchClassifier {
+ public:
+  explicit PptrackHogClassifier(const HogConfig& config)
+      : WindowSearchClassifier(config), hog_(cv::HOGDescriptor::getDefaultPeopleDetector()) {}
+  HogClassifierKind kind() const override { return HogClassifierKind::kPptrack; }
+
+ private:
+  double BestWindow(const cv::Mat& patch) const override {
+    // One workspace per thread, kept: its buffers are the size of the largest patch, and
+    // fresh pages for them on every call would cost more than the HOG.
+    thread_local DalalTriggsHog::Workspace ws;
+    thread_local std::vector<float> scores;
+    int windows_x = 0;
+    hog_.ScoreWindows(patch.data, patch.cols, patch.rows, patch.step, &ws, &scores, &windows_x);
+    // Every window on the 8 px grid is scored; a coarser stride keeps every m-th of them.
+    const int m = config_.stride_px / DalalTriggsHog::kStride;
+    double best = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < scores.size(); ++i) {
+      const int wx = int(i) % windows_x, wy = int(i) / windows_x;
+      if (wx % m == 0 && wy % m == 0) best = std::max(best, double(scores[i]));
+    }
+    return best;
+  }
+
+  DalalTriggsHog hog_;
 };
 
 }  // namespace
 
 std::unique_ptr<HogClassifier> MakeOpenCvHogClassifier(const HogConfig& config) {
   return std::make_unique<OpenCvHogClassifier>(config);
+}
+
+std::unique_ptr<HogClassifier> MakePptrackHogClassifier(const HogConfig& config) {
+  return std::make_unique<PptrackHogClassifier>(config);
 }
 
 }  // namespace pptrack

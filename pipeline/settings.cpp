@@ -326,11 +326,14 @@ std::vector<SettingField> MakeFields() {
         return true;
       }));
   v.push_back(Text(
-      "hog", "classifier", "HOG classifier: auto | opencv | pcl | none",
+      "hog", "classifier",
+      "HOG classifier: auto (pptrack, or pcl with --svm) | pptrack (pptrack's HOG, OpenCV's "
+      "Dalal-Triggs SVM: OpenCV's scores, faster) | opencv (OpenCV's HOGDescriptor) | pcl | none",
       [](const Settings& s) { return s.classifier; },
       [](Settings& s, const std::string& text, std::string* error) {
-        if (text != "auto" && text != "opencv" && text != "pcl" && text != "none") {
-          *error = "--classifier: auto, opencv, pcl or none, not '" + text + "'";
+        if (text != "auto" && text != "pptrack" && text != "opencv" && text != "pcl" &&
+            text != "none") {
+          *error = "--classifier: auto, pptrack, opencv, pcl or none, not '" + text + "'";
           return false;
         }
         s.classifier = text;
@@ -642,22 +645,23 @@ bool Settings::Resolve(TrackingConfig* out, std::string* error) const {
   PipelineConfig& c = t.detection;
   c.DeriveFromVoxel(voxel_m);
   std::string kind = classifier;
-  if (kind == "auto") kind = c.hog.svm_path.empty() ? "opencv" : "pcl";
-  if (kind != "opencv" && kind != "pcl" && kind != "none") {
-    *error = "--classifier: auto, opencv, pcl or none, not '" + classifier + "'";
+  if (kind == "auto") kind = c.hog.svm_path.empty() ? "pptrack" : "pcl";
+  if (kind != "pptrack" && kind != "opencv" && kind != "pcl" && kind != "none") {
+    *error = "--classifier: auto, pptrack, opencv, pcl or none, not '" + classifier + "'";
     return false;
   }
   c.use_hog = kind != "none";
-  c.hog.kind = kind == "pcl" ? HogClassifierKind::kPcl : HogClassifierKind::kOpenCv;
+  c.hog.kind = kind == "pcl"      ? HogClassifierKind::kPcl
+               : kind == "opencv" ? HogClassifierKind::kOpenCv
+                                  : HogClassifierKind::kPptrack;
   if (kind == "pcl" && c.hog.svm_path.empty()) {
     *error =
         "--classifier pcl needs --svm FILE (e.g. trainedLinearSVMForPeopleDetectionWithHOG.yaml)";
     return false;
   }
-  if (kind == "opencv" && !c.hog.svm_path.empty()) {
-    *error =
-        "--svm is PCL's classifier: with --classifier opencv it would go unused (drop --svm, "
-        "or --classifier pcl)";
+  if ((kind == "opencv" || kind == "pptrack") && !c.hog.svm_path.empty()) {
+    *error = "--svm is PCL's classifier: with --classifier " + kind +
+             " it would go unused (drop --svm, or --classifier pcl)";
     return false;
   }
   if (!c.IsValid(error)) {

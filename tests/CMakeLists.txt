@@ -25,6 +25,8 @@ pptrack_test(euclidean_clustering_test pptrack_io pptrack_sim ${PCL_SEGMENTATION
 pptrack_test(subclustering_test pptrack_sim)
 pptrack_test(camera_test pptrack_sim)
 pptrack_test(hog_classifier_test pptrack_io pptrack_sim ${PCL_PEOPLE_LIBRARIES})
+pptrack_test(dalal_triggs_hog_test pptrack_io pptrack_people opencv_core opencv_imgproc
+  opencv_imgcodecs opencv_objdetect)
 pptrack_test(pcd_source_test pptrack_io pptrack_sim ${PCL_IO_LIBRARIES})
 pptrack_test(people_detector_test pptrack_io pptrack_sim pptrack_pcl_reference)
 pptrack_test(simulator_test pptrack_sim pptrack_io)

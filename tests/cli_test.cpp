@@ -494,6 +494,8 @@ TEST_F(CliTest, WhatUsedToAbortIsAClearError) {
        "size 0x0: width and height must be 16 to 4096 pixels"},
       {"detect " + scene + " --svm x.yaml --classifier opencv", 2,
        "--svm is PCL's classifier: with --classifier opencv it would go unused"},
+      {"detect " + scene + " --hog-stride 12", 2,
+       "hog stride_px a multiple of 8 with the pptrack classifier"},
       {"detect " + scene + " --no-such-flag", 2, "The following argument was not expected"},
   };
   for (const Case& c : cases) {

@@ -59,7 +59,7 @@ TEST(Settings, AFileSetsStagesBySectionOrAtTheTopAndTheVoxelRuleFillsTheRest) {
   EXPECT_FALSE(s.navigation.map_spread);
   EXPECT_FLOAT_EQ(s.navigation.control.follow_distance_m, ControlConfig{}.follow_distance_m);
   EXPECT_TRUE(t.detection.use_hog);
-  EXPECT_EQ(t.detection.hog.kind, HogClassifierKind::kOpenCv);  // auto without an SVM file
+  EXPECT_EQ(t.detection.hog.kind, HogClassifierKind::kPptrack);  // auto without an SVM file
 }
 
 TEST(Settings, BadFilesAndValuesNameTheFileTheLineAndTheKey) {

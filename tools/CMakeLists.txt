@@ -19,6 +19,6 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND AND NOT PPTRACK_SANITIZE)
   add_executable(pptrack_microbench microbench.cpp)
   target_link_libraries(pptrack_microbench PRIVATE pptrack_commands benchmark::benchmark
-    ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
+    opencv_objdetect ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
   target_include_directories(pptrack_microbench PRIVATE ${PCL_INCLUDE_DIRS})
 endif()

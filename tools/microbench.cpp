@@ -11,10 +11,13 @@
 #include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <opencv2/objdetect.hpp>
 
 #include "filters/ground_plane.hpp"
 #include "filters/voxel_grid.hpp"
+#include "people/dalal_triggs_hog.hpp"
 #include "people/euclidean_clustering.hpp"
+#include "people/hog_classifier.hpp"
 #include "people/mean_shift.hpp"
 #include "pipeline/frame.hpp"
 #include "pipeline/io/image_sequence.hpp"
@@ -237,6 +240,83 @@ void BM_ImageFromCloud(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(ImageFromCloud(s.cloud, k).rgb.data());
 }
 BENCHMARK(BM_ImageFromCloud)->Unit(benchmark::kMicrosecond);
+
+// HOG confirmation on the real frame five_people.pcd: one search region scaled to window size
+// (89 x 179 px, 4 x 7 windows at an 8 px stride), and whole candidates (3 scales each, with the
+// frame's pyramid and the resizing), OpenCV's HOGDescriptor beside pptrack's DalalTriggsHog.
+const RgbImage* RealImage(benchmark::State& state) {
+  static const RgbImage image = [] {
+    Frame f;
+    std::string error;
+    if (!LoadPcdFrame(cli::DataDir() + "/pcl/five_people.pcd", CameraIntrinsics{}, &f, &error))
+      return RgbImage{};
+    return f.image;
+  }();
+  if (image.empty()) state.SkipWithError("five_people.pcd not found (set PPTRACK_DATA)");
+  return image.empty() ? nullptr : &image;
+}
+
+cv::Mat SearchRegion(const RgbImage& image) {
+  const cv::Mat frame(image.height, image.width, CV_8UC3,
+                      const_cast<std::uint8_t*>(image.rgb.data()));
+  return frame(cv::Rect(200, 120, 89, 179)).clone();
+}
+
+void BM_HogRegion_opencv(benchmark::State& state) {
+  const RgbImage* image = RealImage(state);
+  if (!image) return;
+  const cv::Mat region = SearchRegion(*image);
+  cv::HOGDescriptor hog;
+  hog.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  std::vector<cv::Point> hits;
+  std::vector<double> scores;
+  cv::setNumThreads(1);
+  for (auto _ : state) {
+    hog.detect(region, hits, scores, -1e9, cv::Size(8, 8));
+    benchmark::DoNotOptimize(scores.data());
+  }
+}
+BENCHMARK(BM_HogRegion_opencv)->Unit(benchmark::kMicrosecond);
+
+void BM_HogRegion_pptrack(benchmark::State& state) {
+  const RgbImage* image = RealImage(state);
+  if (!image) return;
+  const cv::Mat region = SearchRegion(*image);
+  const DalalTriggsHog hog(cv::HOGDescriptor::getDefaultPeopleDetector());
+  DalalTriggsHog::Workspace ws;
+  std::vector<float> scores;
+  for (auto _ : state) {
+    hog.ScoreWindows(region.data, region.cols, region.rows, region.step, &ws, &scores);
+    benchmark::DoNotOptimize(scores.data());
+  }
+}
+BENCHMARK(BM_HogRegion_pptrack)->Unit(benchmark::kMicrosecond);
+
+// Ten candidates of person size along the frame; the time per iteration is ten candidates'.
+void BM_HogCandidates(benchmark::State& state, HogClassifierKind kind) {
+  const RgbImage* image = RealImage(state);
+  if (!image) return;
+  HogConfig config;
+  config.kind = kind;
+  std::string error;
+  const auto classifier = HogClassifier::Create(config, &error);
+  std::vector<PersonCandidate> people;
+  for (int i = 0; i < 10; ++i) {
+    const float cx = 40.0f + 60.0f * i, h = i % 2 ? 260.0f : 170.0f;
+    PersonCandidate p;
+    p.center_px = {cx, 240.0f};
+    p.top_px = {cx, 240.0f - h / 2};
+    p.bottom_px = {cx, 240.0f + h / 2};
+    people.push_back(p);
+  }
+  cv::setNumThreads(1);
+  for (auto _ : state) benchmark::DoNotOptimize(classifier->ScoreAll(*image, people).data());
+  state.SetItemsProcessed(state.iterations() * std::int64_t(people.size()));
+}
+BENCHMARK_CAPTURE(BM_HogCandidates, opencv, HogClassifierKind::kOpenCv)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_HogCandidates, pptrack, HogClassifierKind::kPptrack)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace pptrack

@@ -92,7 +92,8 @@ int RunClusteringBench(ClusteringArgs a) {
   const std::string data = DataDir();
   Settings& opt = a.settings;
   std::string& svm = opt.tracking.detection.hog.svm_path;
-  if (svm.empty() && opt.classifier != "opencv" && opt.classifier != "none")
+  if (svm.empty() && opt.classifier != "opencv" && opt.classifier != "pptrack" &&
+      opt.classifier != "none")
     svm = data + "/pcl/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
   std::string error;
   std::vector<std::pair<std::string, Settings>> settings;
@@ -138,9 +139,10 @@ int RunClusteringBench(ClusteringArgs a) {
       "core; HOG: %s; PCL's app on the same frames with the same settings and ground "
       "plane%s\n",
       inputs.size(), settings.size(), a.measure.repeats,
-      opt.classifier == "opencv" ? "OpenCV's people detector"
-      : svm.empty()              ? "none"
-                                 : "PCL's SVM (as PCL's app)",
+      opt.classifier == "opencv"    ? "OpenCV's people detector"
+      : opt.classifier == "pptrack" ? "pptrack's HOG with OpenCV's SVM"
+      : svm.empty()                 ? "none"
+                                    : "PCL's SVM (as PCL's app)",
       a.pcl ? "" : " (off: --no-pcl)");
   std::printf("%s", ClusteringTableHeader().c_str());
   std::vector<ClusteringRow> rows;
