@@ -120,24 +120,24 @@ void Votes(const float* __restrict angle, const float* __restrict mag,
 }
 
 // One pixel row's votes along x into per-block, per-cell-column slots (12 per cell: bin b gets
-// low, slot b + 1 gets high, slot 9 stands for bin 0). Slot layout: [block bx + 1][cx][12], in
-// kCopies copies, pixel x into copy x mod kCopies, so that neighbouring pixels of one bin do not
-// wait on each other's sum; w = 8 · (nbx + 1) pixels.
-constexpr int kCopies = 4;
+// low, slot b + 1 gets high, slot 9 stands for bin 0). Slot layout: [block bx + 1][cx][12];
+// w = 8 · (nbx + 1) pixels. (Copies for even and odd x, against store-to-load waits between
+// neighbours of one bin, measured no faster on 89 × 179 px: 381 vs 377 µs.)
 PPTRACK_VECTOR_CLONES
 void AlongX(const std::int32_t* __restrict bin, const float* __restrict low,
-            const float* __restrict high, const float (&a)[2][16], int nbx, std::size_t copy_size,
-            float* __restrict copies) {
+            const float* __restrict high, const float (&a)[2][16], int nbx,
+            float* __restrict slots) {
   constexpr int kCellSlots = 2 * kLanes;
   // a_0(j) is 0 from j = 12 on and a_1(j) below j = 4: three weights per pixel. Offset j0 of
   // cell column kx is offset j0 of block kx ("cur") and j0 + 8 of block kx − 1 ("prev").
   for (int kx = 0; kx <= nbx; ++kx) {
+    float* const cur_block = slots + (kx + 1) * kCellSlots;
+    float* const prev_block = slots + kx * kCellSlots;
 #pragma GCC unroll 4
     for (int j0 = 0; j0 < 4; ++j0) {
       const int x = kx * kCell + j0;
-      float* copy = copies + (j0 % kCopies) * copy_size;
-      float* cur = copy + (kx + 1) * kCellSlots + bin[x];
-      float* prev = copy + kx * kCellSlots + bin[x];
+      float* cur = cur_block + bin[x];
+      float* prev = prev_block + bin[x];
       const float lo = low[x], hi = high[x];
       cur[0] += a[0][j0] * lo;
       cur[1] += a[0][j0] * hi;
@@ -149,9 +149,8 @@ void AlongX(const std::int32_t* __restrict bin, const float* __restrict low,
 #pragma GCC unroll 4
     for (int j0 = 4; j0 < kCell; ++j0) {
       const int x = kx * kCell + j0;
-      float* copy = copies + (j0 % kCopies) * copy_size;
-      float* cur = copy + (kx + 1) * kCellSlots + bin[x];
-      float* prev = copy + kx * kCellSlots + bin[x];
+      float* cur = cur_block + bin[x];
+      float* prev = prev_block + bin[x];
       const float lo = low[x], hi = high[x];
       cur[0] += a[0][j0] * lo;
       cur[1] += a[0][j0] * hi;
@@ -160,19 +159,6 @@ void AlongX(const std::int32_t* __restrict bin, const float* __restrict low,
       prev[kLanes] += a[1][j0 + kCell] * lo;
       prev[kLanes + 1] += a[1][j0 + kCell] * hi;
     }
-  }
-}
-
-// merged = the sum of the copies, each cleared for the next row, over n floats.
-PPTRACK_VECTOR_CLONES
-void Merge(float* __restrict copies, std::size_t copy_size, float* __restrict merged, int n) {
-  for (int i = 0; i < n; ++i) {
-    float sum = 0.0f;
-    for (int c = 0; c < kCopies; ++c) {
-      sum += copies[c * copy_size + i];
-      copies[c * copy_size + i] = 0.0f;
-    }
-    merged[i] = sum;
   }
 }
 
@@ -244,9 +230,9 @@ void DalalTriggsHog::ComputeBlocks(const std::uint8_t* pixels, int width, int he
   std::int32_t* const bin = reinterpret_cast<std::int32_t*>(high + band);
   static_assert(sizeof(float) == sizeof(std::int32_t));
   // One pixel row's votes along x, per block column bx (slot bx + 1; slots 0 and nbx + 1 catch
-  // the half blocks past either end) and cell column cx, in kCopies copies.
+  // the half blocks past either end) and cell column cx.
   const std::size_t cells_x = std::size_t(nbx + 2) * 2 * kLanes;
-  ws->along_x.assign((kCopies + 1) * cells_x, 0.0f);  // the copies, then their sum
+  ws->along_x.resize(cells_x);
   // The sums of two block rows (even and odd by), per cell row cy, block bx and cell column cx.
   const std::size_t row_cells = std::size_t(nbx) * 2 * kLanes;
   ws->sums.assign(2 * 2 * row_cells, 0.0f);
@@ -273,12 +259,10 @@ void DalalTriggsHog::ComputeBlocks(const std::uint8_t* pixels, int width, int he
     for (int r = 0; r < kCell; ++r) {
       // 4. Along x: pixel j of a block weighs a_0(j) in cell column 0 and a_1(j) in 1. Offset j0
       // of cell column kx is offset j0 of block kx and j0 + 8 of block kx − 1.
-      float* const copies = ws->along_x.data();
-      float* const merged = copies + kCopies * cells_x;
-      AlongX(bin + r * w, low + r * w, high + r * w, along_, nbx, cells_x, copies);
-      Merge(copies, cells_x, merged, int(cells_x));
+      std::fill(ws->along_x.begin(), ws->along_x.end(), 0.0f);
+      AlongX(bin + r * w, low + r * w, high + r * w, along_, nbx, ws->along_x.data());
       // 5. Along y: row r of cell row k is row r of block row k and row r + 8 of block row k − 1.
-      const float* row = merged + 2 * kLanes;  // from block 0 on
+      const float* row = ws->along_x.data() + 2 * kLanes;  // from block 0 on
       for (int cy = 0; cy < 2; ++cy) {
         if (k < nby && along_[cy][r] != 0.0f)
           Accumulate(row, along_[cy][r], sums(k, cy), int(row_cells));

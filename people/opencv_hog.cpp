@@ -28,21 +28,39 @@ class WindowSearchClassifier : public HogClassifier {
                                const std::vector<PersonCandidate>& people) const override {
     std::vector<double> scores(people.size(), std::numeric_limits<double>::quiet_NaN());
     if (image.empty() || people.empty()) return scores;
-    // Gaussian pyramid of the frame, built once: every window is cut from the level nearest its
-    // 64×128 size, so no resize reads more than twice the pixels it writes.
-    std::vector<cv::Mat> pyramid{
-        cv::Mat(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()))};
-    while (pyramid.back().rows >= 256 && pyramid.back().cols >= 128) {
-      cv::Mat next;
-      cv::pyrDown(pyramid.back(), next);
-      pyramid.push_back(next);
-    }
+    Pyramid pyramid(
+        cv::Mat(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data())));
     for (std::size_t i = 0; i < people.size(); ++i) scores[i] = ScoreOne(pyramid, people[i]);
     return scores;
   }
 
  private:
-  double ScoreOne(const std::vector<cv::Mat>& pyramid, const PersonCandidate& person) const {
+  // Gaussian pyramid of the frame, each level built when a window first needs it (most frames'
+  // people need one or two of them): every window is cut from the level nearest its 64×128
+  // size, so no resize reads more than twice the pixels it writes.
+  class Pyramid {
+   public:
+    explicit Pyramid(cv::Mat frame) : levels_{std::move(frame)} {
+      for (cv::Size s = levels_[0].size(); s.height >= 256 && s.width >= 128;
+           s = cv::Size((s.width + 1) / 2, (s.height + 1) / 2))
+        ++count_;
+    }
+    int size() const { return count_; }
+    const cv::Mat& operator[](int level) {
+      while (int(levels_.size()) <= level) {
+        cv::Mat next;
+        cv::pyrDown(levels_.back(), next);
+        levels_.push_back(std::move(next));
+      }
+      return levels_[level];
+    }
+
+   private:
+    std::vector<cv::Mat> levels_;
+    int count_ = 1;
+  };
+
+  double ScoreOne(Pyramid& pyramid, const PersonCandidate& person) const {
     const float person_h = person.bottom_px.y() - person.top_px.y();
     if (!(person_h > 4.0f)) return std::numeric_limits<double>::quiet_NaN();
     // Nominal window: the person fills 75 % of its height (as PCL's classifier and Dalal–Triggs).
@@ -54,7 +72,7 @@ class WindowSearchClassifier : public HogClassifier {
       // Region = window of scale s grown by the margin, mapped so the window becomes 64×128.
       const double f = 128.0 / (win_h * s);
       int level = 0;
-      while (level + 1 < int(pyramid.size()) && f * (1 << (level + 1)) <= 1.0) ++level;
+      while (level + 1 < pyramid.size() && f * (1 << (level + 1)) <= 1.0) ++level;
       const float k = 1.0f / float(1 << level);  // full resolution → this level
       const float rh = win_h * s * (1.0f + 2.0f * config_.search_margin) * k;
       const float rw = win_w * s * (1.0f + 2.0f * config_.search_margin) * k;
@@ -65,10 +83,13 @@ class WindowSearchClassifier : public HogClassifier {
                                 ? img(region)
                                 : CropReplicate(img, region);
       const double fl = f / k;  // what is left to scale at this level (in [0.5, 1] or > 1)
+      // Bilinear, as OpenCV's own detectMultiScale scales its levels: the pyramid has low-passed
+      // every octave already, and INTER_AREA at a factor in (0.5, 1) costs OpenCV 4.6 as much as
+      // the HOG of the patch (405 vs 60 µs for 140 × 200 → 89 × 179 px).
       cv::resize(patch, scaled,
                  cv::Size(std::max(64, int(std::lround(region.width * fl))),
                           std::max(128, int(std::lround(region.height * fl)))),
-                 0, 0, fl < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+                 0, 0, cv::INTER_LINEAR);
       best = std::max(best, BestWindow(scaled));
     }
     return std::isfinite(best) ? best : std::numeric_limits<double>::quiet_NaN();

@@ -358,7 +358,7 @@ std::vector<SettingField> MakeFields() {
       }));
   v.push_back(Text(
       "hog", "hog-scales",
-      "window scales tried around the projected box, comma-separated (OpenCV; default "
+      "window scales tried around the projected box, comma-separated (pptrack, opencv; default "
       "0.85,1,1.15; 1: the person fills 75 % of the window)",
       [](const Settings& s) {
         const auto& sc = s.tracking.detection.hog.scales;
@@ -382,7 +382,9 @@ std::vector<SettingField> MakeFields() {
       [det](Settings & s) -> auto& { return det(s).hog.search_margin; }));
   v.push_back(Value(
       "hog", "hog-stride",
-      "window step in the search region [px of the 64 x 128 window]", [det](Settings & s) -> auto& {
+      "window step in the search region [px of the 64 x 128 window; a multiple of 8 with the "
+      "pptrack classifier]",
+      [det](Settings & s) -> auto& {
         return det(s).hog.stride_px;
       }));
   // tracker
