@@ -41,7 +41,8 @@ inline __attribute__((always_inline)) float Dot(const float* a, const float* b, 
   int i = 0;
   for (; i + 8 <= n; i += 8)
     for (int k = 0; k < 8; ++k) lane[k] += a[i + k] * b[i + k];
-  float s = ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
+  float s =
+      ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
   for (; i < n; ++i) s += a[i] * b[i];
   return s;
 }
@@ -80,11 +81,10 @@ void NormalizeL2Hys(float* v) {
 // largest squared magnitude, the lowest channel on a tie (as OpenCV's vectorised path). m, u, d:
 // each channel's row through the pixels, one row up, one row down (m readable at −1 and w).
 PPTRACK_VECTOR_CLONES
-void GradientRow(const float* __restrict m0, const float* __restrict m1,
-                 const float* __restrict m2, const float* __restrict u0,
-                 const float* __restrict u1, const float* __restrict u2,
-                 const float* __restrict d0, const float* __restrict d1,
-                 const float* __restrict d2, float* __restrict gx, float* __restrict gy, int w) {
+void GradientRow(const float* __restrict m0, const float* __restrict m1, const float* __restrict m2,
+                 const float* __restrict u0, const float* __restrict u1, const float* __restrict u2,
+                 const float* __restrict d0, const float* __restrict d1, const float* __restrict d2,
+                 float* __restrict gx, float* __restrict gy, int w) {
   for (int x = 0; x < w; ++x) {
     float bx = m0[x + 1] - m0[x - 1], by = d0[x] - u0[x];
     float best = bx * bx + by * by;
@@ -133,29 +133,21 @@ void AlongX(const std::int32_t* __restrict bin, const float* __restrict low,
   for (int kx = 0; kx <= nbx; ++kx) {
     float* const cur_block = slots + (kx + 1) * kCellSlots;
     float* const prev_block = slots + kx * kCellSlots;
-#pragma GCC unroll 4
-    for (int j0 = 0; j0 < 4; ++j0) {
+#pragma GCC unroll 8  // so that j0, its weights and which cells it feeds are constants
+    for (int j0 = 0; j0 < kCell; ++j0) {
       const int x = kx * kCell + j0;
       float* cur = cur_block + bin[x];
       float* prev = prev_block + bin[x];
       const float lo = low[x], hi = high[x];
       cur[0] += a[0][j0] * lo;
       cur[1] += a[0][j0] * hi;
-      prev[0] += a[0][j0 + kCell] * lo;
-      prev[1] += a[0][j0 + kCell] * hi;
-      prev[kLanes] += a[1][j0 + kCell] * lo;
-      prev[kLanes + 1] += a[1][j0 + kCell] * hi;
-    }
-#pragma GCC unroll 4
-    for (int j0 = 4; j0 < kCell; ++j0) {
-      const int x = kx * kCell + j0;
-      float* cur = cur_block + bin[x];
-      float* prev = prev_block + bin[x];
-      const float lo = low[x], hi = high[x];
-      cur[0] += a[0][j0] * lo;
-      cur[1] += a[0][j0] * hi;
-      cur[kLanes] += a[1][j0] * lo;
-      cur[kLanes + 1] += a[1][j0] * hi;
+      if (j0 < 4) {  // offsets 8–11 of the block to the left still weigh in its cell column 0
+        prev[0] += a[0][j0 + kCell] * lo;
+        prev[1] += a[0][j0 + kCell] * hi;
+      } else {  // offsets 4–7 weigh in this block's cell column 1 too
+        cur[kLanes] += a[1][j0] * lo;
+        cur[kLanes + 1] += a[1][j0] * hi;
+      }
       prev[kLanes] += a[1][j0 + kCell] * lo;
       prev[kLanes + 1] += a[1][j0 + kCell] * hi;
     }
@@ -236,7 +228,9 @@ void DalalTriggsHog::ComputeBlocks(const std::uint8_t* pixels, int width, int he
   // The sums of two block rows (even and odd by), per cell row cy, block bx and cell column cx.
   const std::size_t row_cells = std::size_t(nbx) * 2 * kLanes;
   ws->sums.assign(2 * 2 * row_cells, 0.0f);
-  auto sums = [&](int by, int cy) { return ws->sums.data() + (std::size_t(by & 1) * 2 + cy) * row_cells; };
+  auto sums = [&](int by, int cy) {
+    return ws->sums.data() + (std::size_t(by & 1) * 2 + cy) * row_cells;
+  };
 
   for (int k = 0; k <= nby; ++k) {  // cell row k: pixel rows 8k … 8k + 7
     // 2. Central differences [−1, 0, 1] of √I; of the three channels, the one with the largest
@@ -246,8 +240,8 @@ void DalalTriggsHog::ComputeBlocks(const std::uint8_t* pixels, int width, int he
       const float* up = mid - pw;
       const float* down = mid + pw;
       GradientRow(mid, mid + plane_size, mid + 2 * plane_size, up, up + plane_size,
-                  up + 2 * plane_size, down, down + plane_size, down + 2 * plane_size,
-                  dx + r * w, dy + r * w, w);
+                  up + 2 * plane_size, down, down + plane_size, down + 2 * plane_size, dx + r * w,
+                  dy + r * w, w);
     }
     // 3. Magnitude and angle in [0, 2π) with OpenCV's own (vectorised) functions, those of its
     // cartToPolar, so that the orientations agree with HOGDescriptor's to its atan's last bit;

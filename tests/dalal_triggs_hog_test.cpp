@@ -47,7 +47,6 @@ Comparison CompareWindows(const cv::Mat& image) {
   return c;
 }
 
-
 // The bar: OpenCV's scores within 1e-3, on the same windows. They agree to float
 // rounding (~1e-6); the bound leaves room for another compiler's rounding, not for another method.
 TEST(DalalTriggsHog, SameWindowScoresAsOpenCvOnARealFrame) {
@@ -57,8 +56,9 @@ TEST(DalalTriggsHog, SameWindowScoresAsOpenCvOnARealFrame) {
   // Crops of people and background at sizes that are and are not multiples of the 8 px grid, one
   // exactly a window. Copies: of a view into a larger image OpenCV's gradient reads the pixels
   // beyond the view's edge, DalalTriggsHog reflects at the edge of what it is given.
-  const std::vector<cv::Rect> crops{{900, 400, 64, 128},  {300, 200, 104, 204}, {1200, 500, 89, 179},
-                                    {0, 0, 131, 257},     {1790, 950, 130, 130}, {600, 300, 250, 300}};
+  const std::vector<cv::Rect> crops{{900, 400, 64, 128},   {300, 200, 104, 204},
+                                    {1200, 500, 89, 179},  {0, 0, 131, 257},
+                                    {1790, 950, 130, 130}, {600, 300, 250, 300}};
   std::size_t windows = 0;
   for (const cv::Rect& r : crops) {
     const Comparison c = CompareWindows(frame(r).clone());
@@ -174,18 +174,6 @@ TEST(PptrackHogClassifier, SameScoresAsOpenCvsClassifierOnFivePeople) {
     }
     EXPECT_GT(above, 0);  // people among the boxes, not only background
   }
-}
-
-TEST(PptrackHogClassifier, EmptyBoxOrImageGivesNaN) {
-  const auto c = MakePptrackHogClassifier(HogConfig{});
-  PersonCandidate p;  // zero-height box
-  RgbImage img{64, 128, std::vector<std::uint8_t>(64 * 128 * 3, 128)};
-  EXPECT_TRUE(std::isnan(c->Score(img, p)));
-  p.top_px = {32, 10};
-  p.bottom_px = {32, 110};
-  p.center_px = {32, 60};
-  EXPECT_TRUE(std::isnan(c->Score(RgbImage{}, p)));
-  EXPECT_TRUE(std::isfinite(c->Score(img, p)));
 }
 
 TEST(PptrackHogClassifier, StrideOffTheBlockGridIsANamedError) {

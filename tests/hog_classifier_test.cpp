@@ -99,16 +99,18 @@ TEST(PclHogClassifier, SameScoreAsPclOnTheWholeImage) {
   EXPECT_EQ(compared, 15);
 }
 
-TEST(OpenCvHogClassifier, EmptyBoxOrImageGivesNaN) {
-  const auto c = MakeOpenCvHogClassifier(HogConfig{});
-  PersonCandidate p;  // zero-height box
-  RgbImage img{64, 128, std::vector<std::uint8_t>(64 * 128 * 3, 128)};
-  EXPECT_TRUE(std::isnan(c->Score(img, p)));
-  p.top_px = {32, 10};
-  p.bottom_px = {32, 110};
-  p.center_px = {32, 60};
-  EXPECT_TRUE(std::isnan(c->Score(RgbImage{}, p)));
-  EXPECT_TRUE(std::isfinite(c->Score(img, p)));
+TEST(OpenCvHogClassifier, EmptyBoxOrImageGivesNaN) {  // and pptrack's, the same search
+  for (const auto& c :
+       {MakeOpenCvHogClassifier(HogConfig{}), MakePptrackHogClassifier(HogConfig{})}) {
+    PersonCandidate p;  // zero-height box
+    RgbImage img{64, 128, std::vector<std::uint8_t>(64 * 128 * 3, 128)};
+    EXPECT_TRUE(std::isnan(c->Score(img, p)));
+    p.top_px = {32, 10};
+    p.bottom_px = {32, 110};
+    p.center_px = {32, 60};
+    EXPECT_TRUE(std::isnan(c->Score(RgbImage{}, p)));
+    EXPECT_TRUE(std::isfinite(c->Score(img, p)));
+  }
 }
 
 TEST(HogConfig, Validation) {
