@@ -83,13 +83,14 @@ class WindowSearchClassifier : public HogClassifier {
                                 ? img(region)
                                 : CropReplicate(img, region);
       const double fl = f / k;  // what is left to scale at this level (in [0.5, 1] or > 1)
-      // Bilinear, as OpenCV's own detectMultiScale scales its levels: the pyramid has low-passed
-      // every octave already, and INTER_AREA at a factor in (0.5, 1) costs OpenCV 4.6 as much as
-      // the HOG of the patch (405 vs 60 µs for 140 × 200 → 89 × 179 px).
+      // Area resampling down, bilinear up. Bilinear down, as OpenCV's detectMultiScale scales its
+      // levels, would cut the resize from 405 to 60 µs per patch (140 × 200 → 89 × 179 px, as
+      // long as OpenCV's HOG of it), but cost sim:occlusion seeds 1–10 MOTA 0.506 → 0.485 and
+      // IDF1 0.657 → 0.632 (159 more misses), so it is not done.
       cv::resize(patch, scaled,
                  cv::Size(std::max(64, int(std::lround(region.width * fl))),
                           std::max(128, int(std::lround(region.height * fl)))),
-                 0, 0, cv::INTER_LINEAR);
+                 0, 0, fl < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
       best = std::max(best, BestWindow(scaled));
     }
     return std::isfinite(best) ? best : std::numeric_limits<double>::quiet_NaN();
