@@ -35,9 +35,9 @@ class WindowSearchClassifier : public HogClassifier {
   }
 
  private:
-  // Gaussian pyramid of the frame, each level built when a window first needs it (most frames'
-  // people need one or two of them): every window is cut from the level nearest its 64×128
-  // size, so no resize reads more than twice the pixels it writes.
+  // Gaussian pyramid of the frame, each level built when a window first needs it: every window
+  // is cut from the level nearest its 64×128 size, so no resize reads more than twice the pixels
+  // it writes.
   class Pyramid {
    public:
     explicit Pyramid(cv::Mat frame) : levels_{std::move(frame)} {
