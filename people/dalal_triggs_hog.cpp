@@ -1,9 +1,7 @@
 #include "people/dalal_triggs_hog.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/hal.hpp>
 #include <stdexcept>
