@@ -8,7 +8,7 @@ struct GroundTruth {
   int frame = 0;
   double t = 0;              ///< [s]
   int id = 0;                ///< 0 = the target
-  Eigen::Vector2f position;  ///< world floor position [m]
+  Eigen::Vector2f position = Eigen::Vector2f::Zero();  ///< world floor position [m]
   float height_m = 0;
   float visible_fraction = 0;      ///< visible pixels / pixels it would cover alone
   bool has_box = false;            ///< false when no pixel of it is visible
