@@ -150,10 +150,13 @@ std::vector<SimBox> Flat() {
 }
 
 /// The sensor (1 m high, level) turns on the spot at `spots`, 8 views each, into `map`: each view
-/// at once, or spread over `steps` calls of Continue() when steps > 0.
+/// at once, or spread over `steps` calls of Continue() when steps > 0. The views are 320×240 (the
+/// Kinect's field of view): at 5 m a pixel is 1.9 cm, under half a 5 cm voxel, and a view costs
+/// a quarter of a 640×480 one to render.
 void Scan(OccupancyMap* map, const SimWorld& world, const std::vector<Eigen::Vector2f>& spots,
           const std::vector<Eigen::Vector2f>& people_to_leave_out, int steps = 0) {
   SensorModel sensor;
+  sensor.intrinsics = {262.5f, 262.5f, 159.5f, 119.5f, 320, 240};
   SimRenderer renderer;
   int k = 0;
   for (const Eigen::Vector2f& s : spots) {
@@ -165,8 +168,7 @@ void Scan(OccupancyMap* map, const SimWorld& world, const std::vector<Eigen::Vec
       const Eigen::Isometry3f T = CameraOnBase(base, 1.0f, 0.25f);
       const SimRender r = renderer.Render(world, sensor, T, std::uint64_t(++k));
       std::vector<Eigen::Vector3f> pts;
-      for (std::size_t i = 0; i < r.cloud.size(); i += 2) {  // every other pixel is plenty
-        const auto& p = r.cloud[i];
+      for (const auto& p : r.cloud) {
         if (std::isfinite(p.z)) pts.push_back(T * p.getVector3fMap());
       }
       if (steps == 0) {
