@@ -5,11 +5,17 @@ include(GoogleTest)
 set(PPTRACK_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test-tmp/)
 file(MAKE_DIRECTORY ${PPTRACK_TEST_TMPDIR})
 
+# Everything the suite runs, and nothing else: `cmake --build B --target pptrack_tests`
+# (scripts/test --sanitize, whose tests need neither the pptrack executable nor the benches).
+add_custom_target(pptrack_tests)
+
 # One executable per module; real data found through $PPTRACK_DATA or ../shared/data.
 function(pptrack_test name)
   add_executable(${name} ${name}.cpp)
+  add_dependencies(pptrack_tests ${name})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  pptrack_wiring(${name})
   target_compile_definitions(${name} PRIVATE
     PPTRACK_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     PPTRACK_BIN="$<TARGET_FILE:pptrack>")

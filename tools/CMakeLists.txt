@@ -10,9 +10,11 @@ target_link_libraries(pptrack_commands PUBLIC pptrack_pipeline pptrack_viewer pp
 target_include_directories(pptrack_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pptrack_commands PRIVATE
   PPTRACK_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+pptrack_wiring(pptrack_commands)
 
 add_executable(pptrack pptrack.cpp)
 target_link_libraries(pptrack PRIVATE pptrack_commands ${PCL_IO_LIBRARIES})
+pptrack_wiring(pptrack)
 
 # Google Benchmark micro-benchmarks of the hot stages beside PCL's (run on demand, not a test).
 find_package(benchmark QUIET)

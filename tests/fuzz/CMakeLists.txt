@@ -20,13 +20,25 @@ set(fuzz_libs_mot_gt pptrack_report)
 set(fuzz_libs_settings pptrack_run)
 set(fuzz_libs_report pptrack_report)
 
+if(PPTRACK_SANITIZE)
+  # The config target replays YAML through the track command's flags (tools/), which the
+  # sanitized build leaves out; the library's reader of the same files is the settings target.
+  list(REMOVE_ITEM PPTRACK_FUZZ_TARGETS config)
+endif()
+if(NOT PPTRACK_FUZZ)
+  # The corpus runner, compiled once for all targets.
+  add_library(pptrack_fuzz_replay OBJECT replay_main.cpp)
+  pptrack_wiring(pptrack_fuzz_replay)
+endif()
 foreach(target IN LISTS PPTRACK_FUZZ_TARGETS)
   set(exe fuzz_${target})
   if(PPTRACK_FUZZ)
     add_executable(${exe} ${target}_fuzz.cpp)
     target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
   else()
-    add_executable(${exe} ${target}_fuzz.cpp replay_main.cpp)
+    add_executable(${exe} ${target}_fuzz.cpp $<TARGET_OBJECTS:pptrack_fuzz_replay>)
+    add_dependencies(pptrack_tests ${exe})
+    pptrack_wiring(${exe})
     add_test(NAME FuzzCorpus.${target}
              COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
     set_tests_properties(FuzzCorpus.${target} PROPERTIES TIMEOUT 120
