@@ -21,7 +21,8 @@ bool MakeDirectories(const std::string& dir, std::string* error) {
   // Name the part of the path that is in the way.
   fs::path p = fs::path(dir);
   std::string why = ec ? ec.message() : "not a directory";
-  for (fs::path part; const auto& name : p) {
+  fs::path part;
+  for (const auto& name : p) {
     part /= name;
     std::error_code e;
     if (fs::exists(part, e) && !fs::is_directory(part, e)) {
