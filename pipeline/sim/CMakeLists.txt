@@ -6,7 +6,7 @@ target_link_libraries(pptrack_sim PUBLIC pptrack_core PRIVATE pptrack_io opencv_
   nlohmann_json::nlohmann_json)
 if(PPTRACK_SANITIZE)
   # The sanitized build instruments all of pptrack but the renderer: it reads no outside data,
-  # and instrumented it takes 3/4 of the sanitized suite's time (perf: 72 % of
-  # FaultInjection.Baseline is SimRenderer::Render). The normal suite tests it.
+  # and instrumented it took most of the simulated runs' time (perf: 72 % of
+  # FaultInjection.Baseline was SimRenderer::Render; 98 s -> 18 s). The normal suite tests it.
   set_source_files_properties(sim_render.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all;-O2")
 endif()
