@@ -150,9 +150,9 @@ std::vector<SimBox> Flat() {
 }
 
 /// The sensor (1 m high, level) turns on the spot at `spots`, 8 views each, into `map`: each view
-/// at once, or spread over `steps` calls of Continue() when steps > 0. The views are 320×240 (the
-/// Kinect's field of view): at 5 m a pixel is 1.9 cm, under half a 5 cm voxel, and a view costs
-/// a quarter of a 640×480 one to render.
+/// at once, or spread over `steps` calls of Continue() when steps > 0. The views are 320×240 with
+/// the Kinect's field of view (as the simulator's `size=320x240`): at 5 m a pixel is 1.9 cm, under
+/// half a 5 cm voxel, and a view has a quarter of a 640×480 one's pixels to render.
 void Scan(OccupancyMap* map, const SimWorld& world, const std::vector<Eigen::Vector2f>& spots,
           const std::vector<Eigen::Vector2f>& people_to_leave_out, int steps = 0) {
   SensorModel sensor;
