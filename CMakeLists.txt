@@ -7,6 +7,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# Position-independent code everywhere: the virtual OpenNI2 camera (pipeline/io/openni2_sim) is a
+# driver module that links the simulator's static libraries. Without semantic interposition the
+# compiler still inlines and calls directly within a library, as in a -fPIE build.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
@@ -19,6 +23,11 @@ option(PPTRACK_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz) instead o
 option(PPTRACK_PROCESS_TESTS
   "Build the tests that spawn pptrack processes, and the benches' measurement tests" ON)
 
+# ROS 1 bags as input (`bag:FILE.bag`), from Debian's ROS packages (scripts/setup installs
+# them). AUTO: on when they are found; a build without them builds everything else.
+set(PPTRACK_ROS AUTO CACHE STRING "ROS 1 support (bag: input): ON, OFF or AUTO (when found)")
+set_property(CACHE PPTRACK_ROS PROPERTY STRINGS AUTO ON OFF)
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   # Paths relative to the checkout in ccache's keys, so that a clone in another folder (CI's)
@@ -27,6 +36,11 @@ if(CCACHE_PROGRAM)
       ${CCACHE_PROGRAM})
   set(CMAKE_CXX_COMPILER_LAUNCHER ${PPTRACK_CCACHE})
   set(CMAKE_C_COMPILER_LAUNCHER ${PPTRACK_CCACHE})
+  # With debug info (the sanitized build's RelWithDebInfo) ccache hashes the build folder too,
+  # as the objects name it, unless the source folder is mapped out of them: without the map a
+  # clone elsewhere missed every object of that build.
+  add_compile_options(
+    "$<$<CONFIG:Debug,RelWithDebInfo>:-fdebug-prefix-map=${PROJECT_SOURCE_DIR}=.>")
 endif()
 
 # Only the PCL modules pptrack really uses, so that VTK & co. are not dragged into every target.
@@ -43,7 +57,7 @@ pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(Threads REQUIRED)
 
-add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
+add_compile_options(-Wall -Wextra -Wno-deprecated-declarations -fno-semantic-interposition)
 # GNU gold links the test executables 4x faster than ld.bfd (people_detector_test: 0.8 s vs 3.3 s),
 # and a build links 60 of them.
 include(CheckLinkerFlag)

@@ -2,6 +2,7 @@
 #   pptrack_core     frame, frame-source interface and its wrappers, detection, tracking,
 #                    the image-plugin interface
 #   pptrack_io       recorded and live inputs (PCD, TUM RGB-D, OpenNI2, image sequences)
+#   pptrack_ros_io   ROS 1 bags (when ROS is found; the only library with ROS headers)
 #   pptrack_sim      the simulator, its scenarios and renderers, synthetic thermal sequences
 #   pptrack_plugins  the image-space plugins (thermal, fixed camera)
 #   pptrack_surveil  the surveillance roles (camera station, centre, robot) and their MQTT link
@@ -24,6 +25,10 @@ add_subdirectory(report)
 add_library(pptrack_run STATIC open_source.cpp run.cpp settings.cpp)
 target_link_libraries(pptrack_run PUBLIC pptrack_core pptrack_navigation
   PRIVATE pptrack_io pptrack_sim yaml-cpp)
+if(PPTRACK_HAVE_ROS)  # bag: inputs (pipeline/io/ros)
+  target_link_libraries(pptrack_run PRIVATE pptrack_ros_io)
+  target_compile_definitions(pptrack_run PRIVATE PPTRACK_HAVE_ROS=1)
+endif()
 
 add_subdirectory(bench)
 
@@ -31,3 +36,6 @@ add_subdirectory(bench)
 add_library(pptrack_pipeline INTERFACE)
 target_link_libraries(pptrack_pipeline INTERFACE pptrack_run pptrack_io pptrack_sim
   pptrack_plugins pptrack_surveil pptrack_report pptrack_bench)
+if(PPTRACK_HAVE_ROS)
+  target_link_libraries(pptrack_pipeline INTERFACE pptrack_ros_io)  # and PPTRACK_HAVE_ROS=1
+endif()

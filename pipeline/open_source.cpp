@@ -4,6 +4,9 @@
 #include "pipeline/io/pcd_source.hpp"
 #include "pipeline/io/tum_source.hpp"
 #include "pipeline/sim/simulator.hpp"
+#if PPTRACK_HAVE_ROS
+#include "pipeline/io/ros/bag_source.hpp"
+#endif
 
 namespace pptrack {
 namespace {
@@ -42,8 +45,17 @@ std::unique_ptr<FrameSource> OpenSource(const std::string& spec, const CameraInt
     }
     return std::make_unique<SimulatorSource>(std::move(sim), options.stall_at);
   }
-  if (spec == "openni2" || spec.rfind("openni2:", 0) == 0)
-    return OpenOpenNI2(spec, intrinsics, error);
+  if (spec == "openni2" || spec.rfind("openni2:", 0) == 0) return OpenOpenNI2(spec, error);
+  if (spec.rfind("bag:", 0) == 0) {
+#if PPTRACK_HAVE_ROS
+    return OpenBag(spec, intrinsics, error);
+#else
+    *error = spec +
+             ": this pptrack was built without ROS (scripts/setup installs Debian's ROS "
+             "packages; then rebuild)";
+    return nullptr;
+#endif
+  }
   if (IsTumSequence(spec)) {
     auto tum = TumSource::Open(spec, intrinsics, error);
     if (!tum) return nullptr;

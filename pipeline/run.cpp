@@ -43,6 +43,11 @@ class Run {
         SourceFailed(i, error);
         break;
       }
+      if (status == FrameSource::Status::kGone) {  // likewise: a device unplugged
+        summary_.gone = error;
+        SourceFailed(i, error);
+        break;
+      }
       ++summary_.frames;
       if (status == FrameSource::Status::kError) {
         ++summary_.failed;
@@ -202,6 +207,11 @@ DetectionRunSummary RunDetection(FrameSource& source, PeopleDetector& detector,
     const std::string name = source.NextName();
     const FrameSource::Status status = source.Next(&frame, &error);
     if (status == FrameSource::Status::kEnd) break;
+    if (status == FrameSource::Status::kGone) {  // a device unplugged: what came before is kept
+      log("error: " + error);
+      s.gone = error;
+      break;
+    }
     ++s.frames;
     if (status == FrameSource::Status::kError) {
       log("error: " + error);

@@ -75,6 +75,7 @@ struct RunSummary {
   int failed = 0;             ///< frames that failed (the source's or the detector's error)
   int target_frames = 0;      ///< frames with a confirmed / occluded target
   std::string stalled;        ///< non-empty: the input stalled, this is why (the run ended there)
+  std::string gone;           ///< non-empty: the input is gone (a device unplugged), this is why
   bool stopped = false;       ///< ended by a stop (StopRequested, stop_requested)
   bool sink_stopped = false;  ///< ended by a sink (a viewer window closed)
   std::size_t dropped = 0;    ///< frames a live source dropped
@@ -118,6 +119,7 @@ struct DetectionRunSummary {
   int failed = 0;                         ///< frames that failed (source, detector)
   int people = 0;                         ///< people found over all frames
   bool stopped = false;                   ///< ended by a stop (StopRequested)
+  std::string gone;                       ///< as RunSummary::gone
   std::vector<std::string> write_errors;  ///< as RunSummary::write_errors
 };
 

@@ -23,9 +23,16 @@ class StallGuardSource final : public FrameSource {
     std::thread([s = shared_] { Work(*s); }).detach();  // holds the source while it reads
   }
   ~StallGuardSource() override {
-    std::lock_guard<std::mutex> lock(shared_->m);
-    shared_->quit = true;  // the worker ends after the read in hand (if any)
-    shared_->cv.notify_all();
+    std::unique_ptr<FrameSource> source;
+    {
+      std::lock_guard<std::mutex> lock(shared_->m);
+      shared_->quit = true;  // the worker ends after the read in hand (if any)
+      // With no read in hand the worker never touches the source again: it is closed here, on
+      // the caller's thread, and not by the detached worker, which may still be ending as the
+      // process exits (a ROS bag's destructor then unloads plugins from a dying process).
+      if (!waiting_) source = std::move(shared_->source);
+      shared_->cv.notify_all();
+    }
   }
 
   Status Next(Frame* frame, std::string* error) override {
@@ -57,7 +64,8 @@ class StallGuardSource final : public FrameSource {
     shared_->done = false;
     *frame = std::move(shared_->frame);
     shared_->frame = Frame{};
-    if (shared_->status == Status::kError) *error = shared_->error;
+    if (shared_->status == Status::kError || shared_->status == Status::kGone)
+      *error = shared_->error;
     return shared_->status;
   }
   std::optional<std::size_t> size() const override { return size_; }

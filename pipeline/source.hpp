@@ -17,6 +17,7 @@ class FrameSource {
     kError,    ///< this frame cannot be used (*error says why); the source goes on
     kEnd,      ///< no more frames
     kStalled,  ///< no frame within the stall timeout (WithStallTimeout); a later call may get it
+    kGone,     ///< the source is gone (a device unplugged): *error says so; no frame will come
   };
   virtual ~FrameSource() = default;
   virtual Status Next(Frame* frame, std::string* error) = 0;

@@ -55,6 +55,34 @@ pptrack_test(fixed_camera_test pptrack_plugins pptrack_report pptrack_sim opencv
 pptrack_test(colour_target_test pptrack_people)
 pptrack_test(surveillance_test pptrack_surveil)
 pptrack_test(mqtt_test pptrack_surveil)
+if(TARGET pptrack_ros_io)  # built with ROS
+  pptrack_test(bag_source_test pptrack_run pptrack_ros_io pptrack_ros_bag pptrack_sim)
+  pptrack_test(result_bag_test pptrack_run pptrack_ros_io pptrack_ros_bag pptrack_sim)
+endif()
+
+# The live OpenNI2 path through the virtual camera, one CTest test for the executable: it runs
+# under scripts/openni2-sim (the build's OpenNI.ini bind-mounted in a private mount namespace;
+# exit 77, a skip, where that is not allowed). CMake 3.25's gtest_discover_tests would run each
+# case without the wrapper (it honours CROSSCOMPILING_EMULATOR only when cross-compiling).
+if(TARGET pptrack_openni2_sim)
+  add_executable(openni2_live_test openni2_live_test.cpp)
+  add_dependencies(pptrack_tests openni2_live_test)
+  add_dependencies(openni2_live_test pptrack_openni2_sim)
+  target_link_libraries(openni2_live_test PRIVATE pptrack_run pptrack_io pptrack_report pptrack_sim
+    ${PCL_IO_LIBRARIES} GTest::gtest_main)
+  target_include_directories(openni2_live_test PRIVATE ${PROJECT_SOURCE_DIR})
+  pptrack_wiring(openni2_live_test)
+  target_compile_definitions(openni2_live_test PRIVATE PPTRACK_BIN="$<TARGET_FILE:pptrack>")
+  if(PPTRACK_PROCESS_TESTS)
+    add_dependencies(openni2_live_test pptrack)
+  endif()
+  add_test(NAME OpenNI2Live.VirtualCameraRecordPlaybackFaults
+    COMMAND env PPTRACK_OPENNI2_INI=${PPTRACK_OPENNI2_DIR}/OpenNI.ini
+      TEST_TMPDIR=${PPTRACK_TEST_TMPDIR} ${PROJECT_SOURCE_DIR}/scripts/openni2-sim
+      $<TARGET_FILE:openni2_live_test>)
+  set_tests_properties(OpenNI2Live.VirtualCameraRecordPlaybackFaults PROPERTIES
+    TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()
 
 if(PPTRACK_PROCESS_TESTS)
   # The benches' measurements (PCL's app, whole simulated runs): what sanitizers look for is in
@@ -68,4 +96,14 @@ if(PPTRACK_PROCESS_TESTS)
   pptrack_test(surveil_sim_test pptrack_surveil nlohmann_json::nlohmann_json opencv_core)
   unset(PPTRACK_TEST_PROPERTIES)
   add_dependencies(surveil_sim_test pptrack)
+  if(TARGET pptrack_ros_io)
+    pptrack_test(bag_cli_test)
+    add_dependencies(bag_cli_test pptrack)
+  endif()
+  if(TARGET pptrack_ros)  # roscore, rosbag play, the node and this test as ROS nodes
+    pptrack_test(ros_node_test pptrack_ros_live)
+    add_dependencies(ros_node_test pptrack pptrack_ros)
+    target_compile_definitions(ros_node_test PRIVATE
+      PPTRACK_ROS_PACKAGE_PATH="${CMAKE_BINARY_DIR}/ros")
+  endif()
 endif()

@@ -20,37 +20,17 @@
 
 #include "test_util.hpp"
 #include "tests/mqtt_broker.hpp"
+#include "tests/run_pptrack.hpp"
 
 namespace fs = std::filesystem;
 
 namespace pptrack {
 namespace {
 
-struct RunResult {
-  int code;
-  std::string out;  // stdout and stderr
-};
-
-/// A shell command's exit code and its stdout (add 2>&1 for stderr).
-RunResult Shell(const std::string& cmd) {
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-RunResult Pptrack(const std::string& args) {
-  return Shell(std::string(PPTRACK_BIN) + " " + args + " 2>&1");
-}
-
-int CountLines(const std::string& text, const std::string& needle) {
-  std::istringstream in(text);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += line.find(needle) != std::string::npos;
-  return n;
-}
+using test::CountLines;
+using test::Pptrack;
+using test::RunResult;
+using test::Shell;
 
 class CliTest : public ::testing::Test {
  protected:

@@ -35,6 +35,8 @@ void AddDetectCommand(CLI::App* app, int* exit_code);
 void AddSampleCommand(CLI::App* app, int* exit_code);
 void AddBenchCommand(CLI::App* app, int* exit_code);
 void AddSimulateCommand(CLI::App* app, int* exit_code);
+void AddRecordCommand(CLI::App* app, int* exit_code);
+void AddBagCommand(CLI::App* app, int* exit_code);
 void AddRenderBench(CLI::App* bench, int* exit_code);
 void AddTrackCommand(CLI::App* app, int* exit_code);
 void AddTrackerBench(CLI::App* bench, int* exit_code);
@@ -53,5 +55,6 @@ void AddClusteringBench(CLI::App* bench, int* exit_code);
 void AddThermalBench(CLI::App* bench, int* exit_code);
 void AddSurveilCommands(CLI::App* app, int* exit_code);  ///< surveil, centre, robot
 void AddSurveilBench(CLI::App* bench, int* exit_code);
+void AddBagBench(CLI::App* bench, int* exit_code);
 
 }  // namespace pptrack::cli

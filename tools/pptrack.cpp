@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   pptrack::cli::AddEvalCommand(&app, &exit_code);
   pptrack::cli::AddPlanCommand(&app, &exit_code);
   pptrack::cli::AddSimulateCommand(&app, &exit_code);
+  pptrack::cli::AddRecordCommand(&app, &exit_code);
+  pptrack::cli::AddBagCommand(&app, &exit_code);
   pptrack::cli::AddBenchCommand(&app, &exit_code);
   pptrack::cli::AddConfigCommand(&app, &exit_code);
   pptrack::cli::AddReportCommand(&app, &exit_code);

@@ -34,18 +34,37 @@ std::string FieldNames(const pcl::PCLPointCloud2& c) {
   return s.empty() ? "none" : s;
 }
 
+/// Float x, y, z fields and at least one point.
+bool CheckPoints(const std::string& path, const pcl::PCLPointCloud2& blob,
+                 const std::string& format, std::string* error) {
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto* f = FindField(blob, axis);
+    if (!f || f->datatype != pcl::PCLPointField::FLOAT32 || f->count != 1) {
+      *error = path + ": " + format + " lacks a float32 '" + axis +
+               "' field (fields: " + FieldNames(blob) + ")";
+      return false;
+    }
+  }
+  if (blob.width * std::uint64_t(blob.height) == 0) {
+    *error = path + ": empty cloud (0 points)";
+    return false;
+  }
+  return true;
+}
+
 /// Every field must lie inside a point (PCL's header parser accepts SIZE / TYPE / COUNT lines
 /// that disagree, and its conversion then reads past the point: found by fuzzing).
-bool CheckFieldLayout(const std::string& path, const pcl::PCLPointCloud2& c, std::string* error) {
+bool CheckFieldLayout(const std::string& path, const pcl::PCLPointCloud2& c,
+                      const std::string& format, std::string* error) {
   if (c.point_step == 0) {
-    *error = path + ": corrupt PCD header (points of 0 bytes)";
+    *error = path + ": corrupt " + format + " header (points of 0 bytes)";
     return false;
   }
   for (const auto& f : c.fields) {
     const int size = pcl::getFieldSize(f.datatype);
     if (size == 0 || f.count == 0 ||
         std::uint64_t(f.offset) + std::uint64_t(size) * f.count > c.point_step) {
-      *error = path + ": corrupt PCD header (field '" + f.name +
+      *error = path + ": corrupt " + format + " header (field '" + f.name +
                "': its SIZE, TYPE and COUNT do not fit a point of " + std::to_string(c.point_step) +
                " bytes)";
       return false;
@@ -242,26 +261,25 @@ bool LoadCheckedPcd(const std::string& path, const CameraIntrinsics& intrinsics,
     *error = path + ": not a PCD file or corrupt PCD header";
     return false;
   }
-  for (const char* axis : {"x", "y", "z"}) {
-    const auto* f = FindField(blob, axis);
-    if (!f || f->datatype != pcl::PCLPointField::FLOAT32 || f->count != 1) {
-      *error =
-          path + ": PCD lacks a float32 '" + axis + "' field (fields: " + FieldNames(blob) + ")";
-      return false;
-    }
-  }
-  if (blob.width * std::uint64_t(blob.height) == 0) {
-    *error = path + ": empty cloud (0 points)";
-    return false;
-  }
+  if (!CheckPoints(path, blob, "PCD", error)) return false;
   if (!CheckBodyComplete(path, blob, data_type, data_idx, error)) return false;
   if (reader.read(path, blob) != 0) {
     *error = path + ": corrupt PCD data (PCL could not read the body)";
     return false;
   }
-  if (!CheckFieldLayout(path, blob, error)) return false;  // of the header the body was read by
+  return FrameFromCloudBlob(blob, path, "PCD", intrinsics, frame, error);
+}
+
+}  // namespace
+
+bool FrameFromCloudBlob(const pcl::PCLPointCloud2& blob, const std::string& name,
+                        const std::string& format, const CameraIntrinsics& intrinsics,
+                        Frame* frame, std::string* error) {
+  const std::string& path = name;
+  if (!CheckPoints(path, blob, format, error) || !CheckFieldLayout(path, blob, format, error))
+    return false;
   if (blob.data.size() < std::uint64_t(blob.width) * blob.height * blob.point_step) {
-    *error = path + ": corrupt PCD data (fewer bytes than the header's points need)";
+    *error = path + ": corrupt " + format + " data (fewer bytes than the header's points need)";
     return false;
   }
   auto cloud = pcl::make_shared<Cloud>();
@@ -285,8 +303,6 @@ bool LoadCheckedPcd(const std::string& path, const CameraIntrinsics& intrinsics,
   frame->name = path;
   return true;
 }
-
-}  // namespace
 
 std::optional<double> StampFromGrabberName(const std::string& filename) {
   static const std::regex kStamp(R"((\d{4})(\d{2})(\d{2})T(\d{2})(\d{2})(\d{2})(\.\d+)?)");

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <pcl/PCLPointCloud2.h>
+
 #include "pipeline/frame.hpp"
 
 namespace pptrack {
@@ -13,6 +15,15 @@ namespace pptrack {
 /// finite point. False with a one-line *error naming the file and the problem otherwise.
 bool LoadPcdFrame(const std::string& path, const CameraIntrinsics& intrinsics, Frame* frame,
                   std::string* error);
+
+/// @brief A frame from a point cloud in PCL's serialized form (what a PCD body, a ROS
+/// `sensor_msgs/PointCloud2` hold), checked as a PCD file's body is: float32 x, y, z fields,
+/// at least one point, every field inside a point, the bytes the points need, one finite point.
+/// An organized cloud keeps `intrinsics` but takes its size. Colour when it has an `rgb` or
+/// `rgba` field. False + *error "NAME: ..." (`format` names the container in it: "PCD").
+bool FrameFromCloudBlob(const pcl::PCLPointCloud2& blob, const std::string& name,
+                        const std::string& format, const CameraIntrinsics& intrinsics,
+                        Frame* frame, std::string* error);
 
 /// @brief Writes `cloud` as a binary-compressed PCD file (the format `pptrack simulate` and
 /// `pptrack sample` write); false + *error naming the file when it cannot.

@@ -16,6 +16,15 @@ namespace pptrack {
 
 RecordingSummary WriteRecording(FrameSource& source, const std::string& dir,
                                 const std::string& scene_json) {
+  return WriteRecording(source, dir, scene_json, [&dir](const Frame& frame, std::string* error) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06d.pcd", frame.index);
+    return WritePcdFile((fs::path(dir) / name).string(), *frame.cloud, error);
+  });
+}
+
+RecordingSummary WriteRecording(FrameSource& source, const std::string& dir,
+                                const std::string& scene_json, const FrameWriter& write_frame) {
   RecordingSummary s;
   const auto lock = OutputLock::Acquire(dir, &s.error);  // makes the folder; one run in it
   if (!lock) return s;
@@ -37,9 +46,7 @@ RecordingSummary WriteRecording(FrameSource& source, const std::string& dir,
       s.error = error;
       return s;
     }
-    char name[32];
-    std::snprintf(name, sizeof(name), "frame_%06d.pcd", frame.index);
-    if (!WritePcdFile((fs::path(dir) / name).string(), *frame.cloud, &s.error)) return s;
+    if (!write_frame(frame, &s.error)) return s;
     if (frame.T_world_camera &&
         !poses.Write(TumPoseLine(frame.stamp_s, *frame.T_world_camera) + "\n", &s.error))
       return s;

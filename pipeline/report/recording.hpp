@@ -1,6 +1,7 @@
 #pragma once
 /// @file A source's frames written as a recording that `pptrack track DIR --poses DIR/poses.txt`
 /// and `pptrack eval --gt DIR/gt.csv` read back (`pptrack simulate`).
+#include <functional>
 #include <string>
 
 #include "pipeline/source.hpp"
@@ -23,5 +24,13 @@ struct RecordingSummary {
 /// the frames on disk.
 RecordingSummary WriteRecording(FrameSource& source, const std::string& dir,
                                 const std::string& scene_json);
+
+/// @brief Where a frame goes: true, or false + *error.
+using FrameWriter = std::function<bool(const Frame&, std::string* error)>;
+
+/// @brief As above, each frame given to `write_frame` (e.g. a FrameBagWriter) instead of a PCD
+/// file of its own; poses.txt, gt.csv and scene.json as above.
+RecordingSummary WriteRecording(FrameSource& source, const std::string& dir,
+                                const std::string& scene_json, const FrameWriter& write_frame);
 
 }  // namespace pptrack

@@ -153,6 +153,7 @@ void AddBenchCommand(CLI::App* app, int* exit_code) {
   AddClusteringBench(bench, exit_code);
   AddThermalBench(bench, exit_code);
   AddSurveilBench(bench, exit_code);
+  AddBagBench(bench, exit_code);
 }
 
 }  // namespace pptrack::cli

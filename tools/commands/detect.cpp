@@ -90,6 +90,11 @@ int RunDetect(const DetectArgs& args) {
               << "; the files hold the frames before it\n";
     return 1;
   }
+  if (!s.gone.empty()) {
+    std::cerr << "pptrack detect: the input is gone after " << s.frames
+              << " frames; the results above are complete up to there\n";
+    return 1;
+  }
   return s.failed ? 1 : 0;
 }
 
@@ -100,7 +105,8 @@ void AddDetectCommand(CLI::App* app, int* exit_code) {
   CLI::App* cmd = app->add_subcommand(
       "detect", "Detect people in a PCD file, a directory of PCD files, or the built-in scene");
   cmd->add_option("input", args->input,
-                  "PCD file, directory of PCD files (name order), TUM RGB-D sequence directory, or "
+                  "PCD file, directory of PCD files (name order), TUM RGB-D sequence directory, "
+                  "bag:FILE.bag[?topic=T] (a ROS 1 bag), openni2[:URI|FILE.oni] or "
                   "sim:SCENARIO; none: built-in synthetic scene");
   cmd->add_option("--json", args->json_path, "also write the JSON lines to this file");
   cmd->add_option("--image", args->image_path,

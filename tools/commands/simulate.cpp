@@ -4,6 +4,9 @@
 #include <iostream>
 
 #include "pipeline/bench/render_bench.hpp"
+#if PPTRACK_HAVE_ROS
+#include "pipeline/io/ros/bag_source.hpp"
+#endif
 #include "pipeline/report/recording.hpp"
 #include "pipeline/sim/simulator.hpp"
 #include "pipeline/stop.hpp"
@@ -20,6 +23,7 @@ struct SimulateArgs {
   int frames = 0;
   std::string real;
   std::string out;
+  std::string bag;  // a frame format (ParseBagFrameFormat): DIR/frames.bag instead of PCDs
 };
 
 std::string ScenarioList() {
@@ -40,14 +44,41 @@ int RunSimulate(const SimulateArgs& a) {
     return 2;
   }
   SimulatorSource source(std::move(sim));
-  const RecordingSummary r =
-      WriteRecording(source, a.out, ScenarioJson(source.simulator().scenario()));
+  RecordingSummary r;
+  std::string frames = "frame_NNNNNN.pcd";
+  if (a.bag.empty()) {
+    r = WriteRecording(source, a.out, ScenarioJson(source.simulator().scenario()));
+  } else {
+#if PPTRACK_HAVE_ROS
+    BagFrameFormat format;
+    if (!ParseBagFrameFormat(a.bag, &format, &error)) {
+      std::cerr << "pptrack simulate: --bag " << error << "\n";
+      return 2;
+    }
+    std::error_code ec;
+    fs::create_directories(a.out, ec);
+    const std::string path = (fs::path(a.out) / "frames.bag").string();
+    auto writer = FrameBagWriter::Open(path, format, &error);
+    if (!writer) {
+      std::cerr << "pptrack simulate: " << error << "\n";
+      return 1;
+    }
+    r = WriteRecording(source, a.out, ScenarioJson(source.simulator().scenario()),
+                       [&writer](const Frame& f, std::string* e) { return writer->Write(f, e); });
+    if (!writer->Close(&error) && r.error.empty()) r.error = error;
+    frames = "frames.bag (" + a.bag + ")";
+#else
+    std::cerr << "pptrack simulate: --bag: this pptrack was built without ROS (scripts/setup "
+                 "installs Debian's ROS packages; then rebuild)\n";
+    return 2;
+#endif
+  }
   if (!r.ok()) {
     std::cerr << "pptrack simulate: " << r.error << "\n";
     return r.opened ? 1 : 2;
   }
   std::cerr << "pptrack simulate: " << r.frames << " frames of '" << a.scenario << "' (seed "
-            << a.seed << ") in " << a.out << ": frame_NNNNNN.pcd, poses.txt, gt.csv, scene.json\n";
+            << a.seed << ") in " << a.out << ": " << frames << ", poses.txt, gt.csv, scene.json\n";
   if (r.stopped) {
     std::cerr << "pptrack simulate: stopped by " << StopSignalName(StopSignal())
               << "; the frames above are complete\n";
@@ -91,6 +122,10 @@ void AddSimulateCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--real", args->real,
                   "five_people.pcd: draw its real people instead of procedural ones");
   cmd->add_option("--out", args->out, "output directory")->required();
+  cmd->add_option("--bag", args->bag,
+                  "frames into OUT/frames.bag (ROS 1) instead of PCD files: cloud (PointCloud2), "
+                  "depth (16UC1 mm + camera_info + rgb8) or depth32 (32FC1 m); then ,lz4 (the "
+                  "default) / ,bz2 / ,none; ,bgr for bgr8 colour");
   cmd->callback([args, exit_code] { *exit_code = RunSimulate(*args); });
 }
 

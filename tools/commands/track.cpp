@@ -13,6 +13,9 @@
 #include "pipeline/bench/tracker_bench.hpp"
 #include "pipeline/files.hpp"
 #include "pipeline/io/tum_source.hpp"
+#if PPTRACK_HAVE_ROS
+#include "pipeline/io/ros/result_bag.hpp"
+#endif
 #include "pipeline/open_source.hpp"
 #include "pipeline/people_tracking.hpp"
 #include "pipeline/report/mot_io.hpp"
@@ -49,6 +52,7 @@ struct TrackArgs {
   int snapshots = 12;             // annotated frames kept in frames/ for `pptrack report`
   bool view = false;              // a live PCLVisualizer window
   std::string view_shot;          // the window's last view, saved at the end
+  std::string bag_out;            // --bag-out FILE.bag: the results as the ROS node publishes
 };
 
 int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) {
@@ -88,6 +92,10 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
     navigator = Navigator::Create(a.settings.navigation, &error);
     if (!navigator) return fail(2, error);
   }
+#if !PPTRACK_HAVE_ROS
+  if (!a.bag_out.empty())
+    return fail(2, "--bag-out: this pptrack was built without ROS (scripts/setup installs it)");
+#endif
   TrackOutputOptions files;
   files.dir = a.out;
   files.config_yaml = a.config_yaml;
@@ -99,6 +107,14 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   if (!a.video.empty() && !TrackVideo::Create(a.video, a.fps, &error)) return fail(2, error);
   auto outputs = TrackOutputs::Open(files, navigator.get(), &error);
   if (!outputs) return fail(1, error);
+  std::unique_ptr<RunSink> bag_out;  // after the outputs: the bag may go into OUT
+#if PPTRACK_HAVE_ROS
+  if (!a.bag_out.empty()) {
+    // In odom: the world frame of a bag: input (world= default) and of simulate --bag's /tf.
+    bag_out = OpenResultBag(a.bag_out, navigator.get(), "odom", &error);
+    if (!bag_out) return fail(1, error);
+  }
+#endif
 
   std::vector<RunSink*> sinks = outputs->sinks();
   std::unique_ptr<RunSink> progress;
@@ -108,12 +124,14 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   }
   std::optional<ViewerSink> window;
   if (viewer) sinks.push_back(&window.emplace(*viewer));
+  if (bag_out) sinks.push_back(bag_out.get());
   sinks.insert(sinks.end(), extra_sinks.begin(), extra_sinks.end());
   run.log = [](const std::string& line) { std::cerr << "pptrack track: " << line << "\n"; };
   const RunSummary s = RunTracking(*source, *tracking, navigator.get(), sinks, run);
 
   int failed = s.failed;
   std::string written = outputs->Written();
+  if (bag_out) written += ", " + bag_out->Written();
   if (viewer && !a.view_shot.empty()) {
     if (viewer->SaveScreenshot(a.view_shot, &error)) {
       written += ", " + a.view_shot;
@@ -154,6 +172,11 @@ int RunTrack(const TrackArgs& a, const std::vector<RunSink*>& extra_sinks = {}) 
   }
   if (!s.stalled.empty()) {
     std::cerr << "pptrack track: the input stalled after " << s.frames
+              << " frames; the results above are complete up to there\n";
+    return 1;
+  }
+  if (!s.gone.empty()) {
+    std::cerr << "pptrack track: the input is gone after " << s.frames
               << " frames; the results above are complete up to there\n";
     return 1;
   }
@@ -313,7 +336,11 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   cmd->add_option(
          "input", args->input,
          "PCD file, directory of PCD files, TUM RGB-D sequence directory, openni2[:URI|FILE.oni] "
-         "(a live OpenNI2 device or recording), or sim:SCENARIO?seed=N")
+         "(a live OpenNI2 device, e.g. openni2:pptrack-sim://normal?seed=1 under "
+         "scripts/openni2-sim, "
+         "or a recording), bag:FILE.bag[?topic=T&color=C&world=F] (a ROS 1 bag: PointCloud2 or "
+         "depth "
+         "images), or sim:SCENARIO?seed=N")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "output directory")->capture_default_str();
   cmd->add_option(
@@ -334,6 +361,10 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
                   "annotated frames kept in OUT/frames/, spread over the run (pptrack report "
                   "shows them); 0: none")
       ->capture_default_str();
+  cmd->add_option("--bag-out", args->bag_out,
+                  "also write the results into a ROS 1 bag as the pptrack_ros node publishes "
+                  "them (/pptrack/people, markers, target, map; /cmd_vel), in odom, to replay in "
+                  "RViz beside the input");
   cmd->add_flag("--realtime", args->realtime,
                 "play the input back at its recorded speed (stamps), not as fast as possible");
   cmd->add_flag("--view", args->view,
@@ -344,7 +375,7 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   cmd->add_flag("--live", args->live,
                 "play the input as a live sensor would deliver it: at its recorded pace, the "
                 "newest frame winning when processing is slower (dropped frames and latency "
-                "reported); openni2 inputs are always live");
+                "reported); openni2 devices are always live, .oni recordings play every frame");
   cmd->add_flag("!--no-progress", args->progress,
                 "no progress line (shown only when stderr is a terminal)");
   cmd->add_flag("!--no-drive", args->drive,
@@ -354,7 +385,7 @@ void AddTrackCommand(CLI::App* app, int* exit_code) {
   // options are in their sections already.
   const std::vector<std::pair<const char*, std::vector<const char*>>> groups = {
       {kRunGroup, {"input", "out", "poses", "fps", "stall-timeout", "realtime", "live"}},
-      {kOutputGroup, {"video", "snapshots", "view", "view-shot", "no-progress"}},
+      {kOutputGroup, {"video", "snapshots", "view", "view-shot", "bag-out", "no-progress"}},
       {kMapGroup, {"map", "no-drive"}},
   };
   for (const auto& [group, names] : groups)
