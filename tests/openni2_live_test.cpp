@@ -6,10 +6,13 @@
 // build's OpenNI.ini); run alone, it skips.
 #include <gtest/gtest.h>
 #include <pcl/io/openni2_grabber.h>
+#include <pthread.h>
+#include <signal.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +22,7 @@
 #include <thread>
 
 #include "pipeline/io/openni2_record.hpp"
+#include "pipeline/io/openni2_threads.hpp"
 #include "pipeline/io/tum_source.hpp"
 #include "pipeline/open_source.hpp"
 #include "pipeline/people_tracking.hpp"
@@ -457,6 +461,37 @@ TEST(DeviceFaults, AFrameWithoutDepthIsTrackedAsEmptyAndTheRunGoesOn) {
   const std::vector<TrackerFrame> t = Track(r.frames);
   ASSERT_EQ(t.size(), 10u);
   EXPECT_FALSE(t[9].tracks.empty()) << "tracking goes on after the empty frame";
+}
+
+// ---- The threads OpenNI2 frames are waited for on (openni2_threads.hpp) ----
+
+// libOpenNI2 reads the descriptor of every thread that ever waited for a frame when another
+// waits for the first time; one whose stack is unmapped by then is a SIGSEGV. So the work runs
+// on threads still alive after it, which later work reuses; two pieces at once run at once.
+TEST(OpenNI2Threads, WorkRunsOnThreadsThatOutliveItAndAreReused) {
+  std::mutex m;
+  std::condition_variable cv;
+  int arrived = 0;
+  pthread_t a{}, b{};
+  auto meet = [&](pthread_t* self) {
+    *self = pthread_self();
+    std::unique_lock<std::mutex> lock(m);
+    ++arrived;
+    cv.notify_all();
+    cv.wait_for(lock, std::chrono::seconds(10), [&] { return arrived == 2; });
+  };
+  openni2::Task first = openni2::Start([&] { meet(&a); });
+  openni2::Task second = openni2::Start([&] { meet(&b); });
+  first.Join();
+  second.Join();
+  ASSERT_EQ(arrived, 2);
+  EXPECT_FALSE(pthread_equal(a, b)) << "two pieces of work at once on two threads";
+  EXPECT_EQ(pthread_kill(a, 0), 0) << "the thread is alive after its work";
+  EXPECT_EQ(pthread_kill(b, 0), 0) << "the thread is alive after its work";
+  pthread_t c{};
+  openni2::Run([&] { c = pthread_self(); });
+  EXPECT_TRUE(pthread_equal(c, a) || pthread_equal(c, b)) << "an idle thread is reused";
+  EXPECT_FALSE(pthread_equal(c, pthread_self()));
 }
 
 // ---- The command line (normal builds; the sanitized one builds no pptrack executable) ----

@@ -1,7 +1,7 @@
 # Inputs: PCD files and directories, TUM RGB-D sequences, OpenNI2 devices and recordings (OpenNI2's
 # own API; its recorder), image and video sequences; the virtual OpenNI2 camera.
 add_library(pptrack_io STATIC pcd_source.cpp tum_source.cpp openni2_source.cpp openni2_record.cpp
-  image_sequence.cpp depth_image.cpp)
+  openni2_threads.cpp image_sequence.cpp depth_image.cpp)
 target_link_libraries(pptrack_io PUBLIC pptrack_core
   PRIVATE ${PCL_IO_LIBRARIES} ${OPENNI2_LIBRARY} opencv_imgcodecs opencv_imgproc opencv_videoio)
 # OpenNI2 itself (PCL's find_package found it): the sources and the recorder use its API.

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "pipeline/io/openni2_threads.hpp"
 #include "pipeline/stop.hpp"
 
 namespace pptrack {
@@ -63,10 +64,9 @@ int DepthFramesIn(const std::string& path) {
   return n;
 }
 
-}  // namespace
-
-OniRecording RecordOni(const std::string& uri, const std::string& path, int frames,
-                       double timeout_s) {
+// RecordOni on the calling thread.
+OniRecording RecordOniHere(const std::string& uri, const std::string& path, int frames,
+                           double timeout_s) {
   OniRecording r;
   if (openni::OpenNI::initialize() != openni::STATUS_OK) {
     r.error = OpenNIError("OpenNI2 does not start");
@@ -179,6 +179,16 @@ OniRecording RecordOni(const std::string& uri, const std::string& path, int fram
     r.frames = last_depth - first_index + 1;
   }
   return finish();
+}
+
+}  // namespace
+
+OniRecording RecordOni(const std::string& uri, const std::string& path, int frames,
+                       double timeout_s) {
+  OniRecording r;
+  // Its frames waited for on an OpenNI2 thread (openni2_threads.hpp).
+  openni2::Run([&] { r = RecordOniHere(uri, path, frames, timeout_s); });
+  return r;
 }
 
 }  // namespace pptrack

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "pipeline/io/depth_image.hpp"
+#include "pipeline/io/openni2_threads.hpp"
 #include "pipeline/latest_queue.hpp"
 
 namespace pptrack {
@@ -70,11 +71,11 @@ class DeviceListener final : public openni::OpenNI::DeviceDisconnectedListener,
   std::atomic<bool> gone_{false}, ended_{false};
 };
 
-/// A live device read through OpenNI2's own API on a thread of the source (as `pptrack record`
-/// reads one): the depth and colour streams set up as PCL's OpenNI2Grabber sets them up
-/// (VGA at 30 frames/s where offered, mirroring off, depth registered to colour, depth/colour
-/// frame sync), each frame read with OpenNI2::waitForAnyStream and readFrame, depth and colour
-/// paired by time stamp as each arrives, and the points made as the grabber makes them
+/// A live device read through OpenNI2's own API on an OpenNI2 thread (openni2_threads.hpp; as
+/// `pptrack record` reads one): the depth and colour streams set up as PCL's OpenNI2Grabber sets
+/// them up (VGA at 30 frames/s where offered, mirroring off, depth registered to colour,
+/// depth/colour frame sync), each frame read with OpenNI2::waitForAnyStream and readFrame, depth
+/// and colour paired by time stamp as each arrives, and the points made as the grabber makes them
 /// (OpenNI2Grabber::convertToXYZRGBPointCloud: 1 mm units, the focal length from the depth
 /// stream's field of view, centre (w - 1) / 2, (h - 1) / 2). Into a newest-wins queue of one.
 ///
@@ -97,7 +98,7 @@ class OpenNI2Source final : public FrameSource {
   }
   ~OpenNI2Source() override {
     stop_ = true;
-    if (reader_.joinable()) reader_.join();
+    reader_.Join();
     queue_.Close();
     depth_.stop();
     color_.stop();
@@ -212,7 +213,7 @@ class OpenNI2Source final : public FrameSource {
       return fail("its streams do not start (" + OpenNIExtendedError() + ")");
     if (color_.getVideoMode().getFps() == depth_.getVideoMode().getFps())
       device_.setDepthColorSyncEnabled(true);  // where the device offers it, as PCL's grabber
-    reader_ = std::thread([this] { Read(); });
+    reader_ = openni2::Start([this] { Read(); });
     return true;
   }
 
@@ -303,7 +304,7 @@ class OpenNI2Source final : public FrameSource {
   long first_seq_ = -1, last_seq_ = -1;
   std::atomic<std::size_t> skipped_{0};
   std::atomic<bool> stop_{false};
-  std::thread reader_;
+  openni2::Task reader_;
   int delivered_ = 0;
 };
 
@@ -329,6 +330,16 @@ class OniFileSource final : public FrameSource {
     device_.close();
   }
   Status Next(Frame* frame, std::string* error) override {
+    Status status = Status::kEnd;
+    openni2::Run([&] { status = Read(frame, error); });  // its frames waited for there
+    return status;
+  }
+  std::optional<std::size_t> size() const override { return std::size_t(frames_); }
+  std::string NextName() const override { return name_; }
+
+ private:
+  explicit OniFileSource(std::string name) : name_(std::move(name)) {}
+  Status Read(Frame* frame, std::string* error) {
     if (next_ >= frames_) return Status::kEnd;
     ++next_;
     openni::VideoFrameRef d, c;
@@ -369,11 +380,6 @@ class OniFileSource final : public FrameSource {
     *frame = std::move(f);
     return Status::kFrame;
   }
-  std::optional<std::size_t> size() const override { return std::size_t(frames_); }
-  std::string NextName() const override { return name_; }
-
- private:
-  explicit OniFileSource(std::string name) : name_(std::move(name)) {}
   // A frame of `stream` is there to read within a second (a file that breaks off has none).
   bool Ready(openni::VideoStream* stream) {
     openni::VideoStream* streams[] = {stream};
