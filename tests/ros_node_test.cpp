@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -123,14 +124,26 @@ float Nearest(const std::vector<Eigen::Vector2f>& people, const Eigen::Vector2f&
   return best;
 }
 
-TEST(RosNode, TracksABagPlayedByRosbagAndPublishesThePeopleAndTheTarget) {
-  if (!OnPath("roscore") || !OnPath("rosbag"))
-    GTEST_SKIP() << "roscore and rosbag are not installed (scripts/setup: ros-core, "
-                    "python3-rosbag)";
-  const std::string dir = test::ScratchDir("ros_node");
-  test::RunResult r =
-      test::Pptrack("simulate normal --seed 1 --frames 60 --bag cloud --out " + dir + "/sim");
+/// What the node published on a bag of the simulator's frames, and the simulator's truth.
+struct NodeRun {
+  std::string dir, log;
+  std::map<double, std::vector<Eigen::Vector2f>> gt;
+  std::vector<geometry_msgs::PoseArray> people;
+  std::vector<geometry_msgs::PoseStamped> targets;
+};
+
+/// Simulates `frames` frames (normal, seed 1) into a bag (`simulate --bag bag_format`), starts
+/// roscore, the node by its launch file with `launch_args`, plays the bag at half speed (a
+/// loaded machine still takes most frames: the node keeps the newest), and records what the
+/// node published. `while_up` runs before roscore stops.
+void RunNode(const std::string& name, int frames, const std::string& bag_format,
+             const std::vector<std::string>& launch_args, NodeRun* run,
+             const std::function<void(const std::string& dir)>& while_up = {}) {
+  const std::string dir = run->dir = test::ScratchDir(name);
+  test::RunResult r = test::Pptrack("simulate normal --seed 1 --frames " + std::to_string(frames) +
+                                    " --bag " + bag_format + " --out " + dir + "/sim");
   ASSERT_EQ(r.code, 0) << r.out;
+  run->gt = GroundTruth(dir + "/sim/gt.csv");
 
   // Only loopback, a port of its own, a ROS_HOME of its own (roscore's logs).
   const int port = FreePort();
@@ -146,55 +159,55 @@ TEST(RosNode, TracksABagPlayedByRosbagAndPublishesThePeopleAndTheTarget) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_TRUE(ros::master::check()) << "roscore did not come up:\n"
                                     << ReadFile(dir + "/roscore.log");
+  {
+    ros::NodeHandle nh;
+    std::mutex m;
+    ros::Subscriber a = nh.subscribe<geometry_msgs::PoseArray>(
+        "/pptrack/people", 100, [&](const geometry_msgs::PoseArray::ConstPtr& p) {
+          std::lock_guard<std::mutex> lock(m);
+          run->people.push_back(*p);
+        });
+    ros::Subscriber b = nh.subscribe<geometry_msgs::PoseStamped>(
+        "/pptrack/target", 100, [&](const geometry_msgs::PoseStamped::ConstPtr& p) {
+          std::lock_guard<std::mutex> lock(m);
+          run->targets.push_back(*p);
+        });
+    ros::AsyncSpinner spinner(1);
+    spinner.start();
 
-  ros::NodeHandle nh;
-  std::mutex m;
-  std::vector<geometry_msgs::PoseArray> people;
-  std::vector<geometry_msgs::PoseStamped> targets;
-  ros::Subscriber a = nh.subscribe<geometry_msgs::PoseArray>(
-      "/pptrack/people", 100, [&](const geometry_msgs::PoseArray::ConstPtr& p) {
-        std::lock_guard<std::mutex> lock(m);
-        people.push_back(*p);
-      });
-  ros::Subscriber b = nh.subscribe<geometry_msgs::PoseStamped>(
-      "/pptrack/target", 100, [&](const geometry_msgs::PoseStamped::ConstPtr& p) {
-        std::lock_guard<std::mutex> lock(m);
-        targets.push_back(*p);
-      });
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
+    // The node as a user starts it: its launch file, from the build tree's ROS package.
+    setenv("ROS_PACKAGE_PATH", PPTRACK_ROS_PACKAGE_PATH, 1);
+    std::vector<std::string> launch = {"roslaunch", "pptrack", "pptrack.launch", "rviz:=false"};
+    launch.insert(launch.end(), launch_args.begin(), launch_args.end());
+    Child node(launch, dir + "/node.log");
+    until = Clock::now() + std::chrono::seconds(30);
+    while ((a.getNumPublishers() == 0 || b.getNumPublishers() == 0) && Clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_GT(a.getNumPublishers(), 0u) << ReadFile(dir + "/node.log");
+    Child play({"rosbag", "play", "-q", "--rate", "0.5", dir + "/sim/frames.bag"},
+               dir + "/play.log");
+    ASSERT_EQ(play.Wait(std::chrono::seconds(120)), 0) << ReadFile(dir + "/play.log");
+    std::this_thread::sleep_for(std::chrono::seconds(2));  // the last frame's results
+    EXPECT_EQ(node.Stop(), 0) << ReadFile(dir + "/node.log");
+    spinner.stop();
+    run->log = ReadFile(dir + "/node.log");
+  }
+  if (while_up) while_up(dir);
+  ros::shutdown();
+  EXPECT_EQ(roscore.Stop(), 0);
+}
 
-  // The node as a user starts it: its launch file, from the build tree's ROS package.
-  setenv("ROS_PACKAGE_PATH", PPTRACK_ROS_PACKAGE_PATH, 1);
-  Child node({"roslaunch", "pptrack", "pptrack.launch", "rviz:=false"}, dir + "/node.log");
-  until = Clock::now() + std::chrono::seconds(30);
-  while ((a.getNumPublishers() == 0 || b.getNumPublishers() == 0) && Clock::now() < until)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  ASSERT_GT(a.getNumPublishers(), 0u) << ReadFile(dir + "/node.log");
-  // Half speed: a loaded machine still takes most frames (the node keeps the newest).
-  Child play({"rosbag", "play", "-q", "--rate", "0.5", dir + "/sim/frames.bag"}, dir + "/play.log");
-  ASSERT_EQ(play.Wait(std::chrono::seconds(120)), 0) << ReadFile(dir + "/play.log");
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // the last frame's results
-  EXPECT_EQ(node.Stop(), 0) << ReadFile(dir + "/node.log");
-  spinner.stop();
-  const std::string log = ReadFile(dir + "/node.log");
-  EXPECT_EQ(test::CountLines(log, "pptrack_ros: tracking /camera/depth_registered/points in odom"),
-            1)
-      << log;
-  EXPECT_EQ(test::CountLines(log, " 0 failed"), 1) << log;
-
-  // In odom, which /tf makes the simulator's world: the people published stand where the
-  // simulated people are (the median within 0.3 m; 9 in 10 within 1 m: a track coasting
-  // through an occlusion drifts), the target too. A wrong frame would put them metres away.
-  const auto gt = GroundTruth(dir + "/sim/gt.csv");
-  std::lock_guard<std::mutex> lock(m);
-  ASSERT_GE(people.size(), 40u) << log;
+/// In odom, which /tf makes the simulator's world: the people published stand where the
+/// simulated people are (the median within 0.3 m; 9 in 10 within 1 m: a track coasting through
+/// an occlusion drifts), the target too. A wrong frame would put them metres away.
+void ExpectPeopleAndTargetOnTheTruth(const NodeRun& run) {
+  ASSERT_GE(run.people.size(), 40u) << run.log;
   auto check = [&](const std::vector<std::pair<ros::Time, geometry_msgs::Point>>& published,
                    const std::string& what) {
     std::vector<float> d;
     for (const auto& [stamp, p] : published) {
-      const auto it = gt.find(std::round(stamp.toSec() * 1000) / 1000);
-      ASSERT_NE(it, gt.end()) << "a stamp the simulator gave: " << stamp.toSec();
+      const auto it = run.gt.find(std::round(stamp.toSec() * 1000) / 1000);
+      ASSERT_NE(it, run.gt.end()) << "a stamp the simulator gave: " << stamp.toSec();
       d.push_back(Nearest(it->second, {float(p.x), float(p.y)}));
     }
     ASSERT_FALSE(d.empty()) << what;
@@ -206,30 +219,83 @@ TEST(RosNode, TracksABagPlayedByRosbagAndPublishesThePeopleAndTheTarget) {
     EXPECT_GE(within, 0.9 * double(d.size())) << what << ", distances:" << all;
   };
   std::vector<std::pair<ros::Time, geometry_msgs::Point>> person, target;
-  for (const auto& p : people) {
+  for (const auto& p : run.people) {
     EXPECT_EQ(p.header.frame_id, "odom");
     for (const auto& q : p.poses) person.emplace_back(p.header.stamp, q.position);
   }
-  EXPECT_GE(person.size(), people.size() / 2) << "people in most frames";
+  EXPECT_GE(person.size(), run.people.size() / 2) << "people in most frames";
   check(person, "the people");
-  ASSERT_GE(targets.size(), 30u) << log;
-  for (const auto& t : targets) target.emplace_back(t.header.stamp, t.pose.position);
+  ASSERT_GE(run.targets.size(), 30u) << run.log;
+  for (const auto& t : run.targets) target.emplace_back(t.header.stamp, t.pose.position);
   check(target, "the target");
+}
 
+bool HaveRos() { return OnPath("roscore") && OnPath("rosbag"); }
+constexpr const char* kNoRos =
+    "roscore and rosbag are not installed (scripts/setup: ros-core, "
+    "python3-rosbag)";
+
+TEST(RosNode, TracksABagPlayedByRosbagAndPublishesThePeopleAndTheTarget) {
+  if (!HaveRos()) GTEST_SKIP() << kNoRos;
+  NodeRun run;
   // A private parameter that is no setting, or a value a setting cannot take: exit 2, named.
-  const std::string bin = std::string(PPTRACK_ROS_PACKAGE_PATH) + "/pptrack/pptrack_ros";
-  Child bad({bin, "__name:=bad", "_no_such:=1"}, dir + "/bad.log");
-  EXPECT_EQ(bad.Wait(std::chrono::seconds(30)), 2);
-  EXPECT_EQ(test::CountLines(ReadFile(dir + "/bad.log"),
-                             "parameter /bad/no_such: no setting 'no-such' of pptrack"),
+  auto bad_parameters = [](const std::string& dir) {
+    const std::string bin = std::string(PPTRACK_ROS_PACKAGE_PATH) + "/pptrack/pptrack_ros";
+    Child bad({bin, "__name:=bad", "_no_such:=1"}, dir + "/bad.log");
+    EXPECT_EQ(bad.Wait(std::chrono::seconds(30)), 2);
+    EXPECT_EQ(test::CountLines(ReadFile(dir + "/bad.log"),
+                               "parameter /bad/no_such: no setting 'no-such' of pptrack"),
+              1)
+        << ReadFile(dir + "/bad.log");
+    Child bad_value({bin, "__name:=bad_value", "_voxel:=-1"}, dir + "/bad_value.log");
+    EXPECT_EQ(bad_value.Wait(std::chrono::seconds(30)), 2);
+    EXPECT_EQ(test::CountLines(ReadFile(dir + "/bad_value.log"), "voxel: must be a number > 0"), 1)
+        << ReadFile(dir + "/bad_value.log");
+  };
+  ASSERT_NO_FATAL_FAILURE(RunNode("ros_node", 60, "cloud", {}, &run, bad_parameters));
+  EXPECT_EQ(
+      test::CountLines(run.log, "pptrack_ros: tracking /camera/depth_registered/points in odom"), 1)
+      << run.log;
+  EXPECT_EQ(test::CountLines(run.log, " 0 failed"), 1) << run.log;
+  ExpectPeopleAndTargetOnTheTruth(run);
+}
+
+// The depth input a Kinect driver publishes beside its cloud: 16UC1 depth in mm, its
+// camera_info and the registered rgb8 image, paired by stamp: the same people and target.
+TEST(RosNode, TracksDepthImagesWithTheirCameraInfoAndColourImage) {
+  if (!HaveRos()) GTEST_SKIP() << kNoRos;
+  NodeRun run;
+  ASSERT_NO_FATAL_FAILURE(RunNode(
+      "ros_node_depth", 60, "depth",
+      {"depth_topic:=/camera/depth_registered/image_raw", "color_topic:=/camera/rgb/image_raw"},
+      &run));
+  EXPECT_EQ(test::CountLines(run.log,
+                             "pptrack_ros: tracking /camera/depth_registered/image_raw "
+                             "(camera_info /camera/depth_registered/camera_info, colour "
+                             "/camera/rgb/image_raw) in odom"),
             1)
-      << ReadFile(dir + "/bad.log");
-  Child bad_value({bin, "__name:=bad_value", "_voxel:=-1"}, dir + "/bad_value.log");
-  EXPECT_EQ(bad_value.Wait(std::chrono::seconds(30)), 2);
-  EXPECT_EQ(test::CountLines(ReadFile(dir + "/bad_value.log"), "voxel: must be a number > 0"), 1)
-      << ReadFile(dir + "/bad_value.log");
-  ros::shutdown();
-  EXPECT_EQ(roscore.Stop(), 0);
+      << run.log;
+  EXPECT_EQ(test::CountLines(run.log, " 0 failed"), 1) << run.log;
+  ExpectPeopleAndTargetOnTheTruth(run);
+}
+
+// Clouds with no /tf to the world frame: the node says so once and publishes in pptrack_floor,
+// the floor under the camera, not in the world frame it was given (odom), where they would stand
+// somewhere else.
+TEST(RosNode, PublishesInTheFloorFrameWhenNoTfLeadsToTheWorldFrame) {
+  if (!HaveRos()) GTEST_SKIP() << kNoRos;
+  NodeRun run;
+  ASSERT_NO_FATAL_FAILURE(RunNode("ros_node_notf", 30, "cloud,notf", {}, &run));
+  EXPECT_EQ(test::CountLines(run.log, "the results are in pptrack_floor"), 1) << run.log;
+  EXPECT_EQ(test::CountLines(run.log, " 0 failed"), 1) << run.log;
+  ASSERT_GE(run.people.size(), 15u) << run.log;
+  std::size_t people = 0;
+  for (const auto& p : run.people) {
+    EXPECT_EQ(p.header.frame_id, "pptrack_floor");
+    people += p.poses.size();
+  }
+  EXPECT_GE(people, run.people.size() / 2) << "people in most frames";
+  for (const auto& t : run.targets) EXPECT_EQ(t.header.frame_id, "pptrack_floor");
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// The pptrack_ros node (issue 20): `pptrack track` on live ROS topics — a PointCloud2 topic in,
+// The pptrack_ros node (issue 20): `pptrack track` on live ROS topics — a PointCloud2 topic (or
+// a depth image with its camera_info and colour image) in,
 // the people, the target, the map and the command out, through the same run loop (RunTracking).
 // Parameter binding and wiring only: the input, the output and the parameters are library code
 // (pipeline/io/ros/).
@@ -28,13 +29,18 @@ int main(int argc, char** argv) {
   TopicSourceOptions in;
   bool map = false, drive = false;
   pnh.param("cloud_topic", in.cloud_topic, in.cloud_topic);
+  pnh.param("depth_topic", in.depth_topic, in.depth_topic);
+  pnh.param("camera_info_topic", in.camera_info_topic, in.camera_info_topic);
+  pnh.param("color_topic", in.color_topic, in.color_topic);
   pnh.param("world_frame", in.world_frame, in.world_frame);
   pnh.param("tf_wait", in.tf_wait_s, in.tf_wait_s);
   pnh.param("map", map, map);
   pnh.param("drive", drive, drive);
   Settings settings;
   std::string error;
-  if (!SettingsFromRosParams(pnh, {"cloud_topic", "world_frame", "tf_wait", "map", "drive"},
+  if (!SettingsFromRosParams(pnh,
+                             {"cloud_topic", "depth_topic", "camera_info_topic", "color_topic",
+                              "world_frame", "tf_wait", "map", "drive"},
                              &settings, &error))
     return fail(2, error);
   TrackingConfig cfg;
@@ -49,11 +55,11 @@ int main(int argc, char** argv) {
   in.intrinsics = cfg.detection.intrinsics;
   auto source = OpenTopicSource(nh, in);
   // Without a world frame the tracking's is the floor under the camera at its first frame.
-  const std::string world = in.world_frame.empty() ? "pptrack_floor" : in.world_frame;
+  const std::string world = in.world_frame.empty() ? kFloorFrame : in.world_frame;
   auto sink = MakeResultPublisher(nh, pnh, navigator.get(), world, drive);
   ros::AsyncSpinner spinner(1);  // the subscriptions' callbacks, beside the run loop
   spinner.start();
-  std::printf("pptrack_ros: tracking %s in %s%s%s\n", in.cloud_topic.c_str(), world.c_str(),
+  std::printf("pptrack_ros: tracking %s in %s%s%s\n", TopicSourceInput(in).c_str(), world.c_str(),
               navigator ? ", mapping" : "", drive ? ", driving cmd_vel" : "");
   RunOptions run;
   run.drive = false;  // the command goes out on cmd_vel, not into the source

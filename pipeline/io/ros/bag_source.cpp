@@ -16,7 +16,6 @@
 #include <map>
 #include <optional>
 
-#include "pipeline/io/depth_image.hpp"
 #include "pipeline/io/pcd_source.hpp"
 #include "pipeline/io/ros/ros_convert.hpp"
 #include "pipeline/io/ros/transform_tree.hpp"
@@ -29,9 +28,6 @@ constexpr const char* kImageType = "sensor_msgs/Image";
 constexpr const char* kInfoType = "sensor_msgs/CameraInfo";
 constexpr const char* kTfType = "tf2_msgs/TFMessage";
 constexpr double kColourPairS = 0.02;  // as TUM's associate.py
-
-bool IsDepthEncoding(const std::string& e) { return e == "16UC1" || e == "mono16" || e == "32FC1"; }
-bool IsColourEncoding(const std::string& e) { return e == "rgb8" || e == "bgr8"; }
 
 // `bag:PATH?key=value&...` → PATH and the keys; false + *error for an unknown key.
 bool ParseBagSpec(const std::string& spec, std::string* path,
@@ -300,13 +296,14 @@ class BagSource final : public FrameSource {
     if (!info.empty()) {
       rosbag::View view(bag_.bag, rosbag::TopicQuery(info));
       auto m = view.size() ? view.begin()->instantiate<sensor_msgs::CameraInfo>() : nullptr;
-      if (!m || m->K[0] <= 0 || m->K[4] <= 0)
+      std::string why;
+      CameraIntrinsics k;
+      if (!m || !IntrinsicsFromCameraInfo(*m, &k, &why))
         return fail(info + ": no usable camera matrix K in its first message");
-      if (int(m->width) != depth.width || int(m->height) != depth.height)
-        return fail(info + " is for " + Size(int(m->width), int(m->height)) + ", " + topic_ +
-                    " is " + Size(depth.width, depth.height));
-      k_ = {float(m->K[0]), float(m->K[4]), float(m->K[2]),
-            float(m->K[5]), int(m->width),  int(m->height)};
+      if (k.width != depth.width || k.height != depth.height)
+        return fail(info + " is for " + Size(k.width, k.height) + ", " + topic_ + " is " +
+                    Size(depth.width, depth.height));
+      k_ = k;
     } else if (k_.width != depth.width || k_.height != depth.height) {
       return fail("no camera_info for " + topic_ + " (" + Size(depth.width, depth.height) +
                   ") and the intrinsics are for " + Size(k_.width, k_.height) +
@@ -356,59 +353,17 @@ class BagSource final : public FrameSource {
     return true;
   }
 
-  // Checks an image message's layout; "" when usable.
-  static std::string ImageProblem(const sensor_msgs::Image& m, int bytes_per_pixel) {
-    if (m.is_bigendian && bytes_per_pixel != 3) return "a big-endian image (not read)";
-    if (m.width == 0 || m.height == 0) return "an empty image";
-    if (m.step < std::uint64_t(m.width) * std::uint64_t(bytes_per_pixel))
-      return "rows of " + std::to_string(m.step) + " bytes, " + std::to_string(m.width) +
-             " pixels need " + std::to_string(std::uint64_t(m.width) * bytes_per_pixel);
-    if (m.data.size() < std::uint64_t(m.step) * m.height)
-      return std::to_string(m.data.size()) + " bytes of data, " + std::to_string(m.height) +
-             " rows need " + std::to_string(std::uint64_t(m.step) * m.height);
-    return "";
-  }
-
   bool ReadDepth(std::size_t i, Frame* frame, std::string* error) {
     auto d = frames_[i].instantiate<sensor_msgs::Image>();
     if (!d) {
       *error = Name(i) + ": not a sensor_msgs/Image";
       return false;
     }
-    if (!IsDepthEncoding(d->encoding)) {
-      *error = Name(i) + ": a '" + d->encoding +
-               "' image; a depth image is 16UC1 or mono16 (mm) or 32FC1 (m)";
-      return false;
-    }
-    const bool f32 = d->encoding == "32FC1";
-    std::string problem = ImageProblem(*d, f32 ? 4 : 2);
-    if (problem.empty() && (int(d->width) != k_.width || int(d->height) != k_.height))
-      problem = "a " + Size(int(d->width), int(d->height)) + " image, the camera is " +
-                Size(k_.width, k_.height);
-    if (!problem.empty()) {
-      *error = Name(i) + ": " + problem;
-      return false;
-    }
     const double stamp = Stamp(d->header.stamp, frames_[i].getTime());
-    sensor_msgs::Image::ConstPtr colour = NearestColour(stamp, frames_[i].getTime(), *d);
-    DepthImageView depth{d->data.data(),
-                         d->step,
-                         int(d->width),
-                         int(d->height),
-                         f32 ? DepthImageView::Type::kF32 : DepthImageView::Type::kU16,
-                         0.001f};
-    ColourImageView rgb;
-    if (colour) rgb = {colour->data.data(), colour->step, colour->encoding == "bgr8"};
+    sensor_msgs::Image::ConstPtr colour;
+    if (IsDepthEncoding(d->encoding)) colour = NearestColour(stamp, frames_[i].getTime(), *d);
     Frame f;
-    f.intrinsics = k_;
-    f.cloud = DepthImageToCloud(depth, rgb, k_);
-    if (!std::any_of(f.cloud->begin(), f.cloud->end(),
-                     [](const PointT& p) { return std::isfinite(p.z); })) {
-      *error = Name(i) + ": no depth in the whole image";
-      return false;
-    }
-    f.has_color = bool(colour);
-    f.image = ImageFromCloud(*f.cloud, f.intrinsics);
+    if (!FrameFromDepthImage(*d, colour.get(), k_, Name(i), &f, error)) return false;
     f.stamp_s = stamp;
     frame_id_ = FrameId(d->header.frame_id);
     *frame = std::move(f);

@@ -19,7 +19,9 @@ class ResultPublisher final : public RunSink {
     if (drive) cmd_vel_ = nh.advertise<geometry_msgs::Twist>(ResultTopics::kCmdVel, 10);
   }
   bool Add(const RunFrame& frame, std::string*) override {
-    const ResultMessages m = MakeResultMessages(frame, navigator_, world_frame_);
+    const bool posed = frame.frame && frame.frame->T_world_camera;
+    const ResultMessages m =
+        MakeResultMessages(frame, navigator_, posed ? world_frame_ : std::string(kFloorFrame));
     people_.publish(m.people);
     markers_.publish(m.markers);
     if (m.target) target_.publish(*m.target);

@@ -2,6 +2,10 @@
 
 #include <pcl/PCLPointCloud2.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/io/depth_image.hpp"
 #include "pipeline/io/pcd_source.hpp"
 
 namespace pptrack {
@@ -31,6 +35,8 @@ bool ToBlob(sensor_msgs::PointCloud2& m, pcl::PCLPointCloud2* blob, std::string*
   return true;
 }
 
+std::string Size(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
 }  // namespace
 
 bool FrameFromPointCloud2(sensor_msgs::PointCloud2& m, const std::string& name,
@@ -44,6 +50,71 @@ bool FrameFromPointCloud2(sensor_msgs::PointCloud2& m, const std::string& name,
   Frame f;
   if (!FrameFromCloudBlob(blob, name, "PointCloud2", k, &f, error)) return false;
   f.stamp_s = m.header.stamp.toSec();
+  *frame = std::move(f);
+  return true;
+}
+
+bool IsDepthEncoding(const std::string& e) { return e == "16UC1" || e == "mono16" || e == "32FC1"; }
+bool IsColourEncoding(const std::string& e) { return e == "rgb8" || e == "bgr8"; }
+
+std::string ImageProblem(const sensor_msgs::Image& m, int bytes_per_pixel) {
+  if (m.is_bigendian && bytes_per_pixel != 3) return "a big-endian image (not read)";
+  if (m.width == 0 || m.height == 0) return "an empty image";
+  if (m.step < std::uint64_t(m.width) * std::uint64_t(bytes_per_pixel))
+    return "rows of " + std::to_string(m.step) + " bytes, " + std::to_string(m.width) +
+           " pixels need " + std::to_string(std::uint64_t(m.width) * bytes_per_pixel);
+  if (m.data.size() < std::uint64_t(m.step) * m.height)
+    return std::to_string(m.data.size()) + " bytes of data, " + std::to_string(m.height) +
+           " rows need " + std::to_string(std::uint64_t(m.step) * m.height);
+  return "";
+}
+
+bool IntrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& m, CameraIntrinsics* k,
+                              std::string* why) {
+  if (!(m.K[0] > 0) || !(m.K[4] > 0) || m.width == 0 || m.height == 0) {
+    *why = "no usable camera matrix K and size";
+    return false;
+  }
+  *k = {float(m.K[0]), float(m.K[4]), float(m.K[2]), float(m.K[5]), int(m.width), int(m.height)};
+  return true;
+}
+
+bool FrameFromDepthImage(const sensor_msgs::Image& d, const sensor_msgs::Image* colour,
+                         const CameraIntrinsics& k, const std::string& name, Frame* frame,
+                         std::string* error) {
+  if (!IsDepthEncoding(d.encoding)) {
+    *error =
+        name + ": a '" + d.encoding + "' image; a depth image is 16UC1 or mono16 (mm) or 32FC1 (m)";
+    return false;
+  }
+  const bool f32 = d.encoding == "32FC1";
+  std::string problem = ImageProblem(d, f32 ? 4 : 2);
+  if (problem.empty() && (int(d.width) != k.width || int(d.height) != k.height))
+    problem = "a " + Size(int(d.width), int(d.height)) + " image, the camera is " +
+              Size(k.width, k.height);
+  if (!problem.empty()) {
+    *error = name + ": " + problem;
+    return false;
+  }
+  const DepthImageView depth{d.data.data(),
+                             d.step,
+                             int(d.width),
+                             int(d.height),
+                             f32 ? DepthImageView::Type::kF32 : DepthImageView::Type::kU16,
+                             0.001f};
+  ColourImageView rgb;
+  if (colour) rgb = {colour->data.data(), colour->step, colour->encoding == "bgr8"};
+  Frame f;
+  f.intrinsics = k;
+  f.cloud = DepthImageToCloud(depth, rgb, k);
+  if (!std::any_of(f.cloud->begin(), f.cloud->end(),
+                   [](const PointT& p) { return std::isfinite(p.z); })) {
+    *error = name + ": no depth in the whole image";
+    return false;
+  }
+  f.has_color = colour != nullptr;
+  f.image = ImageFromCloud(*f.cloud, f.intrinsics);
+  f.stamp_s = d.header.stamp.toSec();
   *frame = std::move(f);
   return true;
 }
