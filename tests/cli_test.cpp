@@ -798,9 +798,11 @@ TEST_F(CliTest, ViewShowsTheCloudAndTheTargetsBoxUnderXvfb) {
 
 TEST_F(CliTest, ClusteringBenchSweepsASettingAndRefusesBadArguments) {
   // The measurement is tested in-process (bench_test, ClusteringMeasure); here: the flags.
+  // pptrack's HOG with OpenCV's built-in SVM: PCL's, the default, is in the data folder, which a
+  // checkout without ../shared/data does not have.
   const RunResult r = Pptrack(
-      "bench clustering --crowds 1 --sizes 320x240 --repeats 1 --no-pcl --sweep "
-      "voxel=0.06,0.09 --out " +
+      "bench clustering --crowds 1 --sizes 320x240 --repeats 1 --no-pcl --classifier pptrack "
+      "--sweep voxel=0.06,0.09 --out " +
       Path("s"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(CountLines(r.out, "voxel=0.0"), 2) << r.out;
