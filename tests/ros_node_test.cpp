@@ -22,6 +22,7 @@
 #include <sstream>
 #include <thread>
 
+#include "pipeline/io/ros/ros_params.hpp"
 #include "tests/mqtt_broker.hpp"  // FreePort
 #include "tests/run_pptrack.hpp"
 #include "tests/scratch_dir.hpp"
@@ -249,7 +250,9 @@ TEST(RosNode, TracksABagPlayedByRosbagAndPublishesThePeopleAndTheTarget) {
         << ReadFile(dir + "/bad.log");
     Child bad_value({bin, "__name:=bad_value", "_voxel:=-1"}, dir + "/bad_value.log");
     EXPECT_EQ(bad_value.Wait(std::chrono::seconds(30)), 2);
-    EXPECT_EQ(test::CountLines(ReadFile(dir + "/bad_value.log"), "voxel: must be a number > 0"), 1)
+    EXPECT_EQ(test::CountLines(ReadFile(dir + "/bad_value.log"),
+                               "pptrack_ros: ~voxel: must be a number > 0"),
+              1)
         << ReadFile(dir + "/bad_value.log");
   };
   ASSERT_NO_FATAL_FAILURE(RunNode("ros_node", 60, "cloud", {}, &run, bad_parameters));
@@ -296,6 +299,16 @@ TEST(RosNode, PublishesInTheFloorFrameWhenNoTfLeadsToTheWorldFrame) {
   }
   EXPECT_GE(people, run.people.size() / 2) << "people in most frames";
   for (const auto& t : run.targets) EXPECT_EQ(t.header.frame_id, "pptrack_floor");
+}
+
+// The settings' errors name `pptrack track`'s flags; the node's name its parameters.
+TEST(RosParams, SettingErrorsNameTheNodesParameters) {
+  EXPECT_EQ(InRosParamTerms("--voxel: must be a number > 0"), "~voxel: must be a number > 0");
+  EXPECT_EQ(InRosParamTerms("--classifier pcl needs --svm FILE"),
+            "~classifier pcl needs ~svm FILE");
+  EXPECT_EQ(InRosParamTerms("--voxel 0.5: --cluster-tolerance 2: too big (give a smaller --voxel)"),
+            "~voxel 0.5: ~cluster_tolerance 2: too big (give a smaller ~voxel)");
+  EXPECT_EQ(InRosParamTerms("a -- b, x--y, --, --9"), "a -- b, x--y, --, --9");
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
                              &settings, &error))
     return fail(2, error);
   TrackingConfig cfg;
-  if (!settings.Resolve(&cfg, &error)) return fail(2, error);
+  if (!settings.Resolve(&cfg, &error)) return fail(2, InRosParamTerms(error));
   auto tracking = PeopleTracking::Create(cfg, &error);
   if (!tracking) return fail(2, error);
   std::unique_ptr<Navigator> navigator;

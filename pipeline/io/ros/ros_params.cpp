@@ -3,6 +3,7 @@
 #include <ros/ros.h>
 
 #include <algorithm>
+#include <cctype>
 #include <sstream>
 #include <vector>
 
@@ -89,6 +90,25 @@ bool SettingsFromRosParams(const ros::NodeHandle& pnh, const std::set<std::strin
     }
   }
   return true;
+}
+
+std::string InRosParamTerms(const std::string& error) {
+  std::string out;
+  for (std::size_t i = 0; i < error.size();) {
+    const bool flag = error.compare(i, 2, "--") == 0 && i + 2 < error.size() &&
+                      std::islower(static_cast<unsigned char>(error[i + 2])) &&
+                      (i == 0 || !std::isalnum(static_cast<unsigned char>(error[i - 1])));
+    if (!flag) {
+      out += error[i++];
+      continue;
+    }
+    out += '~';
+    for (i += 2; i < error.size() &&
+                 (std::isalnum(static_cast<unsigned char>(error[i])) || error[i] == '-');
+         ++i)
+      out += error[i] == '-' ? '_' : error[i];
+  }
+  return out;
 }
 
 }  // namespace pptrack

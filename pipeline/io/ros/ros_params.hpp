@@ -20,4 +20,8 @@ namespace pptrack {
 bool SettingsFromRosParams(const ros::NodeHandle& pnh, const std::set<std::string>& own,
                            Settings* settings, std::string* error);
 
+/// @brief An error of the settings (Settings::Resolve names them as `pptrack track`'s flags)
+/// in the node's terms: each --flag-name as the private parameter ~flag_name.
+std::string InRosParamTerms(const std::string& error);
+
 }  // namespace pptrack
