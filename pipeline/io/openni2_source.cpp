@@ -38,6 +38,57 @@ bool GrabberIntrinsics(const openni::VideoStream& depth, CameraIntrinsics* k) {
   return true;
 }
 
+/// Registered RGB888 colour at the depth image's size: the frame itself, or (as PCL's
+/// ImageRGB24::fillRGB) every k-th pixel of a larger one a whole k times as large, into `rgb`;
+/// else (no colour frame, another format or size) none.
+ColourImageView ColourAtDepthSize(const openni::VideoFrameRef& c, int w, int h,
+                                  std::vector<std::uint8_t>* rgb) {
+  if (!c.isValid() || c.getVideoMode().getPixelFormat() != openni::PIXEL_FORMAT_RGB888) return {};
+  const int cw = c.getWidth(), ch = c.getHeight();
+  const auto* src = static_cast<const std::uint8_t*>(c.getData());
+  const std::size_t stride = std::size_t(c.getStrideInBytes());
+  if (cw == w && ch == h) return {src, stride};
+  if (cw < w || ch < h || cw % w != 0 || ch % h != 0) return {};
+  const int sx = cw / w, sy = ch / h;
+  rgb->resize(3 * std::size_t(w) * std::size_t(h));
+  for (int v = 0; v < h; ++v) {
+    const std::uint8_t* row = src + std::size_t(v) * std::size_t(sy) * stride;
+    std::uint8_t* out = rgb->data() + 3 * std::size_t(v) * std::size_t(w);
+    for (int u = 0; u < w; ++u)
+      std::memcpy(out + 3 * std::size_t(u), row + 3 * std::size_t(u) * std::size_t(sx), 3);
+  }
+  return {rgb->data(), 3 * std::size_t(w)};
+}
+
+/// The frame of an OpenNI2 depth frame (1 mm or 100 um units) and its colour frame (`c` may be
+/// invalid), with the points made as PCL's grabber makes them (OpenNI2Grabber::
+/// convertToXYZRGBPointCloud) through `k`, the intrinsics of the depth stream's mode; a frame of
+/// another size gets its own centre. Its cloud, colour, image and the device's stamp [us]; the
+/// caller sets its index and name.
+Frame FrameFromOpenNI2(const openni::VideoFrameRef& d, const openni::VideoFrameRef& c,
+                       const CameraIntrinsics& k, std::vector<std::uint8_t>* rgb) {
+  const int w = d.getWidth(), h = d.getHeight();
+  Frame f;
+  f.intrinsics = k;
+  f.intrinsics.width = w;
+  f.intrinsics.height = h;
+  if (w != k.width) {  // a depth mode other than the one set up: its own centre
+    f.intrinsics.cx = (float(w) - 1.f) / 2.f;
+    f.intrinsics.cy = (float(h) - 1.f) / 2.f;
+  }
+  const float scale =
+      d.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM ? 0.0001f : 0.001f;
+  const ColourImageView colour = ColourAtDepthSize(c, w, h, rgb);
+  f.cloud = DepthImageToCloud(
+      {static_cast<const std::uint8_t*>(d.getData()), std::size_t(d.getStrideInBytes()), w, h,
+       DepthImageView::Type::kU16, scale},
+      colour, f.intrinsics);
+  f.has_color = colour.data != nullptr;
+  f.image = ImageFromCloud(*f.cloud, f.intrinsics);
+  f.stamp_s = double(d.getTimestamp()) * 1e-6;
+  return f;
+}
+
 std::string OpenNIExtendedError() {
   const char* e = openni::OpenNI::getExtendedError();
   return e && *e ? std::string(e) : std::string("OpenNI2 gives no reason");
@@ -250,47 +301,11 @@ class OpenNI2Source final : public FrameSource {
     if (seq <= last_seq_) return;  // not newer: never delivered twice
     if (last_seq_ >= 0) skipped_ += std::size_t(seq - last_seq_ - 1);
     last_seq_ = seq;
-    const int w = d.getWidth(), h = d.getHeight();
-    Frame f;
+    Frame f = FrameFromOpenNI2(d, c, intrinsics_, &rgb_buffer_);
     f.received = std::chrono::steady_clock::now();
-    f.intrinsics = intrinsics_;
-    f.intrinsics.width = w;
-    f.intrinsics.height = h;
-    if (w != intrinsics_.width) {  // a depth mode other than the one set up: its own centre
-      f.intrinsics.cx = (float(w) - 1.f) / 2.f;
-      f.intrinsics.cy = (float(h) - 1.f) / 2.f;
-    }
-    const ColourImageView colour = ColourAtDepthSize(c, w, h);
-    f.cloud = DepthImageToCloud(
-        {static_cast<const std::uint8_t*>(d.getData()), std::size_t(d.getStrideInBytes()), w, h,
-         DepthImageView::Type::kU16, 0.001f},
-        colour, f.intrinsics);
-    f.has_color = colour.data != nullptr;
-    f.image = ImageFromCloud(*f.cloud, f.intrinsics);
-    f.stamp_s = double(d.getTimestamp()) * 1e-6;  // the device's stamp [us]
     f.index = int(seq - first_seq_);
     f.name = name_;
     queue_.Push(std::move(f));
-  }
-
-  // Registered RGB888 colour at the depth image's size: the frame itself, or (as PCL's
-  // ImageRGB24::fillRGB) every k-th pixel of a larger one a whole k times as large; else none.
-  ColourImageView ColourAtDepthSize(const openni::VideoFrameRef& c, int w, int h) {
-    if (c.getVideoMode().getPixelFormat() != openni::PIXEL_FORMAT_RGB888) return {};
-    const int cw = c.getWidth(), ch = c.getHeight();
-    const auto* src = static_cast<const std::uint8_t*>(c.getData());
-    const std::size_t stride = std::size_t(c.getStrideInBytes());
-    if (cw == w && ch == h) return {src, stride};
-    if (cw < w || ch < h || cw % w != 0 || ch % h != 0) return {};
-    const int sx = cw / w, sy = ch / h;
-    rgb_buffer_.resize(3 * std::size_t(w) * std::size_t(h));
-    for (int v = 0; v < h; ++v) {
-      const std::uint8_t* row = src + std::size_t(v) * std::size_t(sy) * stride;
-      std::uint8_t* out = rgb_buffer_.data() + 3 * std::size_t(v) * std::size_t(w);
-      for (int u = 0; u < w; ++u)
-        std::memcpy(out + 3 * std::size_t(u), row + 3 * std::size_t(u) * std::size_t(sx), 3);
-    }
-    return {rgb_buffer_.data(), 3 * std::size_t(w)};
   }
 
   std::string name_;
@@ -356,25 +371,7 @@ class OniFileSource final : public FrameSource {
       } while (c.getFrameIndex() < d.getFrameIndex() && ++color_read_ < 2 * frames_);
     }
     if (first_index_ < 0) first_index_ = d.getFrameIndex();
-    const int w = d.getWidth(), h = d.getHeight();
-    const float scale =
-        d.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_DEPTH_100_UM ? 0.0001f : 0.001f;
-    const bool colour = c.isValid() && c.getWidth() == w && c.getHeight() == h &&
-                        c.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_RGB888;
-    const Cloud::Ptr cloud = DepthImageToCloud(
-        {static_cast<const std::uint8_t*>(d.getData()), std::size_t(d.getStrideInBytes()), w, h,
-         DepthImageView::Type::kU16, scale},
-        {colour ? static_cast<const std::uint8_t*>(c.getData()) : nullptr,
-         colour ? std::size_t(c.getStrideInBytes()) : 0},
-        intrinsics_);
-    Frame f;
-    f.cloud = cloud;
-    f.has_color = colour;
-    f.intrinsics = intrinsics_;
-    f.intrinsics.width = w;
-    f.intrinsics.height = h;
-    f.image = ImageFromCloud(*f.cloud, f.intrinsics);
-    f.stamp_s = double(d.getTimestamp()) * 1e-6;
+    Frame f = FrameFromOpenNI2(d, c, intrinsics_, &rgb_buffer_);
     f.index = d.getFrameIndex() - first_index_;
     f.name = name_;
     *frame = std::move(f);
@@ -417,6 +414,7 @@ class OniFileSource final : public FrameSource {
   openni::Device device_;
   openni::VideoStream depth_, color_;
   CameraIntrinsics intrinsics_;
+  std::vector<std::uint8_t> rgb_buffer_;  // a decimated colour image
   int frames_ = 0, next_ = 0, first_index_ = -1, color_read_ = 0;
 };
 
