@@ -431,7 +431,7 @@ TEST(DeviceFaults, AFrozenStreamIsAStallAndTheFramesAfterItStillCome) {
   auto source = Open("openni2:pptrack-sim://normal?seed=1&frames=16&freeze=6&freeze_s=2", &error);
   ASSERT_TRUE(source) << error;
   auto guarded = WithStallTimeout(std::move(source), 0.5);
-  int frames = 0, stalls = 0, last_index = -1;
+  int frames = 0, stalls = 0, last_index = -1, after_freeze = 0;
   for (;;) {
     Frame f;
     const auto status = guarded->Next(&f, &error);
@@ -443,11 +443,14 @@ TEST(DeviceFaults, AFrozenStreamIsAStallAndTheFramesAfterItStillCome) {
     }
     ASSERT_EQ(status, FrameSource::Status::kFrame) << error;
     ++frames;
+    if (f.index > 6) ++after_freeze;
     last_index = f.index;
   }
   EXPECT_GE(stalls, 1);
   EXPECT_EQ(last_index, 15) << "the frames after the freeze came";
-  EXPECT_GE(frames, 12);
+  EXPECT_GE(after_freeze, 1);
+  // How many a slow (sanitized, loaded) reader gets depends on its speed; none goes uncounted.
+  EXPECT_EQ(std::size_t(frames) + guarded->dropped(), 16u);
 }
 
 TEST(DeviceFaults, AFrameWithoutDepthIsTrackedAsEmptyAndTheRunGoesOn) {
