@@ -1,6 +1,6 @@
 add_library(pptrack_people STATIC
   camera.cpp person.cpp euclidean_clustering.cpp subclustering.cpp
-  hog_classifier.cpp opencv_hog.cpp dalal_triggs_hog.cpp pcl_hog.cpp
+  hog_classifier.cpp opencv_hog.cpp dalal_triggs_hog.cpp area_resize.cpp pcl_hog.cpp
   particle_filter.cpp hungarian.cpp color_histogram.cpp search.cpp tracker.cpp mean_shift.cpp thermal_detect.cpp pose.cpp
   fixed_camera_detect.cpp colour_target.cpp)
 target_link_libraries(pptrack_people PUBLIC pptrack_filters
@@ -11,4 +11,7 @@ target_include_directories(pptrack_people PRIVATE ${OpenCV_INCLUDE_DIRS})
 # orientation votes round as in OpenCV's HOG (with FMA a pixel may pick another colour channel and
 # its block move by 2e-3).
 set_source_files_properties(dalal_triggs_hog.cpp PROPERTIES
+  COMPILE_OPTIONS "-O3;-fno-math-errno;-ffp-contract=off")
+# The area resizing: OpenCV's float arithmetic in its order, so no fused multiply-adds either.
+set_source_files_properties(area_resize.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-ffp-contract=off")

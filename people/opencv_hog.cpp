@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include "people/area_resize.hpp"
 #include "people/dalal_triggs_hog.hpp"
 #include "people/hog_classifier.hpp"
 
@@ -86,11 +87,12 @@ class WindowSearchClassifier : public HogClassifier {
       // Area resampling down, bilinear up. Bilinear down, as OpenCV's detectMultiScale scales its
       // levels, would cut the resize from 405 to 60 µs per patch (140 × 200 → 89 × 179 px, as
       // long as OpenCV's HOG of it), but cost sim:occlusion seeds 1–10 MOTA 0.506 → 0.485 and
-      // IDF1 0.657 → 0.632 (159 more misses), so it is not done.
-      cv::resize(patch, scaled,
-                 cv::Size(std::max(64, int(std::lround(region.width * fl))),
-                          std::max(128, int(std::lround(region.height * fl)))),
-                 0, 0, fl < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+      // IDF1 0.657 → 0.632 (159 more misses), so it is not done. pptrack's classifier shrinks
+      // with its own AreaResizer instead: the same pixels as INTER_AREA, in a fraction of the time.
+      const cv::Size size(std::max(64, int(std::lround(region.width * fl))),
+                          std::max(128, int(std::lround(region.height * fl))));
+      if (!(fl < 1.0 && Shrink(patch, size, &scaled)))
+        cv::resize(patch, scaled, size, 0, 0, fl < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
       best = std::max(best, BestWindow(scaled));
     }
     return std::isfinite(best) ? best : std::numeric_limits<double>::quiet_NaN();
@@ -112,6 +114,11 @@ class WindowSearchClassifier : public HogClassifier {
  protected:
   /// The best SVM score of the 64×128 windows at the configured stride in `patch`; −∞ for none.
   virtual double BestWindow(const cv::Mat& patch) const = 0;
+  /// `cv::resize(patch, *out, size, 0, 0, INTER_AREA)` done another way, pixel for pixel the
+  /// same; false when this classifier leaves it to OpenCV.
+  virtual bool Shrink(const cv::Mat& /*patch*/, cv::Size /*size*/, cv::Mat* /*out*/) const {
+    return false;
+  }
 
   HogConfig config_;
 };
@@ -158,6 +165,18 @@ class PptrackHogClassifier final : public WindowSearchClassifier {
       if (wx % m == 0 && wy % m == 0) best = std::max(best, double(scores[i]));
     }
     return best;
+  }
+
+  // pptrack's area resizing (people/area_resize.hpp): OpenCV's pixels, each source row summed
+  // once instead of once for each destination row it weighs in.
+  bool Shrink(const cv::Mat& patch, cv::Size size, cv::Mat* out) const override {
+    if (patch.type() != CV_8UC3 ||
+        !AreaResizer::Handles(patch.cols, patch.rows, size.width, size.height))
+      return false;
+    thread_local AreaResizer resizer;
+    out->create(size, CV_8UC3);
+    return resizer.Resize(patch.data, patch.cols, patch.rows, patch.step, out->data, size.width,
+                          size.height, out->step);
   }
 
   DalalTriggsHog hog_;

@@ -11,6 +11,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "people/area_resize.hpp"
 #include "people/hog_classifier.hpp"
 #include "pipeline/io/pcd_source.hpp"
 #include "test_util.hpp"
@@ -184,6 +185,87 @@ TEST(PptrackHogClassifier, StrideOffTheBlockGridIsANamedError) {
   EXPECT_NE(error.find("multiple of 8"), std::string::npos) << error;
   c.kind = HogClassifierKind::kOpenCv;
   EXPECT_TRUE(c.IsValid(&error)) << error;
+}
+
+// ---- The area resizing of search regions (people/area_resize.hpp) against cv::resize ----
+
+// Bytes of `ours` that differ from cv::resize(src, size, INTER_AREA); -1 when ours refused.
+int AreaResizeDifferences(const cv::Mat& src, cv::Size size, AreaResizer* resizer) {
+  cv::Mat theirs, ours(size, CV_8UC3, cv::Scalar::all(7));
+  cv::resize(src, theirs, size, 0, 0, cv::INTER_AREA);
+  if (!resizer->Resize(src.data, src.cols, src.rows, src.step, ours.data, size.width, size.height,
+                       ours.step))
+    return -1;
+  cv::Mat diff;
+  cv::compare(ours.reshape(1), theirs.reshape(1), diff, cv::CMP_NE);
+  return cv::countNonZero(diff);
+}
+
+// Noise, gradients and flat areas at factors from 1 to 3.5 on each axis (one of them 1 or 2 on
+// its own), odd sizes, views with a row step of their own: every byte OpenCV's.
+TEST(AreaResizer, EveryPixelIsOpenCvsOnMadeImages) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> byte(0, 255), size(17, 260);
+  AreaResizer resizer;
+  int cases = 0;
+  for (int n = 0; n < 160; ++n) {
+    const int w = size(rng), h = size(rng);
+    cv::Mat big(h + 6, w + 9, CV_8UC3);
+    for (int y = 0; y < big.rows; ++y)
+      for (int x = 0; x < big.cols; ++x) {
+        auto* p = big.ptr<cv::Vec3b>(y) + x;
+        for (int c = 0; c < 3; ++c)
+          (*p)[c] = n % 3 == 0   ? std::uint8_t(byte(rng))
+                    : n % 3 == 1 ? std::uint8_t((x * (c + 1) + y * 3) % 256)
+                                 : std::uint8_t(x < w / 2 ? 40 : 210);
+      }
+    const cv::Mat src = big(cv::Rect(4, 3, w, h));  // a view: its step is not 3 · w
+    const double fx = 1.0 + (n % 10) * 0.25, fy = n % 7 == 0 ? 1.0 : 1.0 + (n % 13) * 0.19;
+    const cv::Size to(std::max(1, int(w / fx)), std::max(1, int(h / fy)));
+    if (!AreaResizer::Handles(w, h, to.width, to.height)) continue;
+    EXPECT_EQ(AreaResizeDifferences(src, to, &resizer), 0)
+        << w << "x" << h << " -> " << to.width << "x" << to.height;
+    ++cases;
+  }
+  EXPECT_GT(cases, 140);
+}
+
+// The regions the classifier scales on a real frame (five_people.pcd): each person-sized box at
+// the sizes a candidate's three scales ask for.
+TEST(AreaResizer, EveryPixelIsOpenCvsOnARealFrame) {
+  PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
+  Frame f;
+  std::string error;
+  ASSERT_TRUE(LoadPcdFrame(pcd, CameraIntrinsics{}, &f, &error)) << error;
+  const cv::Mat frame(f.image.height, f.image.width, CV_8UC3, f.image.rgb.data());
+  AreaResizer resizer;
+  int cases = 0;
+  for (const cv::Rect r : {cv::Rect(200, 120, 140, 200), cv::Rect(10, 40, 250, 430),
+                           cv::Rect(400, 100, 121, 243), cv::Rect(300, 0, 333, 479)})
+    for (double f_scale : {0.51, 0.64, 0.75, 0.87, 0.99}) {
+      const cv::Size to(std::max(64, int(std::lround(r.width * f_scale))),
+                        std::max(128, int(std::lround(r.height * f_scale))));
+      if (!AreaResizer::Handles(r.width, r.height, to.width, to.height)) continue;
+      EXPECT_EQ(AreaResizeDifferences(frame(r), to, &resizer), 0) << r << " -> " << to;
+      ++cases;
+    }
+  EXPECT_GE(cases, 17);
+}
+
+// Growing on either axis, whole factors on both (OpenCV's other paths) and empty sizes are
+// refused, and nothing is written.
+TEST(AreaResizer, RefusesWhatOpenCvDoesAnotherWay) {
+  EXPECT_FALSE(AreaResizer::Handles(100, 100, 101, 50));
+  EXPECT_FALSE(AreaResizer::Handles(100, 100, 50, 50));
+  EXPECT_FALSE(AreaResizer::Handles(100, 100, 100, 100));
+  EXPECT_FALSE(AreaResizer::Handles(0, 100, 0, 50));
+  EXPECT_TRUE(AreaResizer::Handles(100, 100, 100, 60));
+  EXPECT_TRUE(AreaResizer::Handles(100, 100, 50, 49));
+  const cv::Mat src(100, 100, CV_8UC3, cv::Scalar::all(9));
+  cv::Mat dst(50, 50, CV_8UC3, cv::Scalar::all(1));
+  AreaResizer resizer;
+  EXPECT_FALSE(resizer.Resize(src.data, 100, 100, src.step, dst.data, 50, 50, dst.step));
+  EXPECT_EQ(cv::countNonZero(dst.reshape(1) != 1), 0);
 }
 
 }  // namespace

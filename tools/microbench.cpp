@@ -11,10 +11,12 @@
 #include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
 #include "filters/ground_plane.hpp"
 #include "filters/voxel_grid.hpp"
+#include "people/area_resize.hpp"
 #include "people/dalal_triggs_hog.hpp"
 #include "people/euclidean_clustering.hpp"
 #include "people/hog_classifier.hpp"
@@ -291,6 +293,39 @@ void BM_HogRegion_pptrack(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HogRegion_pptrack)->Unit(benchmark::kMicrosecond);
+
+// The area resizing of one search region, 140 × 200 → 89 × 179 px (a candidate's scale 1):
+// OpenCV's INTER_AREA and pptrack's AreaResizer, which gives the same pixels.
+void BM_AreaResize_opencv(benchmark::State& state) {
+  const RgbImage* image = RealImage(state);
+  if (!image) return;
+  const cv::Mat frame(image->height, image->width, CV_8UC3,
+                      const_cast<std::uint8_t*>(image->rgb.data()));
+  const cv::Mat region = frame(cv::Rect(200, 120, 140, 200));
+  cv::Mat out;
+  cv::setNumThreads(1);
+  for (auto _ : state) {
+    cv::resize(region, out, cv::Size(89, 179), 0, 0, cv::INTER_AREA);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_AreaResize_opencv)->Unit(benchmark::kMicrosecond);
+
+void BM_AreaResize_pptrack(benchmark::State& state) {
+  const RgbImage* image = RealImage(state);
+  if (!image) return;
+  const cv::Mat frame(image->height, image->width, CV_8UC3,
+                      const_cast<std::uint8_t*>(image->rgb.data()));
+  const cv::Mat region = frame(cv::Rect(200, 120, 140, 200));
+  cv::Mat out(179, 89, CV_8UC3);
+  AreaResizer resizer;
+  for (auto _ : state) {
+    resizer.Resize(region.data, region.cols, region.rows, region.step, out.data, out.cols, out.rows,
+                   out.step);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_AreaResize_pptrack)->Unit(benchmark::kMicrosecond);
 
 // Ten candidates of person size along the frame; the time per iteration is ten candidates'.
 void BM_HogCandidates(benchmark::State& state, HogClassifierKind kind) {

@@ -1,0 +1,167 @@
+#include "people/area_resize.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pptrack {
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define PPTRACK_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define PPTRACK_VECTOR_CLONES
+#endif
+
+// One source row summed along x: out[3d + c] = Σ_k w[d, k] · src[3 · i[d, k] + c], k ascending,
+// each product rounded before it is added (no fused multiply-add: the file is built with
+// -ffp-contract=off), from 0. The row is first made float; then a destination pixel's three
+// channels are summed as one 4-float vector (the fourth lane is the next pixel's red, written
+// and then overwritten by the next pixel: `out` has one float to spare), lane for lane the same
+// operations as three scalar sums.
+using Float4 = float __attribute__((vector_size(16)));
+
+PPTRACK_VECTOR_CLONES
+void ToFloat(const std::uint8_t* __restrict src, float* __restrict out, int n) {
+  for (int i = 0; i < n; ++i) out[i] = float(src[i]);
+}
+
+template <int kTaps>
+void SumRowFixed(const float* __restrict src, const int* __restrict index,
+                 const float* __restrict weight, int width, float* __restrict out) {
+  for (int d = 0; d < width; ++d) {
+    Float4 sum = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (int k = 0; k < kTaps; ++k) {
+      Float4 p;
+      __builtin_memcpy(&p, src + 3 * index[d * kTaps + k], sizeof(p));
+      sum = sum + p * weight[d * kTaps + k];
+    }
+    __builtin_memcpy(out + 3 * d, &sum, sizeof(sum));
+  }
+}
+
+void SumRow(const float* src, const int* index, const float* weight, int taps, int width,
+            float* out) {
+  switch (taps) {
+    case 1:
+      return SumRowFixed<1>(src, index, weight, width, out);
+    case 2:
+      return SumRowFixed<2>(src, index, weight, width, out);
+    case 3:
+      return SumRowFixed<3>(src, index, weight, width, out);
+    case 4:
+      return SumRowFixed<4>(src, index, weight, width, out);
+    default:
+      for (int d = 0; d < width; ++d) {
+        float s[3] = {0.0f, 0.0f, 0.0f};
+        for (int k = 0; k < taps; ++k) {
+          const float* p = src + 3 * index[d * taps + k];
+          const float w = weight[d * taps + k];
+          for (int c = 0; c < 3; ++c) s[c] = s[c] + p[c] * w;
+        }
+        for (int c = 0; c < 3; ++c) out[3 * d + c] = s[c];
+      }
+  }
+}
+
+// acc = w · row (first) or acc += w · row, over n floats.
+PPTRACK_VECTOR_CLONES
+void Weigh(const float* __restrict row, float w, bool first, float* __restrict acc, int n) {
+  if (first) {
+    for (int i = 0; i < n; ++i) acc[i] = w * row[i];
+  } else {
+    for (int i = 0; i < n; ++i) acc[i] = acc[i] + w * row[i];
+  }
+}
+
+// Round to nearest, half to even (as OpenCV's saturate_cast<uchar>(float)), clamped to [0, 255].
+PPTRACK_VECTOR_CLONES
+void Round(const float* __restrict acc, std::uint8_t* __restrict out, int n) {
+  for (int i = 0; i < n; ++i)
+    out[i] = std::uint8_t(std::clamp(std::nearbyint(acc[i]), 0.0f, 255.0f));
+}
+
+}  // namespace
+
+bool AreaResizer::Handles(int src_width, int src_height, int dst_width, int dst_height) {
+  if (src_width <= 0 || src_height <= 0 || dst_width <= 0 || dst_height <= 0) return false;
+  if (dst_width > src_width || dst_height > src_height) return false;
+  // OpenCV's factor is 1 / (dst / src); it takes its whole-number path when both factors are
+  // within DBL_EPSILON of whole numbers.
+  const double sx = 1.0 / (double(dst_width) / src_width);
+  const double sy = 1.0 / (double(dst_height) / src_height);
+  const auto whole = [](double s) { return std::abs(s - std::round(s)) < 2.220446049250313e-16; };
+  return !(whole(sx) && whole(sy));
+}
+
+// The weights of one axis: destination d spans source [d·s, d·s + s); its pixels are a partly
+// covered one on the left (if more than 1e-3 of it), the wholly covered ones, and a partly
+// covered one on the right, each weighing its covered length over the span's (the last span cut
+// at the image's end) — computed in double, as OpenCV computes its tables.
+void AreaResizer::Table(int src_size, int dst_size, Axis* axis) {
+  const double scale = 1.0 / (double(dst_size) / src_size);
+  std::vector<std::vector<std::pair<int, float>>> taps(static_cast<std::size_t>(dst_size));
+  int most = 1;
+  for (int d = 0; d < dst_size; ++d) {
+    const double f1 = d * scale, f2 = f1 + scale;
+    const double cell = std::min(scale, src_size - f1);
+    int s2 = std::min(int(std::floor(f2)), src_size - 1);
+    const int s1 = std::min(int(std::ceil(f1)), s2);
+    auto& t = taps[std::size_t(d)];
+    if (s1 - f1 > 1e-3) t.emplace_back(s1 - 1, float((s1 - f1) / cell));
+    for (int s = s1; s < s2; ++s) t.emplace_back(s, float(1.0 / cell));
+    if (f2 - s2 > 1e-3) t.emplace_back(s2, float(std::min(std::min(f2 - s2, 1.0), cell) / cell));
+    if (t.empty()) t.emplace_back(s2, 0.0f);  // no area (cannot happen for a factor ≥ 1)
+    most = std::max(most, int(t.size()));
+  }
+  axis->taps = most;
+  axis->index.assign(std::size_t(dst_size) * most, 0);
+  axis->weight.assign(std::size_t(dst_size) * most, 0.0f);
+  for (int d = 0; d < dst_size; ++d) {
+    const auto& t = taps[std::size_t(d)];
+    for (int k = 0; k < most; ++k) {
+      const std::size_t i = std::size_t(d) * most + k;
+      axis->index[i] = k < int(t.size()) ? t[std::size_t(k)].first : t.back().first;
+      axis->weight[i] = k < int(t.size()) ? t[std::size_t(k)].second : 0.0f;
+    }
+  }
+}
+
+bool AreaResizer::Resize(const std::uint8_t* src, int src_width, int src_height,
+                         std::size_t src_step, std::uint8_t* dst, int dst_width, int dst_height,
+                         std::size_t dst_step) {
+  if (!Handles(src_width, src_height, dst_width, dst_height)) return false;
+  if (src_width != table_src_w_ || dst_width != table_dst_w_) {
+    Table(src_width, dst_width, &x_);
+    table_src_w_ = src_width;
+    table_dst_w_ = dst_width;
+  }
+  if (src_height != table_src_h_ || dst_height != table_dst_h_) {
+    Table(src_height, dst_height, &y_);
+    table_src_h_ = src_height;
+    table_dst_h_ = dst_height;
+  }
+  const int n = 3 * dst_width;
+  // Every source row some destination row reads, summed along x once (with a float to spare:
+  // SumRow writes one past a row's end); the source row as float, read one past its end.
+  rows_.resize(std::size_t(src_height) * n + n + 1);
+  float* const acc = rows_.data() + std::size_t(src_height) * n;
+  row_.assign(std::size_t(3) * src_width + 1, 0.0f);
+  const int first_row = y_.index.front(), last_row = y_.index.back();
+  for (int r = first_row; r <= last_row; ++r) {
+    ToFloat(src + std::size_t(r) * src_step, row_.data(), 3 * src_width);
+    SumRow(row_.data(), x_.index.data(), x_.weight.data(), x_.taps, dst_width,
+           rows_.data() + std::size_t(r) * n);
+  }
+  for (int d = 0; d < dst_height; ++d) {
+    for (int k = 0; k < y_.taps; ++k) {
+      const std::size_t i = std::size_t(d) * y_.taps + k;
+      const float w = y_.weight[i];
+      if (k > 0 && w == 0.0f) break;  // the padding: adding 0 · row changes nothing
+      Weigh(rows_.data() + std::size_t(y_.index[i]) * n, w, k == 0, acc, n);
+    }
+    Round(acc, dst + std::size_t(d) * dst_step, n);
+  }
+  return true;
+}
+
+}  // namespace pptrack
