@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 
@@ -26,15 +27,50 @@ struct OccupancyMap::PendingScan {
   octomap::Pointcloud scan;
   octomap::point3d origin;
   std::size_t next_ray = 0, rays_per_step = 0;
-  octomap::KeySet free, occupied;  // of the rays cast so far (disjoint once all are cast)
-  bool cast = false;               // every ray is cast; the updates are being applied
-  octomap::KeySet::iterator next_free, next_occupied;
+  // The cells the rays cast so far reach, each once, in the order first reached: free along the
+  // rays, occupied at their ends (disjoint once all are cast). A cell is known to be in a list
+  // by its mark (VoxelMarks) or, without marks, by a set.
+  std::vector<octomap::OcTreeKey> free, occupied;
+  octomap::KeySet free_set, occupied_set;
+  bool marked = false;  // the marks are used (else the sets)
+  bool cast = false;    // every ray is cast; the updates are being applied
+  std::size_t next_free = 0, next_occupied = 0;
   std::size_t updates_per_step = 0;
   int update_steps = 1;  // calls that apply the updates
 };
 
+/// Two bits per cell of a cube of cells around a scan's origin, reaching further than its rays:
+/// whether a cell is in the scan's free list, and in its occupied one. Deciding that a cell
+/// is new costs a byte read instead of the hash set's search (and a node allocation for each new
+/// one); only the cells marked are cleared after a scan.
+struct OccupancyMap::VoxelMarks {
+  static constexpr std::uint8_t kFree = 1, kOccupied = 2;
+  std::vector<std::uint8_t> bytes;
+  int side = 0;
+  octomap::OcTreeKey corner;  // the cube's lowest key
+
+  // A cube for rays up to `reach` cells long from `origin`; false when it would be too large.
+  bool Reset(const octomap::OcTreeKey& origin, int reach) {
+    const long long n = 2LL * reach + 3;
+    if (reach < 0 || n * n * n > (1LL << 26)) return false;  // 64 MB at most
+    side = int(n);
+    for (int i = 0; i < 3; ++i) corner[i] = octomap::key_type(origin[i] - (reach + 1));
+    if (bytes.size() < std::size_t(n * n * n)) bytes.assign(std::size_t(n * n * n), 0);
+    return true;
+  }
+  std::uint8_t* At(const octomap::OcTreeKey& k) {
+    const int x = int(octomap::key_type(k[0] - corner[0])),
+              y = int(octomap::key_type(k[1] - corner[1])),
+              z = int(octomap::key_type(k[2] - corner[2]));
+    if (x >= side || y >= side || z >= side) return nullptr;
+    return &bytes[(std::size_t(x) * side + y) * side + z];
+  }
+};
+
 OccupancyMap::OccupancyMap(const OccupancyConfig& config)
-    : config_(config), tree_(std::make_unique<octomap::OcTree>(config.resolution_m)) {}
+    : config_(config),
+      tree_(std::make_unique<octomap::OcTree>(config.resolution_m)),
+      marks_(std::make_unique<VoxelMarks>()) {}
 
 OccupancyMap::~OccupancyMap() = default;
 
@@ -82,7 +118,26 @@ void OccupancyMap::BeginInsert(const std::vector<Eigen::Vector3f>& points,
   const int ray_steps = steps == 1 ? 1 : std::clamp((steps * 35 + 50) / 100, 1, steps - 1);
   s.update_steps = steps - ray_steps;  // 0: the updates follow the rays in the same call
   s.rays_per_step = std::max<std::size_t>(1, (s.scan.size() + ray_steps - 1) / ray_steps);
+  octomap::OcTreeKey origin;
+  s.marked = !config_.discretize && tree_->coordToKeyChecked(s.origin, origin) &&
+             marks_->Reset(origin, int(std::ceil(config_.max_range_m / config_.resolution_m)) + 1);
 }
+
+namespace {
+
+// Appends `key` to `list` unless it is in it (by its mark, or else by `set`).
+void AddOnce(const octomap::OcTreeKey& key, std::uint8_t* mark, std::uint8_t bit,
+             octomap::KeySet* set, std::vector<octomap::OcTreeKey>* list) {
+  if (mark) {
+    if (*mark & bit) return;
+    *mark |= bit;
+  } else if (!set->insert(key).second) {
+    return;
+  }
+  list->push_back(key);
+}
+
+}  // namespace
 
 bool OccupancyMap::Continue() {
   if (!pending_) return false;
@@ -100,25 +155,62 @@ bool OccupancyMap::Continue() {
       octomap::Pointcloud part;
       part.reserve(end - s.next_ray);
       for (std::size_t i = s.next_ray; i < end; ++i) part.push_back(s.scan[i]);
-      tree_->computeDiscreteUpdate(part, s.origin, s.free, s.occupied, max_range);
+      tree_->computeDiscreteUpdate(part, s.origin, s.free_set, s.occupied_set, max_range);
     } else {
       octomap::KeyRay ray;
+      VoxelMarks* marks = s.marked ? marks_.get() : nullptr;
+      auto add = [&](const octomap::OcTreeKey& key, std::uint8_t bit, octomap::KeySet* set,
+                     std::vector<octomap::OcTreeKey>* list) {
+        std::uint8_t* mark = marks ? marks->At(key) : nullptr;
+        if (marks && !mark) {  // past the cube (not for rays within range): sets from here on
+          for (const auto* list : {&s.free, &s.occupied})
+            for (const auto& k : *list) *marks->At(k) = 0;
+          s.free_set.insert(s.free.begin(), s.free.end());
+          s.occupied_set.insert(s.occupied.begin(), s.occupied.end());
+          s.marked = false;
+          marks = nullptr;
+        }
+        AddOnce(key, mark, bit, set, list);
+      };
       for (std::size_t i = s.next_ray; i < end; ++i) {
         const octomap::point3d& p = s.scan[i];
         const bool in_range = (p - s.origin).norm() <= max_range;
         const octomap::point3d ray_end =
             in_range ? p : s.origin + (p - s.origin).normalized() * float(max_range);
-        if (tree_->computeRayKeys(s.origin, ray_end, ray)) s.free.insert(ray.begin(), ray.end());
+        if (tree_->computeRayKeys(s.origin, ray_end, ray))
+          for (const octomap::OcTreeKey& k : ray) add(k, VoxelMarks::kFree, &s.free_set, &s.free);
         octomap::OcTreeKey key;
-        if (in_range && tree_->coordToKeyChecked(p, key)) s.occupied.insert(key);
+        if (in_range && tree_->coordToKeyChecked(p, key))
+          add(key, VoxelMarks::kOccupied, &s.occupied_set, &s.occupied);
       }
     }
     s.next_ray = end;
     if (s.next_ray < s.scan.size()) return true;
-    for (const octomap::OcTreeKey& k : s.occupied) s.free.erase(k);
+    // All rays cast: occupied wins over free (the sets become disjoint, as OctoMap's), and the
+    // marks are cleared for the next scan.
+    if (config_.discretize) {
+      s.free.clear();
+      for (const auto& k : s.free_set)
+        if (!s.occupied_set.count(k)) s.free.push_back(k);
+      s.occupied.assign(s.occupied_set.begin(), s.occupied_set.end());
+    } else if (s.marked) {
+      std::size_t kept = 0;
+      for (const auto& k : s.free) {
+        std::uint8_t* mark = marks_->At(k);
+        if (!(*mark & VoxelMarks::kOccupied)) s.free[kept++] = k;
+        *mark = 0;
+      }
+      s.free.resize(kept);
+      for (const auto& k : s.occupied) *marks_->At(k) = 0;
+    } else {
+      std::size_t kept = 0;
+      for (const auto& k : s.free)
+        if (!s.occupied_set.count(k)) s.free[kept++] = k;
+      s.free.resize(kept);
+    }
+    s.free_set.clear();
+    s.occupied_set.clear();
     s.cast = true;
-    s.next_free = s.free.begin();
-    s.next_occupied = s.occupied.begin();
     const std::size_t updates = s.free.size() + s.occupied.size();
     s.updates_per_step = s.update_steps == 0
                              ? updates
@@ -127,20 +219,18 @@ bool OccupancyMap::Continue() {
     if (s.update_steps > 0) return true;
   }
   // insertPointCloud's second step, a part at a time: the free cells, then the occupied ones.
+  // Each cell is updated once in a scan and the free and occupied ones are apart, so the order
+  // does not change the map.
   for (std::size_t n = 0; n < s.updates_per_step; ++n) {
-    // Each key is erased once applied: freeing a few hundred thousand set nodes at once would
-    // cost the last part several milliseconds.
-    if (s.next_free != s.free.end()) {
-      tree_->updateNode(*s.next_free, /*occupied=*/false, /*lazy_eval=*/false);
-      s.next_free = s.free.erase(s.next_free);
-    } else if (s.next_occupied != s.occupied.end()) {
-      tree_->updateNode(*s.next_occupied, /*occupied=*/true, /*lazy_eval=*/false);
-      s.next_occupied = s.occupied.erase(s.next_occupied);
+    if (s.next_free < s.free.size()) {
+      tree_->updateNode(s.free[s.next_free++], /*occupied=*/false, /*lazy_eval=*/false);
+    } else if (s.next_occupied < s.occupied.size()) {
+      tree_->updateNode(s.occupied[s.next_occupied++], /*occupied=*/true, /*lazy_eval=*/false);
     } else {
       break;
     }
   }
-  if (s.next_free != s.free.end() || s.next_occupied != s.occupied.end()) return true;
+  if (s.next_free < s.free.size() || s.next_occupied < s.occupied.size()) return true;
   pending_.reset();
   return false;
 }

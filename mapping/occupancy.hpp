@@ -71,8 +71,10 @@ class OccupancyMap {
 
  private:
   struct PendingScan;
+  struct VoxelMarks;
   OccupancyConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
+  std::unique_ptr<VoxelMarks> marks_;  // kept from scan to scan, cleared where marked
   std::unique_ptr<PendingScan> pending_;
 };
 
