@@ -32,38 +32,45 @@ struct OccupancyMap::PendingScan {
   // by its mark (VoxelMarks) or, without marks, by a set.
   std::vector<octomap::OcTreeKey> free, occupied;
   octomap::KeySet free_set, occupied_set;
-  bool marked = false;  // the marks are used (else the sets)
-  bool cast = false;    // every ray is cast; the updates are being applied
-  std::size_t next_free = 0, next_occupied = 0;
-  std::size_t updates_per_step = 0;
-  int update_steps = 1;  // calls that apply the updates
+  bool marked = false;                 // the marks are used (else the sets)
+  bool cast = false;                   // every ray is cast; the updates are being applied
+  std::vector<std::uint64_t> updates;  // once cast: MortonUpdate of every cell, sorted
+  std::vector<std::uint64_t> sort_buffer;
+  std::size_t next_update = 0, updates_per_step = 0;
+  int update_steps = 1;     // calls that apply the updates
+  bool sort_alone = false;  // the cells are sorted in a call of its own (else with the updates)
+  bool sorted = false;
 };
 
-/// Two bits per cell of a cube of cells around a scan's origin, reaching further than its rays:
-/// whether a cell is in the scan's free list, and in its occupied one. Deciding that a cell
-/// is new costs a byte read instead of the hash set's search (and a node allocation for each new
-/// one); only the cells marked are cleared after a scan.
+/// A byte per cell of the box of cells a scan's rays pass through (from its origin to the ends
+/// of its rays, which bound every cell of each ray): whether a cell is in the scan's free list,
+/// and in its occupied one. Deciding that a cell is new costs a byte read instead of the hash
+/// set's search and, for a new one, a node allocation. A Kinect scan's box is about a megabyte,
+/// zeroed at the start of the scan (its buffer is kept from scan to scan).
 struct OccupancyMap::VoxelMarks {
   static constexpr std::uint8_t kFree = 1, kOccupied = 2;
   std::vector<std::uint8_t> bytes;
-  int side = 0;
-  octomap::OcTreeKey corner;  // the cube's lowest key
+  int dims[3] = {0, 0, 0};
+  octomap::OcTreeKey corner;  // the box's lowest key
 
-  // A cube for rays up to `reach` cells long from `origin`; false when it would be too large.
-  bool Reset(const octomap::OcTreeKey& origin, int reach) {
-    const long long n = 2LL * reach + 3;
-    if (reach < 0 || n * n * n > (1LL << 26)) return false;  // 64 MB at most
-    side = int(n);
-    for (int i = 0; i < 3; ++i) corner[i] = octomap::key_type(origin[i] - (reach + 1));
-    if (bytes.size() < std::size_t(n * n * n)) bytes.assign(std::size_t(n * n * n), 0);
+  // The box [lo, hi] (keys); false when it would be over 64 M cells.
+  bool Reset(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) {
+    long long n = 1;
+    for (int i = 0; i < 3; ++i) {
+      dims[i] = int(hi[i]) - int(lo[i]) + 1;
+      n *= dims[i];
+    }
+    if (n > (1LL << 26)) return false;
+    corner = lo;
+    bytes.assign(std::size_t(n), 0);
     return true;
   }
   std::uint8_t* At(const octomap::OcTreeKey& k) {
     const int x = int(octomap::key_type(k[0] - corner[0])),
               y = int(octomap::key_type(k[1] - corner[1])),
               z = int(octomap::key_type(k[2] - corner[2]));
-    if (x >= side || y >= side || z >= side) return nullptr;
-    return &bytes[(std::size_t(x) * side + y) * side + z];
+    if (x >= dims[0] || y >= dims[1] || z >= dims[2]) return nullptr;
+    return bytes.data() + (std::size_t(x) * dims[1] + y) * dims[2] + z;
   }
 };
 
@@ -112,18 +119,80 @@ void OccupancyMap::BeginInsert(const std::vector<Eigen::Vector3f>& points,
   PendingScan& s = *pending_;
   s.scan = WithoutPeople(points, people, config_.person_radius_m);
   s.origin = octomap::point3d(sensor.x(), sensor.y(), sensor.z());
-  // About a third of the time goes to casting the rays and two thirds to updating the cells
-  // (docs/BENCHMARKS.md), so the rays get 35 % of the steps.
+  // The rays take about 60 % of the time, sorting the cells 15–20 % and updating them the rest
+  // (five_people.pcd: 5.7, 1.1 and 2.4 ms): of five steps three cast rays, one sorts, one updates.
   steps = std::max(1, steps);
-  const int ray_steps = steps == 1 ? 1 : std::clamp((steps * 35 + 50) / 100, 1, steps - 1);
-  s.update_steps = steps - ray_steps;  // 0: the updates follow the rays in the same call
+  const int ray_steps = steps <= 2 ? 1 : std::clamp((steps * 60 + 50) / 100, 1, steps - 2);
+  s.sort_alone = steps >= 3;
+  s.update_steps = steps - ray_steps - (s.sort_alone ? 1 : 0);  // 0: all in one call
   s.rays_per_step = std::max<std::size_t>(1, (s.scan.size() + ray_steps - 1) / ray_steps);
-  octomap::OcTreeKey origin;
-  s.marked = !config_.discretize && tree_->coordToKeyChecked(s.origin, origin) &&
-             marks_->Reset(origin, int(std::ceil(config_.max_range_m / config_.resolution_m)) + 1);
+  // The marks' box: the origin's cell and every ray's end cell (a ray cut at the maximum range
+  // ends there), one cell more on each side.
+  octomap::OcTreeKey lo, hi, key;
+  s.marked = !config_.discretize && tree_->coordToKeyChecked(s.origin, lo);
+  hi = lo;
+  for (std::size_t i = 0; s.marked && i < s.scan.size(); ++i) {
+    const octomap::point3d& p = s.scan[i];
+    const bool in_range = (p - s.origin).norm() <= config_.max_range_m;
+    const octomap::point3d end =
+        in_range ? p : s.origin + (p - s.origin).normalized() * config_.max_range_m;
+    if (!tree_->coordToKeyChecked(end, key)) continue;  // its ray is not cast either
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], key[a]);
+      hi[a] = std::max(hi[a], key[a]);
+    }
+  }
+  for (int a = 0; s.marked && a < 3; ++a) {
+    lo[a] = octomap::key_type(std::max(0, int(lo[a]) - 1));
+    hi[a] = octomap::key_type(std::min(0xffff, int(hi[a]) + 1));
+  }
+  s.marked = s.marked && marks_->Reset(lo, hi);
 }
 
 namespace {
+
+// A cell's update as a number: its key's Morton code (bits 3i + 1 … 3i + 3: its child index at
+// depth 15 − i, as OctoMap's computeChildIdx) and in bit 0 whether it is occupied.
+std::uint64_t MortonUpdate(const octomap::OcTreeKey& k, bool occupied) {
+  std::uint64_t code = 0;
+  for (int i = 15; i >= 0; --i)
+    code = (code << 3) | (std::uint64_t((k[0] >> i) & 1) | std::uint64_t((k[1] >> i) & 1) << 1 |
+                          std::uint64_t((k[2] >> i) & 1) << 2);
+  return code << 1 | std::uint64_t(occupied);
+}
+
+octomap::OcTreeKey MortonKey(std::uint64_t update) {
+  octomap::OcTreeKey k(0, 0, 0);
+  for (int i = 0; i < 16; ++i) {
+    const unsigned pos = unsigned(update >> (3 * i + 1)) & 7u;
+    for (int a = 0; a < 3; ++a) k[a] = octomap::key_type(k[a] | (((pos >> a) & 1u) << i));
+  }
+  return k;
+}
+
+// Sorts 53-bit numbers (Morton updates) in four passes of 13 bits, least significant first,
+// each a counting sort; a pass whose digit is the same for all (the high levels of a scan's
+// keys mostly are) is skipped.
+void RadixSort(std::vector<std::uint64_t>* v, std::vector<std::uint64_t>* buffer) {
+  constexpr int kBits = 13;
+  constexpr std::size_t kBuckets = std::size_t(1) << kBits;
+  buffer->resize(v->size());
+  std::vector<std::uint32_t> count(kBuckets);
+  for (int pass = 0; pass < 4; ++pass) {
+    const int shift = kBits * pass;
+    std::fill(count.begin(), count.end(), 0u);
+    for (const std::uint64_t x : *v) ++count[(x >> shift) & (kBuckets - 1)];
+    if (std::find(count.begin(), count.end(), std::uint32_t(v->size())) != count.end()) continue;
+    std::uint32_t sum = 0;
+    for (std::uint32_t& c : count) {
+      const std::uint32_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (const std::uint64_t x : *v) (*buffer)[count[(x >> shift) & (kBuckets - 1)]++] = x;
+    v->swap(*buffer);
+  }
+}
 
 // Appends `key` to `list` unless it is in it (by its mark, or else by `set`).
 void AddOnce(const octomap::OcTreeKey& key, std::uint8_t* mark, std::uint8_t bit,
@@ -162,9 +231,7 @@ bool OccupancyMap::Continue() {
       auto add = [&](const octomap::OcTreeKey& key, std::uint8_t bit, octomap::KeySet* set,
                      std::vector<octomap::OcTreeKey>* list) {
         std::uint8_t* mark = marks ? marks->At(key) : nullptr;
-        if (marks && !mark) {  // past the cube (not for rays within range): sets from here on
-          for (const auto* list : {&s.free, &s.occupied})
-            for (const auto& k : *list) *marks->At(k) = 0;
+        if (marks && !mark) {  // past the box (cannot happen): sets from here on
           s.free_set.insert(s.free.begin(), s.free.end());
           s.occupied_set.insert(s.occupied.begin(), s.occupied.end());
           s.marked = false;
@@ -186,53 +253,111 @@ bool OccupancyMap::Continue() {
     }
     s.next_ray = end;
     if (s.next_ray < s.scan.size()) return true;
-    // All rays cast: occupied wins over free (the sets become disjoint, as OctoMap's), and the
-    // marks are cleared for the next scan.
+    s.cast = true;
+    if (s.sort_alone || s.update_steps > 0) return true;
+  }
+  if (!s.sorted) {
+    // Occupied wins over free (the sets become disjoint, as OctoMap's), and every update becomes a
+    // Morton code (the key's child index at each depth, from the root) with the kind in bit 0,
+    // sorted: the cells of each subtree together.
+    s.updates.reserve(s.free.size() + s.free_set.size() + s.occupied.size() +
+                      s.occupied_set.size());
     if (config_.discretize) {
-      s.free.clear();
       for (const auto& k : s.free_set)
-        if (!s.occupied_set.count(k)) s.free.push_back(k);
-      s.occupied.assign(s.occupied_set.begin(), s.occupied_set.end());
+        if (!s.occupied_set.count(k)) s.updates.push_back(MortonUpdate(k, false));
+      for (const auto& k : s.occupied_set) s.updates.push_back(MortonUpdate(k, true));
     } else if (s.marked) {
-      std::size_t kept = 0;
-      for (const auto& k : s.free) {
-        std::uint8_t* mark = marks_->At(k);
-        if (!(*mark & VoxelMarks::kOccupied)) s.free[kept++] = k;
-        *mark = 0;
-      }
-      s.free.resize(kept);
-      for (const auto& k : s.occupied) *marks_->At(k) = 0;
-    } else {
-      std::size_t kept = 0;
       for (const auto& k : s.free)
-        if (!s.occupied_set.count(k)) s.free[kept++] = k;
-      s.free.resize(kept);
+        if (!(*marks_->At(k) & VoxelMarks::kOccupied)) s.updates.push_back(MortonUpdate(k, false));
+      for (const auto& k : s.occupied) s.updates.push_back(MortonUpdate(k, true));
+    } else {
+      for (const auto& k : s.free)
+        if (!s.occupied_set.count(k)) s.updates.push_back(MortonUpdate(k, false));
+      for (const auto& k : s.occupied) s.updates.push_back(MortonUpdate(k, true));
     }
+    s.free = {};
+    s.occupied = {};
     s.free_set.clear();
     s.occupied_set.clear();
-    s.cast = true;
-    const std::size_t updates = s.free.size() + s.occupied.size();
+    RadixSort(&s.updates, &s.sort_buffer);
+    s.sort_buffer = {};
+    s.sorted = true;
+    const std::size_t updates = s.updates.size();
     s.updates_per_step = s.update_steps == 0
                              ? updates
                              : std::max<std::size_t>(
                                    1, (updates + s.update_steps - 1) / std::size_t(s.update_steps));
-    if (s.update_steps > 0) return true;
+    if (s.sort_alone) return true;
   }
-  // insertPointCloud's second step, a part at a time: the free cells, then the occupied ones.
-  // Each cell is updated once in a scan and the free and occupied ones are apart, so the order
-  // does not change the map.
-  for (std::size_t n = 0; n < s.updates_per_step; ++n) {
-    if (s.next_free < s.free.size()) {
-      tree_->updateNode(s.free[s.next_free++], /*occupied=*/false, /*lazy_eval=*/false);
-    } else if (s.next_occupied < s.occupied.size()) {
-      tree_->updateNode(s.occupied[s.next_occupied++], /*occupied=*/true, /*lazy_eval=*/false);
-    } else {
-      break;
-    }
-  }
-  if (s.next_free < s.free.size() || s.next_occupied < s.occupied.size()) return true;
+  // insertPointCloud's second step, a part of the cells at a time.
+  const std::size_t end = std::min(s.updates.size(), s.next_update + s.updates_per_step);
+  ApplyUpdates(s.updates.data() + s.next_update, s.updates.data() + end);
+  s.next_update = end;
+  if (s.next_update < s.updates.size()) return true;
   pending_.reset();
   return false;
+}
+
+// The updates [begin, end) (Morton order, distinct cells), exactly as OctoMap's updateNode(key,
+// occupied, lazy_eval = false) one after the other in that order — insertPointCloud updates the
+// same cells, each once, free and occupied apart, so the order changes nothing — but each node
+// on the way is visited once for all the cells below it instead of once per cell: a subtree's
+// cells are applied, then the node is pruned if its children have become equal leaves, else
+// takes their largest occupancy (updateNode does that after every cell). What updateNode's early
+// abort skips — a cell whose voxel (itself or the pruned node standing for it) is clamped in
+// the update's direction already — is skipped, and a node none of whose cells changed is not
+// revisited, as updateNode would not.
+void OccupancyMap::ApplyUpdates(const std::uint64_t* begin, const std::uint64_t* end) {
+  if (begin == end) return;
+  if (!tree_->getRoot()) {  // OctoMap makes the root for the first update
+    tree_->updateNode(MortonKey(*begin), bool(*begin & 1), /*lazy_eval=*/false);
+    ++begin;
+  }
+  if (begin != end) ApplyRecurs(tree_->getRoot(), false, 0, begin, end);
+}
+
+bool OccupancyMap::ApplyRecurs(octomap::OcTreeNode* node, bool just_created, int depth,
+                               const std::uint64_t* begin, const std::uint64_t* end) {
+  const int depth_max = int(tree_->getTreeDepth());
+  const float hit = tree_->getProbHitLog(), miss = tree_->getProbMissLog();
+  const float lo = tree_->getClampingThresMinLog(), hi = tree_->getClampingThresMaxLog();
+  const bool leaf = !tree_->nodeHasChildren(node);
+  if (leaf && !just_created) {
+    // The voxel of every cell below: cells it is clamped for are left out (the early abort).
+    const float v = node->getLogOdds();
+    const bool occupied_done = v >= hi, free_done = v <= lo;
+    if (occupied_done || free_done) {
+      std::uint64_t* out = const_cast<std::uint64_t*>(begin);
+      for (const std::uint64_t* u = begin; u != end; ++u)
+        if (!((*u & 1) ? occupied_done : free_done)) *out++ = *u;
+      end = out;
+      if (begin == end) return false;
+    }
+  }
+  if (depth == depth_max) {  // one cell (distinct keys)
+    tree_->updateNodeLogOdds(node, (*begin & 1) ? hit : miss);
+    return true;
+  }
+  const int shift = 3 * (depth_max - 1 - depth) + 1;
+  bool changed = false;
+  for (const std::uint64_t* b = begin; b != end;) {
+    const unsigned pos = unsigned(*b >> shift) & 7u;
+    const std::uint64_t* e = b + 1;
+    while (e != end && (unsigned(*e >> shift) & 7u) == pos) ++e;
+    bool created = false;
+    if (!tree_->nodeChildExists(node, pos)) {
+      if (!tree_->nodeHasChildren(node) && !just_created) {
+        tree_->expandNode(node);  // a pruned node: its eight children take its value
+      } else {
+        tree_->createNodeChild(node, pos);
+        created = true;
+      }
+    }
+    changed |= ApplyRecurs(tree_->getNodeChild(node, pos), created, depth + 1, b, e);
+    b = e;
+  }
+  if (changed && !tree_->pruneNode(node)) node->updateOccupancyChildren();
+  return changed;
 }
 
 void OccupancyMap::Finish() {

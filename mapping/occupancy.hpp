@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -8,7 +9,8 @@
 
 namespace octomap {
 class OcTree;
-}
+class OcTreeNode;
+}  // namespace octomap
 
 namespace pptrack {
 
@@ -39,10 +41,10 @@ class OccupancyMap {
   /// are left out, so people do not become walls; NaN points are skipped.
   void Insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
               const std::vector<Eigen::Vector2f>& people = {});
-  /// @brief The same insertion spread over `steps` calls of Continue() (the first 35 % cast
-  /// the rays, the rest update the cells), so a frame that goes into the map costs a
-  /// fraction of one insertion. Once Continue() returns false the map is what Insert would have
-  /// made. A scan still pending is finished first.
+  /// @brief The same insertion spread over `steps` calls of Continue() (the first 60 % cast
+  /// the rays, one sorts the cells they reach, the rest update them), so a frame that goes into
+  /// the map costs a fraction of one insertion. Once Continue() returns false the map is what
+  /// Insert would have made. A scan still pending is finished first.
   void BeginInsert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
                    const std::vector<Eigen::Vector2f>& people, int steps);
   /// @brief One part of the pending insertion; false when nothing is pending any more.
@@ -72,9 +74,12 @@ class OccupancyMap {
  private:
   struct PendingScan;
   struct VoxelMarks;
+  void ApplyUpdates(const std::uint64_t* begin, const std::uint64_t* end);
+  bool ApplyRecurs(octomap::OcTreeNode* node, bool just_created, int depth,
+                   const std::uint64_t* begin, const std::uint64_t* end);
   OccupancyConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
-  std::unique_ptr<VoxelMarks> marks_;  // kept from scan to scan, cleared where marked
+  std::unique_ptr<VoxelMarks> marks_;  // its buffer kept from scan to scan
   std::unique_ptr<PendingScan> pending_;
 };
 

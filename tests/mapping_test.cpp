@@ -300,6 +300,27 @@ TEST_F(RoomMap, AnInsertionSpreadOverFramesGivesTheSameMap) {
   EXPECT_EQ(half.Query({3.99f, 0.0f, 0.5f}), Cell::kOccupied);
 }
 
+// Scans into a map that already holds them: the same views again and again (cells clamp, so
+// OctoMap's early abort skips them), with a person who moves (cells occupied, then free):
+// pptrack's spread insertion, a node at a time, makes OctoMap's map bit for bit.
+TEST_F(RoomMap, RepeatedScansWithAMovingPersonGiveOctoMapsMapSpreadOrNot) {
+  SimWorld world;
+  world.boxes = Flat();
+  world.people.emplace_back();
+  OccupancyMap octomap_map{OccupancyConfig{}}, spread{OccupancyConfig{}};
+  std::string first;
+  for (int round = 0; round < 3; ++round) {
+    world.people[0].position = {1.8f + 0.5f * float(round), -1.0f + 0.3f * float(round)};
+    Scan(&octomap_map, world, {{1.0f, 0.0f}}, {});
+    Scan(&spread, world, {{1.0f, 0.0f}}, {}, round == 1 ? 2 : 5);
+    EXPECT_EQ(spread.Leaves(), octomap_map.Leaves()) << "round " << round;
+    const std::string bytes = Bytes(spread, "spread.bt");
+    EXPECT_TRUE(bytes == Bytes(octomap_map, "octomap.bt")) << "round " << round;
+    if (round == 0) first = bytes;
+  }
+  EXPECT_NE(Bytes(spread, "spread.bt"), first) << "the later rounds changed the map";
+}
+
 TEST_F(RoomMap, SavesAndLoadsABtFileAndNamesBadFiles) {
   const std::string path = testing::TempDir() + "/room.bt";
   std::string error;
