@@ -109,6 +109,7 @@ void OccupancyMap::Insert(const std::vector<Eigen::Vector3f>& points, const Eige
   const octomap::Pointcloud scan = WithoutPeople(points, people, config_.person_radius_m);
   tree_->insertPointCloud(scan, octomap::point3d(sensor.x(), sensor.y(), sensor.z()),
                           config_.max_range_m, /*lazy_eval=*/false, config_.discretize);
+  changed_.all = true;  // where, OctoMap does not say
 }
 
 void OccupancyMap::BeginInsert(const std::vector<Eigen::Vector3f>& points,
@@ -311,9 +312,28 @@ void OccupancyMap::ApplyUpdates(const std::uint64_t* begin, const std::uint64_t*
   if (begin == end) return;
   if (!tree_->getRoot()) {  // OctoMap makes the root for the first update
     tree_->updateNode(MortonKey(*begin), bool(*begin & 1), /*lazy_eval=*/false);
+    changed_.all = true;
     ++begin;
   }
-  if (begin != end) ApplyRecurs(tree_->getRoot(), false, 0, begin, end);
+  // The cells changed: those of the updates, and where a node was pruned or expanded, the
+  // whole node; so the box of the updates' keys grown to the largest such node's grid.
+  if (begin == end) return;
+  int lo[2] = {0xffff, 0xffff}, hi[2] = {0, 0};
+  for (const std::uint64_t* u = begin; u != end; ++u) {
+    const octomap::OcTreeKey k = MortonKey(*u);
+    for (int a = 0; a < 2; ++a) {
+      lo[a] = std::min(lo[a], int(k[a]));
+      hi[a] = std::max(hi[a], int(k[a]));
+    }
+  }
+  restructured_depth_ = int(tree_->getTreeDepth());
+  ApplyRecurs(tree_->getRoot(), false, 0, begin, end);
+  const int block = 1 << (int(tree_->getTreeDepth()) - restructured_depth_);
+  for (int a = 0; a < 2; ++a) {
+    lo[a] &= ~(block - 1);
+    hi[a] = std::min(0xffff, hi[a] | (block - 1));
+  }
+  Changed(lo, hi);
 }
 
 bool OccupancyMap::ApplyRecurs(octomap::OcTreeNode* node, bool just_created, int depth,
@@ -348,6 +368,7 @@ bool OccupancyMap::ApplyRecurs(octomap::OcTreeNode* node, bool just_created, int
     if (!tree_->nodeChildExists(node, pos)) {
       if (!tree_->nodeHasChildren(node) && !just_created) {
         tree_->expandNode(node);  // a pruned node: its eight children take its value
+        restructured_depth_ = std::min(restructured_depth_, depth);
       } else {
         tree_->createNodeChild(node, pos);
         created = true;
@@ -356,7 +377,13 @@ bool OccupancyMap::ApplyRecurs(octomap::OcTreeNode* node, bool just_created, int
     changed |= ApplyRecurs(tree_->getNodeChild(node, pos), created, depth + 1, b, e);
     b = e;
   }
-  if (changed && !tree_->pruneNode(node)) node->updateOccupancyChildren();
+  if (changed) {
+    if (tree_->pruneNode(node)) {
+      restructured_depth_ = std::min(restructured_depth_, depth);
+    } else {
+      node->updateOccupancyChildren();
+    }
+  }
   return changed;
 }
 
@@ -365,40 +392,37 @@ void OccupancyMap::Finish() {
   }
 }
 
-Grid2D OccupancyMap::Project() const {
-  if (tree_->size() == 0) return Grid2D{};
-  double x0, y0, z0, x1, y1, z1;
-  tree_->getMetricMin(x0, y0, z0);
-  tree_->getMetricMax(x1, y1, z1);
-  return Project(Eigen::Vector2f(float(x0), float(y0)), Eigen::Vector2f(float(x1), float(y1)));
-}
+namespace {
 
-Grid2D OccupancyMap::Project(const Eigen::Vector2f& min, const Eigen::Vector2f& max) const {
-  const float res = float(tree_->getResolution());
+GridGeometry FloorGeometry(float res, const Eigen::Vector2f& min, const Eigen::Vector2f& max) {
   GridGeometry g;
   g.resolution = res;
   g.origin = {std::floor(min.x() / res) * res, std::floor(min.y() / res) * res};
   g.width = std::max(0, int(std::ceil((max.x() - g.origin.x()) / res - 1e-4f)));
   g.height = std::max(0, int(std::ceil((max.y() - g.origin.y()) / res - 1e-4f)));
-  Grid2D grid(g, Cell::kUnknown);
-  if (g.width == 0 || g.height == 0) return grid;
-  const double z_lo = config_.floor_margin_m, z_hi = config_.robot_height_m;
-  // Leaves may be pruned cubes of many cells: each marks the footprint it covers. Occupied wins
-  // over free within a column.
-  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+  return g;
+}
+
+// Marks each leaf's footprint within the cells [lo, hi] of `grid`: a leaf counts where it lies in
+// the band [z_lo, z_hi], a voxel by its centre, a larger (pruned) leaf where it overlaps; occupied
+// wins over free within a column.
+template <class Iterator>
+void MarkLeaves(const octomap::OcTree& tree, Iterator it, Iterator end, double z_lo, double z_hi,
+                const Eigen::Vector2i& lo, const Eigen::Vector2i& hi, Grid2D* grid) {
+  const GridGeometry& g = grid->geometry;
+  const double res = tree.getResolution();
+  for (; it != end; ++it) {
     const double half = 0.5 * it.getSize(), cz = it.getZ();
     if (cz + half <= z_lo || cz - half >= z_hi) continue;
-    // Voxels are counted by their centre being inside the band (a leaf larger than one cell
-    // counts where it overlaps the band).
     if (it.getSize() <= res * 1.001 && (cz < z_lo || cz > z_hi)) continue;
-    const bool occupied = tree_->isNodeOccupied(*it);
+    const bool occupied = tree.isNodeOccupied(*it);
     const Eigen::Vector2i a =
         g.CellOf({float(it.getX() - half + 1e-4), float(it.getY() - half + 1e-4)});
     const Eigen::Vector2i b =
         g.CellOf({float(it.getX() + half - 1e-4), float(it.getY() + half - 1e-4)});
-    for (int y = std::max(0, a.y()); y <= std::min(g.height - 1, b.y()); ++y) {
-      for (int x = std::max(0, a.x()); x <= std::min(g.width - 1, b.x()); ++x) {
-        Cell& c = grid.at({x, y});
+    for (int y = std::max(lo.y(), a.y()); y <= std::min(hi.y(), b.y()); ++y) {
+      for (int x = std::max(lo.x(), a.x()); x <= std::min(hi.x(), b.x()); ++x) {
+        Cell& c = grid->at({x, y});
         if (occupied) {
           c = Cell::kOccupied;
         } else if (c == Cell::kUnknown) {
@@ -407,6 +431,79 @@ Grid2D OccupancyMap::Project(const Eigen::Vector2f& min, const Eigen::Vector2f& 
       }
     }
   }
+}
+
+}  // namespace
+
+void OccupancyMap::Changed(const int lo[2], const int hi[2]) {
+  for (int a = 0; a < 2; ++a) {
+    changed_.lo[a] = changed_.any ? std::min(changed_.lo[a], lo[a]) : lo[a];
+    changed_.hi[a] = changed_.any ? std::max(changed_.hi[a], hi[a]) : hi[a];
+  }
+  changed_.any = true;
+}
+
+Grid2D OccupancyMap::Project() const {
+  if (tree_->size() == 0) return Grid2D{};
+  double x0, y0, z0, x1, y1, z1;
+  tree_->getMetricMin(x0, y0, z0);
+  tree_->getMetricMax(x1, y1, z1);
+  const Eigen::Vector2f min{float(x0), float(y0)}, max{float(x1), float(y1)};
+  if (!projected_valid_ || changed_.all) {
+    projected_ = Project(min, max);
+    projected_valid_ = true;
+    changed_ = Change{};
+    return projected_;
+  }
+  // Only the columns the scans since the last projection changed are projected again: the
+  // rest of the grid is what it was (moved when the map grew), unknown where it is new.
+  const GridGeometry g = FloorGeometry(float(tree_->getResolution()), min, max);
+  const GridGeometry& old = projected_.geometry;
+  if (!changed_.any && g.width == old.width && g.height == old.height && g.origin == old.origin)
+    return projected_;
+  Grid2D grid(g, Cell::kUnknown);
+  const int ox = int(std::lround((old.origin.x() - g.origin.x()) / g.resolution));
+  const int oy = int(std::lround((old.origin.y() - g.origin.y()) / g.resolution));
+  for (int y = 0; y < old.height; ++y)
+    for (int x = 0; x < old.width; ++x) {
+      const Eigen::Vector2i c(x + ox, y + oy);
+      if (g.Contains(c)) grid.at(c) = projected_.at({x, y});
+    }
+  if (changed_.any) {
+    const double z_lo = config_.floor_margin_m, z_hi = config_.robot_height_m;
+    const octomap::OcTreeKey lo(octomap::key_type(changed_.lo[0]),
+                                octomap::key_type(changed_.lo[1]), tree_->coordToKey(z_lo));
+    const octomap::OcTreeKey hi(octomap::key_type(changed_.hi[0]),
+                                octomap::key_type(changed_.hi[1]), tree_->coordToKey(z_hi));
+    const auto centre = [&](const octomap::OcTreeKey& k) {
+      return g.CellOf({float(tree_->keyToCoord(k[0])), float(tree_->keyToCoord(k[1]))});
+    };
+    const Eigen::Vector2i a = centre(lo).cwiseMax(Eigen::Vector2i(0, 0));
+    const Eigen::Vector2i b = centre(hi).cwiseMin(Eigen::Vector2i(g.width - 1, g.height - 1));
+    for (int y = a.y(); y <= b.y(); ++y)
+      for (int x = a.x(); x <= b.x(); ++x) grid.at({x, y}) = Cell::kUnknown;
+    MarkLeaves(*tree_, tree_->begin_leafs_bbx(lo, hi), tree_->end_leafs_bbx(), z_lo, z_hi, a, b,
+               &grid);
+  }
+  projected_ = std::move(grid);
+  changed_ = Change{};
+  return projected_;
+}
+
+Grid2D OccupancyMap::ProjectAll() const {
+  if (tree_->size() == 0) return Grid2D{};
+  double x0, y0, z0, x1, y1, z1;
+  tree_->getMetricMin(x0, y0, z0);
+  tree_->getMetricMax(x1, y1, z1);
+  return Project({float(x0), float(y0)}, {float(x1), float(y1)});
+}
+
+Grid2D OccupancyMap::Project(const Eigen::Vector2f& min, const Eigen::Vector2f& max) const {
+  const GridGeometry g = FloorGeometry(float(tree_->getResolution()), min, max);
+  Grid2D grid(g, Cell::kUnknown);
+  if (g.width == 0 || g.height == 0) return grid;
+  MarkLeaves(*tree_, tree_->begin_leafs(), tree_->end_leafs(), config_.floor_margin_m,
+             config_.robot_height_m, {0, 0}, {g.width - 1, g.height - 1}, &grid);
   return grid;
 }
 

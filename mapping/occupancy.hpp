@@ -55,9 +55,12 @@ class OccupancyMap {
 
   /// @brief The floor grid over everything known: a cell is occupied when an occupied voxel
   /// lies between floor + margin and the robot's height above it, free when only free voxels do,
-  /// unknown otherwise.
+  /// unknown otherwise. After spread insertions only the columns they changed are projected
+  /// again (the same grid as projecting every leaf; after Insert, all of it is).
   Grid2D Project() const;
-  /// @brief The same over a fixed window [min, max] (world x, y).
+  /// @brief What Project() gives, projected anew from every leaf.
+  Grid2D ProjectAll() const;
+  /// @brief The same over a fixed window [min, max] (world x, y), from every leaf.
   Grid2D Project(const Eigen::Vector2f& min, const Eigen::Vector2f& max) const;
   /// @brief What the map says about one point.
   Cell Query(const Eigen::Vector3f& p) const;
@@ -74,6 +77,12 @@ class OccupancyMap {
  private:
   struct PendingScan;
   struct VoxelMarks;
+  /// The floor columns (x, y keys, inclusive) changed since the last projection.
+  struct Change {
+    bool all = false, any = false;
+    int lo[2] = {0, 0}, hi[2] = {0, 0};
+  };
+  void Changed(const int lo[2], const int hi[2]);
   void ApplyUpdates(const std::uint64_t* begin, const std::uint64_t* end);
   bool ApplyRecurs(octomap::OcTreeNode* node, bool just_created, int depth,
                    const std::uint64_t* begin, const std::uint64_t* end);
@@ -81,6 +90,10 @@ class OccupancyMap {
   std::unique_ptr<octomap::OcTree> tree_;
   std::unique_ptr<VoxelMarks> marks_;  // its buffer kept from scan to scan
   std::unique_ptr<PendingScan> pending_;
+  int restructured_depth_ = 16;  // the shallowest node pruned or expanded by ApplyRecurs
+  mutable Change changed_;
+  mutable Grid2D projected_;  // Project()'s last grid
+  mutable bool projected_valid_ = false;
 };
 
 }  // namespace pptrack

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "mapping/bfs.hpp"
@@ -19,6 +20,29 @@ BoolGrid Parse(const std::vector<std::string>& rows) {
   std::string error;
   EXPECT_TRUE(ParseBoolGrid(rows, 1.0f, &g, &error)) << error;
   return g;
+}
+
+// The robot's inflation of obstacles against cv::dilate with the same ellipse: random grids
+// from empty to dense, radii 1 to 12, one row or column only, obstacles at the edges.
+TEST(DilateDisc, SamePixelsAsOpenCvsDilation) {
+  std::mt19937 rng(5);
+  int cases = 0;
+  for (int n = 0; n < 60; ++n) {
+    const int w = n % 7 == 0 ? 1 : 1 + int(rng() % 90), h = n % 11 == 0 ? 1 : 1 + int(rng() % 70);
+    const int r = 1 + n % 12;
+    const double density = std::vector<double>{0.0, 0.002, 0.02, 0.2, 0.7}[std::size_t(n % 5)];
+    std::bernoulli_distribution set(density);
+    cv::Mat in(h, w, CV_8U);
+    for (int i = 0; i < w * h; ++i) in.data[i] = set(rng) ? 255 : 0;
+    in.at<std::uint8_t>(0, 0) = n % 3 == 0 ? 255 : in.at<std::uint8_t>(0, 0);
+    cv::Mat theirs, ours(h, w, CV_8U, cv::Scalar(7));
+    cv::dilate(in, theirs,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+    DilateDisc(in.data, w, h, r, ours.data);
+    EXPECT_EQ(cv::countNonZero(ours != theirs), 0) << w << "x" << h << " r " << r;
+    ++cases;
+  }
+  EXPECT_EQ(cases, 60);
 }
 
 TEST(Bfs, ShortestPathsOnHandmadeGrids) {
@@ -300,6 +324,37 @@ TEST_F(RoomMap, AnInsertionSpreadOverFramesGivesTheSameMap) {
   EXPECT_EQ(half.Query({3.99f, 0.0f, 0.5f}), Cell::kOccupied);
 }
 
+void ExpectSameGrid(const Grid2D& a, const Grid2D& b, const std::string& what) {
+  EXPECT_EQ(a.geometry.width, b.geometry.width) << what;
+  EXPECT_EQ(a.geometry.height, b.geometry.height) << what;
+  EXPECT_EQ(a.geometry.origin, b.geometry.origin) << what;
+  int differ = 0;
+  for (std::size_t i = 0; i < std::min(a.cells.size(), b.cells.size()); ++i)
+    differ += a.cells[i] != b.cells[i];
+  EXPECT_EQ(differ, 0) << what << ": cells of the grid projected again that differ";
+}
+
+// The floor grid after spread insertions, projected again only where they changed it, is the
+// grid of every leaf: as the robot goes from room to room (the map grows) and after an
+// insertion at once (all of it projected again).
+TEST_F(RoomMap, TheGridProjectedWhereTheMapChangedIsTheWholeProjection) {
+  SimWorld world;
+  world.boxes = Flat();
+  OccupancyMap map{OccupancyConfig{}};
+  int k = 0;
+  for (const Eigen::Vector2f spot :
+       {Eigen::Vector2f(1.0f, 0.0f), Eigen::Vector2f(3.0f, 0.5f), Eigen::Vector2f(5.0f, -1.0f)}) {
+    Scan(&map, world, {spot}, {}, 5);
+    const Grid2D grid = map.Project();
+    ExpectSameGrid(grid, map.ProjectAll(), "spot " + std::to_string(++k));
+    int known = 0;
+    for (Cell c : grid.cells) known += c != Cell::kUnknown;
+    EXPECT_GT(known, 1000 * k) << "the map grows";
+  }
+  Scan(&map, world, {{1.0f, 0.0f}}, {});
+  ExpectSameGrid(map.Project(), map.ProjectAll(), "after Insert");
+}
+
 // Scans into a map that already holds them: the same views again and again (cells clamp, so
 // OctoMap's early abort skips them), with a person who moves (cells occupied, then free):
 // pptrack's spread insertion, a node at a time, makes OctoMap's map bit for bit.
@@ -314,6 +369,7 @@ TEST_F(RoomMap, RepeatedScansWithAMovingPersonGiveOctoMapsMapSpreadOrNot) {
     Scan(&octomap_map, world, {{1.0f, 0.0f}}, {});
     Scan(&spread, world, {{1.0f, 0.0f}}, {}, round == 1 ? 2 : 5);
     EXPECT_EQ(spread.Leaves(), octomap_map.Leaves()) << "round " << round;
+    ExpectSameGrid(spread.Project(), spread.ProjectAll(), "round " + std::to_string(round));
     const std::string bytes = Bytes(spread, "spread.bt");
     EXPECT_TRUE(bytes == Bytes(octomap_map, "octomap.bt")) << "round " << round;
     if (round == 0) first = bytes;
