@@ -94,6 +94,9 @@ class OccupancyMap {
   mutable Change changed_;
   mutable Grid2D projected_;  // Project()'s last grid
   mutable bool projected_valid_ = false;
+  mutable double bounds_[4] = {0, 0, 0, 0};      // the tree's metric x, y min and max
+  mutable int bounds_keys_[4] = {0, 0, -1, -1};  // their first and last columns' keys
+  mutable bool bounds_valid_ = false;
 };
 
 }  // namespace pptrack
