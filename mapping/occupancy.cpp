@@ -162,6 +162,17 @@ std::uint64_t MortonUpdate(const octomap::OcTreeKey& k, bool occupied) {
   return code << 1 | std::uint64_t(occupied);
 }
 
+// One axis's key (0: x, 1: y, 2: z) of a Morton update: every third bit, gathered.
+int MortonAxis(std::uint64_t update, int axis) {
+  std::uint64_t x = (update >> (1 + axis)) & 0x1249249249249249ULL;
+  x = (x ^ (x >> 2)) & 0x10c30c30c30c30c3ULL;
+  x = (x ^ (x >> 4)) & 0x100f00f00f00f00fULL;
+  x = (x ^ (x >> 8)) & 0x001f0000ff0000ffULL;
+  x = (x ^ (x >> 16)) & 0x001f00000000ffffULL;
+  x = (x ^ (x >> 32)) & 0x00000000001fffffULL;
+  return int(x);
+}
+
 octomap::OcTreeKey MortonKey(std::uint64_t update) {
   octomap::OcTreeKey k(0, 0, 0);
   for (int i = 0; i < 16; ++i) {
@@ -315,28 +326,50 @@ void OccupancyMap::ApplyUpdates(const std::uint64_t* begin, const std::uint64_t*
     changed_.all = true;
     ++begin;
   }
-  // The cells changed: those of the updates, and where a node was pruned or expanded, the
-  // whole node; so the box of the updates' keys grown to the largest such node's grid.
+  // The floor columns changed: those of the updated voxels in the floor grid's band, and of
+  // the nodes pruned or expanded that reach into it (a pruned node counts where it overlaps the
+  // band, its voxels where their centres lie in it: ProjectAll); voxels above or below the band
+  // and nodes apart from it change no column.
   if (begin == end) return;
-  int lo[2] = {0xffff, 0xffff}, hi[2] = {0, 0};
+  band_[0] = std::max(0, int(tree_->coordToKey(double(config_.floor_margin_m))) - 1);
+  band_[1] = std::min(0xffff, int(tree_->coordToKey(double(config_.robot_height_m))) + 1);
+  int lo[2] = {0xffff, 0xffff}, hi[2] = {0, 0};      // every update's column
+  int blo[2] = {0xffff, 0xffff}, bhi[2] = {-1, -1};  // the in-band ones'
   for (const std::uint64_t* u = begin; u != end; ++u) {
-    const octomap::OcTreeKey k = MortonKey(*u);
+    const int k[3] = {MortonAxis(*u, 0), MortonAxis(*u, 1), MortonAxis(*u, 2)};
+    const bool in_band = k[2] >= band_[0] && k[2] <= band_[1];
     for (int a = 0; a < 2; ++a) {
-      lo[a] = std::min(lo[a], int(k[a]));
-      hi[a] = std::max(hi[a], int(k[a]));
+      lo[a] = std::min(lo[a], k[a]);
+      hi[a] = std::max(hi[a], k[a]);
+      if (in_band) {
+        blo[a] = std::min(blo[a], k[a]);
+        bhi[a] = std::max(bhi[a], k[a]);
+      }
     }
   }
   // New leaves are only where cells are updated: inside the bounds' columns, the bounds stand.
   for (int a = 0; a < 2; ++a)
     if (lo[a] < bounds_keys_[a] || hi[a] > bounds_keys_[2 + a]) bounds_valid_ = false;
-  restructured_depth_ = int(tree_->getTreeDepth());
+  for (int a = 0; a < 2; ++a) restructured_lo_[a] = 0xffff, restructured_hi_[a] = -1;
   ApplyRecurs(tree_->getRoot(), false, 0, begin, end);
-  const int block = 1 << (int(tree_->getTreeDepth()) - restructured_depth_);
   for (int a = 0; a < 2; ++a) {
-    lo[a] &= ~(block - 1);
-    hi[a] = std::min(0xffff, hi[a] | (block - 1));
+    blo[a] = std::min(blo[a], restructured_lo_[a]);
+    bhi[a] = std::max(bhi[a], restructured_hi_[a]);
   }
-  Changed(lo, hi);
+  if (bhi[0] >= blo[0] && bhi[1] >= blo[1]) Changed(blo, bhi);
+}
+
+// A node at `depth` on the way to the update `u` was pruned or expanded: its columns are
+// changed if it reaches into the band.
+void OccupancyMap::Restructured(std::uint64_t u, int depth) {
+  const int size = 1 << (int(tree_->getTreeDepth()) - depth);
+  const int z0 = MortonAxis(u, 2) & ~(size - 1);
+  if (z0 > band_[1] || z0 + size - 1 < band_[0]) return;
+  for (int a = 0; a < 2; ++a) {
+    const int k0 = MortonAxis(u, a) & ~(size - 1);
+    restructured_lo_[a] = std::min(restructured_lo_[a], k0);
+    restructured_hi_[a] = std::max(restructured_hi_[a], k0 + size - 1);
+  }
 }
 
 bool OccupancyMap::ApplyRecurs(octomap::OcTreeNode* node, bool just_created, int depth,
@@ -371,7 +404,7 @@ bool OccupancyMap::ApplyRecurs(octomap::OcTreeNode* node, bool just_created, int
     if (!tree_->nodeChildExists(node, pos)) {
       if (!tree_->nodeHasChildren(node) && !just_created) {
         tree_->expandNode(node);  // a pruned node: its eight children take its value
-        restructured_depth_ = std::min(restructured_depth_, depth);
+        Restructured(*b, depth);
       } else {
         tree_->createNodeChild(node, pos);
         created = true;
@@ -382,7 +415,7 @@ bool OccupancyMap::ApplyRecurs(octomap::OcTreeNode* node, bool just_created, int
   }
   if (changed) {
     if (tree_->pruneNode(node)) {
-      restructured_depth_ = std::min(restructured_depth_, depth);
+      Restructured(*begin, depth);
     } else {
       node->updateOccupancyChildren();
     }

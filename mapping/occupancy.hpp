@@ -90,7 +90,9 @@ class OccupancyMap {
   std::unique_ptr<octomap::OcTree> tree_;
   std::unique_ptr<VoxelMarks> marks_;  // its buffer kept from scan to scan
   std::unique_ptr<PendingScan> pending_;
-  int restructured_depth_ = 16;  // the shallowest node pruned or expanded by ApplyRecurs
+  void Restructured(std::uint64_t update, int depth);
+  int band_[2] = {0, 0};  // the z keys of the floor grid's band, one more on each side
+  int restructured_lo_[2] = {0, 0}, restructured_hi_[2] = {-1, -1};  // columns (x, y keys)
   mutable Change changed_;
   mutable Grid2D projected_;  // Project()'s last grid
   mutable bool projected_valid_ = false;
