@@ -292,7 +292,7 @@ std::string Bytes(const OccupancyMap& map, const std::string& name) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-TEST_F(RoomMap, AnInsertionSpreadOverFramesGivesTheSameMap) {
+TEST(SpreadInsertion, OverFramesGivesTheSameMap) {
   SimWorld world;
   world.boxes = Flat();
   SimPerson someone;
@@ -337,7 +337,7 @@ void ExpectSameGrid(const Grid2D& a, const Grid2D& b, const std::string& what) {
 // The floor grid after spread insertions, projected again only where they changed it, is the
 // grid of every leaf: as the robot goes from room to room (the map grows) and after an
 // insertion at once (all of it projected again).
-TEST_F(RoomMap, TheGridProjectedWhereTheMapChangedIsTheWholeProjection) {
+TEST(FloorGrid, ProjectedWhereTheMapChangedIsTheWholeProjection) {
   SimWorld world;
   world.boxes = Flat();
   OccupancyMap map{OccupancyConfig{}};
@@ -358,7 +358,7 @@ TEST_F(RoomMap, TheGridProjectedWhereTheMapChangedIsTheWholeProjection) {
 // Scans into a map that already holds them: the same views again and again (cells clamp, so
 // OctoMap's early abort skips them), with a person who moves (cells occupied, then free):
 // pptrack's spread insertion, a node at a time, makes OctoMap's map bit for bit.
-TEST_F(RoomMap, RepeatedScansWithAMovingPersonGiveOctoMapsMapSpreadOrNot) {
+TEST(SpreadInsertion, RepeatedScansWithAMovingPersonGiveOctoMapsMap) {
   SimWorld world;
   world.boxes = Flat();
   world.people.emplace_back();
