@@ -1,10 +1,7 @@
 #include "mapping/grid.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <opencv2/imgproc.hpp>
-#include <vector>
 
 #include "filters/validate.hpp"
 
@@ -26,46 +23,6 @@ bool TraversabilityConfig::IsValid(std::string* error) const {
   return true;
 }
 
-void DilateDisc(const std::uint8_t* in, int width, int height, int r, std::uint8_t* out) {
-  if (width <= 0 || height <= 0) return;
-  // The element's half width on each row offset: OpenCV's MORPH_ELLIPSE of (2r + 1)², each of
-  // its rows a run centred on its middle.
-  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
-  std::vector<int> half(std::size_t(2 * r + 1), -1);
-  for (int dy = 0; dy <= 2 * r; ++dy)
-    for (int dx = 0; dx <= 2 * r; ++dx)
-      if (disc.at<std::uint8_t>(dy, dx))
-        half[std::size_t(dy)] = std::max(half[dy], std::abs(dx - r));
-  // Per row, each cell's distance along x to the nearest nonzero cell of its row (a large number
-  // when none); a cell is set when some row within r has one within that row's half width.
-  const int far = width + 2 * r + 1;
-  std::vector<int> dist(std::size_t(width) * height);
-  for (int y = 0; y < height; ++y) {
-    const std::uint8_t* row = in + std::size_t(y) * width;
-    int* d = dist.data() + std::size_t(y) * width;
-    int last = -far;
-    for (int x = 0; x < width; ++x) {
-      if (row[x]) last = x;
-      d[x] = x - last;
-    }
-    last = width + far;
-    for (int x = width - 1; x >= 0; --x) {
-      if (row[x]) last = x;
-      d[x] = std::min(d[x], last - x);
-    }
-  }
-  for (int y = 0; y < height; ++y) {
-    std::uint8_t* o = out + std::size_t(y) * width;
-    std::fill(o, o + width, std::uint8_t(0));
-    for (int dy = -r; dy <= r; ++dy) {
-      const int h = half[std::size_t(dy + r)];
-      if (h < 0 || y + dy < 0 || y + dy >= height) continue;
-      const int* d = dist.data() + std::size_t(y + dy) * width;
-      for (int x = 0; x < width; ++x) o[x] |= d[x] <= h ? 255 : 0;
-    }
-  }
-}
-
 BoolGrid Traversable(const Grid2D& grid, const TraversabilityConfig& config) {
   const GridGeometry& g = grid.geometry;
   BoolGrid out;
@@ -79,8 +36,9 @@ BoolGrid Traversable(const Grid2D& grid, const TraversabilityConfig& config) {
   const int r =
       int(std::floor((config.robot_radius_m + config.clearance_m) / g.resolution + 1e-4f));
   if (r > 0) {
-    const cv::Mat in = occupied.clone();
-    DilateDisc(in.data, g.width, g.height, r, occupied.data);
+    const cv::Mat disc =
+        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
+    cv::dilate(occupied, occupied, disc);
   }
   for (std::size_t i = 0; i < grid.cells.size(); ++i) {
     const bool known_ok = grid.cells[i] == Cell::kFree ||

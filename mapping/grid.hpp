@@ -56,12 +56,7 @@ struct TraversabilityConfig {
   bool IsValid(std::string* error) const;
 };
 
-/// @brief `cv::dilate` of a width × height 8-bit image (row-major, no padding) by OpenCV's
-/// MORPH_ELLIPSE element of (2r + 1) × (2r + 1): the same pixels (0 or 255), in O(w·h·r)
-/// instead of O(w·h·r²), from each row's distance to its nearest set pixel.
-void DilateDisc(const std::uint8_t* in, int width, int height, int r, std::uint8_t* out);
-
-/// @brief Occupied cells inflated by the robot's radius (a disc, as OpenCV's dilation); unknown
+/// @brief Occupied cells inflated by the robot's radius (a disc, with OpenCV's dilation); unknown
 /// cells blocked unless `unknown_traversable`.
 BoolGrid Traversable(const Grid2D& grid, const TraversabilityConfig& config);
 

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "mapping/bfs.hpp"
@@ -20,29 +19,6 @@ BoolGrid Parse(const std::vector<std::string>& rows) {
   std::string error;
   EXPECT_TRUE(ParseBoolGrid(rows, 1.0f, &g, &error)) << error;
   return g;
-}
-
-// The robot's inflation of obstacles against cv::dilate with the same ellipse: random grids
-// from empty to dense, radii 1 to 12, one row or column only, obstacles at the edges.
-TEST(DilateDisc, SamePixelsAsOpenCvsDilation) {
-  std::mt19937 rng(5);
-  int cases = 0;
-  for (int n = 0; n < 60; ++n) {
-    const int w = n % 7 == 0 ? 1 : 1 + int(rng() % 90), h = n % 11 == 0 ? 1 : 1 + int(rng() % 70);
-    const int r = 1 + n % 12;
-    const double density = std::vector<double>{0.0, 0.002, 0.02, 0.2, 0.7}[std::size_t(n % 5)];
-    std::bernoulli_distribution set(density);
-    cv::Mat in(h, w, CV_8U);
-    for (int i = 0; i < w * h; ++i) in.data[i] = set(rng) ? 255 : 0;
-    in.at<std::uint8_t>(0, 0) = n % 3 == 0 ? 255 : in.at<std::uint8_t>(0, 0);
-    cv::Mat theirs, ours(h, w, CV_8U, cv::Scalar(7));
-    cv::dilate(in, theirs,
-               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
-    DilateDisc(in.data, w, h, r, ours.data);
-    EXPECT_EQ(cv::countNonZero(ours != theirs), 0) << w << "x" << h << " r " << r;
-    ++cases;
-  }
-  EXPECT_EQ(cases, 60);
 }
 
 TEST(Bfs, ShortestPathsOnHandmadeGrids) {
