@@ -3,14 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "people/vector_clones.hpp"
+
 namespace pptrack {
 namespace {
-
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define PPTRACK_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define PPTRACK_VECTOR_CLONES
-#endif
 
 // One source row summed along x: out[3d + c] = Σ_k w[d, k] · src[3 · i[d, k] + c], k ascending,
 // each product rounded before it is added (no fused multiply-add: the file is built with

@@ -7,16 +7,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "people/vector_clones.hpp"
+
 namespace pptrack {
 namespace {
-
-// The loops below are plain C++ that the compiler vectorises; on x86-64 GCC also builds each
-// for AVX2 + FMA (x86-64-v3) and picks the version the CPU runs at load time.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define PPTRACK_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define PPTRACK_VECTOR_CLONES
-#endif
 
 constexpr int kBlock = 16, kCell = 8;
 constexpr int kLanes = 12;  // slots per cell: 9 bins, slot 9 = bin 0 again (a vote never branches)
