@@ -95,30 +95,38 @@ bool AreaResizer::Handles(int src_width, int src_height, int dst_width, int dst_
 // at the image's end) — computed in double, as OpenCV computes its tables.
 void AreaResizer::Table(int src_size, int dst_size, Axis* axis) {
   const double scale = 1.0 / (double(dst_size) / src_size);
-  std::vector<std::vector<std::pair<int, float>>> taps(static_cast<std::size_t>(dst_size));
-  int most = 1;
-  for (int d = 0; d < dst_size; ++d) {
-    const double f1 = d * scale, f2 = f1 + scale;
-    const double cell = std::min(scale, src_size - f1);
-    int s2 = std::min(int(std::floor(f2)), src_size - 1);
-    const int s1 = std::min(int(std::ceil(f1)), s2);
-    auto& t = taps[std::size_t(d)];
-    if (s1 - f1 > 1e-3) t.emplace_back(s1 - 1, float((s1 - f1) / cell));
-    for (int s = s1; s < s2; ++s) t.emplace_back(s, float(1.0 / cell));
-    if (f2 - s2 > 1e-3) t.emplace_back(s2, float(std::min(std::min(f2 - s2, 1.0), cell) / cell));
-    if (t.empty()) t.emplace_back(s2, 0.0f);  // no area (cannot happen for a factor ≥ 1)
-    most = std::max(most, int(t.size()));
-  }
+  // A span of s ≥ 1 source pixels touches at most ⌈s⌉ + 1 of them.
+  const int most = std::max(1, int(std::ceil(scale)) + 1);
   axis->taps = most;
   axis->index.assign(std::size_t(dst_size) * most, 0);
   axis->weight.assign(std::size_t(dst_size) * most, 0.0f);
+  int used = 1;
   for (int d = 0; d < dst_size; ++d) {
-    const auto& t = taps[std::size_t(d)];
-    for (int k = 0; k < most; ++k) {
-      const std::size_t i = std::size_t(d) * most + k;
-      axis->index[i] = k < int(t.size()) ? t[std::size_t(k)].first : t.back().first;
-      axis->weight[i] = k < int(t.size()) ? t[std::size_t(k)].second : 0.0f;
-    }
+    const double f1 = d * scale, f2 = f1 + scale;
+    const double cell = std::min(scale, src_size - f1);
+    const int s2 = std::min(int(std::floor(f2)), src_size - 1);
+    const int s1 = std::min(int(std::ceil(f1)), s2);
+    int* index = axis->index.data() + std::size_t(d) * most;
+    float* weight = axis->weight.data() + std::size_t(d) * most;
+    int n = 0;
+    if (s1 - f1 > 1e-3) index[n] = s1 - 1, weight[n++] = float((s1 - f1) / cell);
+    for (int s = s1; s < s2; ++s) index[n] = s, weight[n++] = float(1.0 / cell);
+    if (f2 - s2 > 1e-3)
+      index[n] = s2, weight[n++] = float(std::min(std::min(f2 - s2, 1.0), cell) / cell);
+    if (n == 0) index[n++] = s2;  // no area (cannot happen for a factor ≥ 1): weight 0
+    for (int k = n; k < most; ++k) index[k] = index[n - 1];  // padding: weight 0, in range
+    used = std::max(used, n);
+  }
+  // Fewer taps when no pixel needs them all (SumRow is unrolled for each count).
+  if (used < most) {
+    for (int d = 0; d < dst_size; ++d)
+      for (int k = 0; k < used; ++k) {
+        axis->index[std::size_t(d) * used + k] = axis->index[std::size_t(d) * most + k];
+        axis->weight[std::size_t(d) * used + k] = axis->weight[std::size_t(d) * most + k];
+      }
+    axis->taps = used;
+    axis->index.resize(std::size_t(dst_size) * used);
+    axis->weight.resize(std::size_t(dst_size) * used);
   }
 }
 
