@@ -56,7 +56,8 @@ class OccupancyMap {
   /// @brief The floor grid over everything known: a cell is occupied when an occupied voxel
   /// lies between floor + margin and the robot's height above it, free when only free voxels do,
   /// unknown otherwise. After spread insertions only the columns they changed are projected
-  /// again (the same grid as projecting every leaf; after Insert, all of it is).
+  /// again (the same grid as projecting every leaf; after Insert, all of it is). It keeps that
+  /// grid in the map: not to be called from two threads at once.
   Grid2D Project() const;
   /// @brief What Project() gives, projected anew from every leaf.
   Grid2D ProjectAll() const;

@@ -1,9 +1,14 @@
 #include "pipeline/bench/map_bench.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <memory>
 #include <random>
+#include <string>
 
 #include "filters/voxel_grid.hpp"
 #include "mapping/navigation.hpp"
@@ -135,6 +140,42 @@ FloorMapFigures MeasureFloorMap() {
   m.known_m2 = known * 0.0025;
   m.free_m2 = double(std::count(free.free.begin(), free.free.end(), 1)) * 0.0025;
   m.insert_ms_per_view = insert_ms / m.views;
+
+  // One view more (the middle spot's first view, again), spread as track --map inserts it,
+  // beside OctoMap's insertion of it into a copy of the map (its .bt).
+  {
+    const Eigen::Isometry3f base =
+        Eigen::Translation3f(10.0f, 10.0f, 0) * Eigen::AngleAxisf(0.0f, Eigen::Vector3f::UnitZ());
+    const Eigen::Isometry3f Tc = CameraOnBase(base, 1.0f, 0.0f);
+    const SimRender r = renderer.Render(world, sensor, Tc, std::uint64_t(m.views + 1));
+    std::vector<Eigen::Vector3f> pts;
+    for (const auto& q : voxel.Filter(r.cloud).cloud) pts.push_back(Tc * q.getVector3fMap());
+    std::string error;
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("pptrack-bench-map-" + std::to_string(::getpid()) + ".bt"))
+                                 .string();
+    std::unique_ptr<OccupancyMap> copy;
+    if (map.Save(path, &error)) copy = OccupancyMap::Load(path, OccupancyConfig{}, &error);
+    std::filesystem::remove(path);
+    auto t0 = Clock::now();
+    map.BeginInsert(pts, Tc.translation(), {}, NavigationConfig{}.map_every);
+    map.Finish();
+    m.spread_ms = MsSince(t0);
+    if (copy) {
+      t0 = Clock::now();
+      copy->Insert(pts, Tc.translation());
+      m.octomap_ms = MsSince(t0);
+    }
+    t0 = Clock::now();
+    const Grid2D again = map.Project();
+    m.reproject_ms = MsSince(t0);
+    t0 = Clock::now();
+    const Grid2D all = map.ProjectAll();
+    m.project_all_ms = MsSince(t0);
+    m.same_grid = again.cells == all.cells && again.geometry.width == all.geometry.width &&
+                  again.geometry.height == all.geometry.height &&
+                  again.geometry.origin == all.geometry.origin;
+  }
   return m;
 }
 

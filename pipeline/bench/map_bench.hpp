@@ -40,6 +40,11 @@ struct FloorMapFigures {
   int width = 0, height = 0;         ///< floor grid [cells]
   double known_m2 = 0, free_m2 = 0;  ///< known and traversable floor
   double insert_ms_per_view = 0, project_ms = 0, inflate_ms = 0;
+  /// One view more, inserted spread as `track --map` does (all its parts) and by OctoMap's
+  /// insertPointCloud into a copy of the map; then the grid projected again where it changed
+  /// (Project) and from every leaf (ProjectAll), and whether both grids are the same.
+  double spread_ms = 0, octomap_ms = 0, reproject_ms = 0, project_all_ms = 0;
+  bool same_grid = false;
 };
 FloorMapFigures MeasureFloorMap();
 

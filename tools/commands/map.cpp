@@ -99,10 +99,17 @@ int RunMapBench(int repeats) {
   std::printf(
       "20 x 20 m floor at 0.05 m from %d views (voxel 0.06 m): tree %.1f MB (%zu leaves), floor "
       "grid %d x %d with %.0f m^2 known (%.0f m^2 traversable); %.1f ms per view; projection "
-      "%.1f ms, inflation %.1f ms (the navigator does both after each map update)\n",
+      "%.1f ms from every leaf (as after an insertion at once), inflation %.1f ms\n",
       m.views, m.tree_mb, m.leaves, m.width, m.height, m.known_m2, m.free_m2, m.insert_ms_per_view,
       m.project_ms, m.inflate_ms);
-  return 0;
+  std::printf(
+      "one view more, spread as track --map inserts it: %.1f ms (OctoMap's insertPointCloud of "
+      "it: %.1f ms, ratio %.2f); the floor grid projected again where it changed %.1f ms, from "
+      "every leaf %.1f ms (ratio %.3f), the same grid: %s\n",
+      m.spread_ms, m.octomap_ms, m.octomap_ms > 0 ? m.spread_ms / m.octomap_ms : 0.0,
+      m.reproject_ms, m.project_all_ms,
+      m.project_all_ms > 0 ? m.reproject_ms / m.project_all_ms : 0.0, m.same_grid ? "yes" : "NO");
+  return m.same_grid ? 0 : 1;
 }
 
 // ---- bench follow -------------------------------------------------------------------------
