@@ -442,32 +442,67 @@ GridGeometry FloorGeometry(float res, const Eigen::Vector2f& min, const Eigen::V
 // Marks each leaf's footprint within the cells [lo, hi] of `grid`: a leaf counts where it lies in
 // the band [z_lo, z_hi], a voxel by its centre, a larger (pruned) leaf where it overlaps; occupied
 // wins over free within a column.
-template <class Iterator>
-void MarkLeaves(const octomap::OcTree& tree, Iterator it, Iterator end, double z_lo, double z_hi,
-                const Eigen::Vector2i& lo, const Eigen::Vector2i& hi, Grid2D* grid) {
+// Marks one leaf's footprint within the cells [lo, hi] of `grid`: a leaf counts where it lies in
+// the band [z_lo, z_hi], a voxel by its centre, a larger (pruned) leaf where it overlaps;
+// occupied wins over free within a column.
+void MarkLeaf(double x, double y, double z, double size, bool occupied, double res, double z_lo,
+              double z_hi, const Eigen::Vector2i& lo, const Eigen::Vector2i& hi, Grid2D* grid) {
+  const double half = 0.5 * size;
+  if (z + half <= z_lo || z - half >= z_hi) return;
+  if (size <= res * 1.001 && (z < z_lo || z > z_hi)) return;
   const GridGeometry& g = grid->geometry;
-  const double res = tree.getResolution();
-  for (; it != end; ++it) {
-    const double half = 0.5 * it.getSize(), cz = it.getZ();
-    if (cz + half <= z_lo || cz - half >= z_hi) continue;
-    if (it.getSize() <= res * 1.001 && (cz < z_lo || cz > z_hi)) continue;
-    const bool occupied = tree.isNodeOccupied(*it);
-    const Eigen::Vector2i a =
-        g.CellOf({float(it.getX() - half + 1e-4), float(it.getY() - half + 1e-4)});
-    const Eigen::Vector2i b =
-        g.CellOf({float(it.getX() + half - 1e-4), float(it.getY() + half - 1e-4)});
-    for (int y = std::max(lo.y(), a.y()); y <= std::min(hi.y(), b.y()); ++y) {
-      for (int x = std::max(lo.x(), a.x()); x <= std::min(hi.x(), b.x()); ++x) {
-        Cell& c = grid->at({x, y});
-        if (occupied) {
-          c = Cell::kOccupied;
-        } else if (c == Cell::kUnknown) {
-          c = Cell::kFree;
-        }
+  const Eigen::Vector2i a = g.CellOf({float(x - half + 1e-4), float(y - half + 1e-4)});
+  const Eigen::Vector2i b = g.CellOf({float(x + half - 1e-4), float(y + half - 1e-4)});
+  for (int cy = std::max(lo.y(), a.y()); cy <= std::min(hi.y(), b.y()); ++cy) {
+    for (int cx = std::max(lo.x(), a.x()); cx <= std::min(hi.x(), b.x()); ++cx) {
+      Cell& c = grid->at({cx, cy});
+      if (occupied) {
+        c = Cell::kOccupied;
+      } else if (c == Cell::kUnknown) {
+        c = Cell::kFree;
       }
     }
   }
 }
+
+// Every leaf, through OctoMap's leaf iterator.
+void MarkLeaves(const octomap::OcTree& tree, double z_lo, double z_hi, const Eigen::Vector2i& lo,
+                const Eigen::Vector2i& hi, Grid2D* grid) {
+  const double res = tree.getResolution();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+    MarkLeaf(it.getX(), it.getY(), it.getZ(), it.getSize(), tree.isNodeOccupied(*it), res, z_lo,
+             z_hi, lo, hi, grid);
+}
+
+// The leaves of the nodes whose keys meet the box [min, max], walked down from `node` (key `key`
+// at `depth`): the nodes, keys and coordinates of OctoMap's leaf_bbx_iterator, without its stack.
+struct BoxLeaves {
+  const octomap::OcTree& tree;
+  octomap::OcTreeKey min, max;
+  double res, z_lo, z_hi;
+  Eigen::Vector2i lo, hi;
+  Grid2D* grid;
+
+  void Visit(const octomap::OcTreeNode* node, const octomap::OcTreeKey& key, int depth) const {
+    const int depth_max = int(tree.getTreeDepth());
+    if (depth < depth_max && tree.nodeHasChildren(node)) {
+      const octomap::key_type offset = octomap::key_type((1u << (depth_max - 1)) >> (depth + 1));
+      octomap::OcTreeKey child;
+      for (unsigned i = 0; i < 8; ++i) {
+        if (!tree.nodeChildExists(node, i)) continue;
+        octomap::computeChildKey(i, offset, key, child);
+        bool meets = true;
+        for (int a = 0; a < 3; ++a)
+          meets = meets && min[a] <= child[a] + offset && max[a] >= child[a] - offset;
+        if (meets) Visit(tree.getNodeChild(node, i), child, depth + 1);
+      }
+      return;
+    }
+    MarkLeaf(tree.keyToCoord(key[0], unsigned(depth)), tree.keyToCoord(key[1], unsigned(depth)),
+             tree.keyToCoord(key[2], unsigned(depth)), tree.getNodeSize(unsigned(depth)),
+             tree.isNodeOccupied(node), res, z_lo, z_hi, lo, hi, grid);
+  }
+};
 
 }  // namespace
 
@@ -529,8 +564,9 @@ Grid2D OccupancyMap::Project() const {
     const Eigen::Vector2i b = centre(hi).cwiseMin(Eigen::Vector2i(g.width - 1, g.height - 1));
     for (int y = a.y(); y <= b.y(); ++y)
       for (int x = a.x(); x <= b.x(); ++x) grid.at({x, y}) = Cell::kUnknown;
-    MarkLeaves(*tree_, tree_->begin_leafs_bbx(lo, hi), tree_->end_leafs_bbx(), z_lo, z_hi, a, b,
-               &grid);
+    const octomap::key_type root_key = octomap::key_type(1u << (tree_->getTreeDepth() - 1));
+    const BoxLeaves walk{*tree_, lo, hi, tree_->getResolution(), z_lo, z_hi, a, b, &grid};
+    walk.Visit(tree_->getRoot(), octomap::OcTreeKey(root_key, root_key, root_key), 0);
   }
   projected_ = std::move(grid);
   changed_ = Change{};
@@ -549,8 +585,8 @@ Grid2D OccupancyMap::Project(const Eigen::Vector2f& min, const Eigen::Vector2f& 
   const GridGeometry g = FloorGeometry(float(tree_->getResolution()), min, max);
   Grid2D grid(g, Cell::kUnknown);
   if (g.width == 0 || g.height == 0) return grid;
-  MarkLeaves(*tree_, tree_->begin_leafs(), tree_->end_leafs(), config_.floor_margin_m,
-             config_.robot_height_m, {0, 0}, {g.width - 1, g.height - 1}, &grid);
+  MarkLeaves(*tree_, config_.floor_margin_m, config_.robot_height_m, {0, 0},
+             {g.width - 1, g.height - 1}, &grid);
   return grid;
 }
 
