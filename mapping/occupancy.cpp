@@ -37,8 +37,7 @@ struct OccupancyMap::PendingScan {
   std::vector<std::uint64_t> updates;  // once cast: MortonUpdate of every cell, sorted
   std::vector<std::uint64_t> sort_buffer;
   std::size_t next_update = 0, updates_per_step = 0;
-  int update_steps = 1;     // calls that apply the updates
-  bool sort_alone = false;  // the cells are sorted in a call of its own (else with the updates)
+  int update_steps = 1;  // calls that apply the updates
   bool sorted = false;
 };
 
@@ -121,11 +120,12 @@ void OccupancyMap::BeginInsert(const std::vector<Eigen::Vector3f>& points,
   s.scan = WithoutPeople(points, people, config_.person_radius_m);
   s.origin = octomap::point3d(sensor.x(), sensor.y(), sensor.z());
   // The rays take about 60 % of the time, sorting the cells 15–20 % and updating them the rest
-  // (five_people.pcd: 5.7, 1.1 and 2.4 ms): of five steps three cast rays, one sorts, one updates.
+  // (five_people.pcd: 5.7, 1.1 and 2.4 ms). The call that applies the last updates also
+  // projects the floor grid again (Navigator, 3 ms), so of five steps three cast rays (the
+  // third also sorts) and two update, so the frame that completes it carries half of them.
   steps = std::max(1, steps);
-  const int ray_steps = steps <= 2 ? 1 : std::clamp((steps * 60 + 50) / 100, 1, steps - 2);
-  s.sort_alone = steps >= 3;
-  s.update_steps = steps - ray_steps - (s.sort_alone ? 1 : 0);  // 0: all in one call
+  const int ray_steps = steps <= 2 ? 1 : std::clamp((steps * 60 + 50) / 100, 1, steps - 1);
+  s.update_steps = steps - ray_steps;  // 0: all in one call
   s.rays_per_step = std::max<std::size_t>(1, (s.scan.size() + ray_steps - 1) / ray_steps);
   // The marks' box: the origin's cell and every ray's end cell (a ray cut at the maximum range
   // ends there), one cell more on each side.
@@ -266,7 +266,6 @@ bool OccupancyMap::Continue() {
     s.next_ray = end;
     if (s.next_ray < s.scan.size()) return true;
     s.cast = true;
-    if (s.sort_alone || s.update_steps > 0) return true;
   }
   if (!s.sorted) {
     // Occupied wins over free (the sets become disjoint, as OctoMap's), and every update becomes a
@@ -299,7 +298,7 @@ bool OccupancyMap::Continue() {
                              ? updates
                              : std::max<std::size_t>(
                                    1, (updates + s.update_steps - 1) / std::size_t(s.update_steps));
-    if (s.sort_alone) return true;
+    if (s.update_steps > 0) return true;  // sorted with the last rays
   }
   // insertPointCloud's second step, a part of the cells at a time.
   const std::size_t end = std::min(s.updates.size(), s.next_update + s.updates_per_step);
