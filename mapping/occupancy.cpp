@@ -182,7 +182,7 @@ octomap::OcTreeKey MortonKey(std::uint64_t update) {
   return k;
 }
 
-// Sorts 53-bit numbers (Morton updates) in four passes of 13 bits, least significant first,
+// Sorts Morton updates (49 bits) in four passes of 13 bits, least significant first,
 // each a counting sort; a pass whose digit is the same for all (the high levels of a scan's
 // keys mostly are) is skipped.
 void RadixSort(std::vector<std::uint64_t>* v, std::vector<std::uint64_t>* buffer) {
@@ -225,11 +225,10 @@ bool OccupancyMap::Continue() {
   PendingScan& s = *pending_;
   if (!s.cast) {
     // A part of the rays. Without discretize this is OctoMap's computeUpdate (no bounding box)
-    // ray by ray into the scan's sets — free cells along each ray, its end cell occupied when it
-    // is within range, else the ray cut at max range and free only — with its last step, the
-    // free cells that are also occupied dropped, done once at the end over the (few) occupied
-    // cells instead of over all free cells after every part. With discretize: OctoMap's
-    // computeDiscreteUpdate on each part; the same sets once united.
+    // ray by ray into the scan's lists, each cell once — free cells along each ray, its end cell
+    // occupied when it is within range, else the ray cut at max range and free only — with its
+    // last step, the free cells that are also occupied dropped, done once when all are cast.
+    // With discretize: OctoMap's computeDiscreteUpdate on each part; the same sets once united.
     const std::size_t end = std::min(s.scan.size(), s.next_ray + s.rays_per_step);
     const double max_range = config_.max_range_m;
     if (config_.discretize) {
