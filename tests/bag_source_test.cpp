@@ -268,6 +268,17 @@ TEST(BagSource, PosesComeFromTfInTheWorldFrameAskedForAndAreNoneWithoutIt) {
   EXPECT_FALSE(r.frames[0].T_world_camera);
   EXPECT_FALSE(Open("bag:" + without + "?world=odom", &error));
   EXPECT_NE(error.find("world=odom but the bag has no /tf"), std::string::npos) << error;
+  // ReadBagInfo says the same from the first frame, as `bag info` prints it.
+  BagInfo info;
+  ASSERT_TRUE(ReadBagInfo(with, &info, &error)) << error;
+  auto odom = Open("bag:" + with, &error);
+  ASSERT_TRUE(odom) << error;
+  ASSERT_EQ(odom->Next(&f, &error), FrameSource::Status::kFrame) << error;
+  ASSERT_TRUE(f.T_world_camera);
+  EXPECT_EQ(info.poses, BagInfo::Poses::kFromTf);
+  EXPECT_TRUE(info.first_camera.isApprox(f.T_world_camera->translation()));
+  ASSERT_TRUE(ReadBagInfo(without, &info, &error)) << error;
+  EXPECT_EQ(info.poses, BagInfo::Poses::kNone);
 }
 
 TEST(BagSource, TheTopicIsTheOnlyCloudOrNamedAndAWrongOneIsAnError) {

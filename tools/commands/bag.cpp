@@ -35,22 +35,19 @@ int RunBagInfo(const std::string& path) {
   }
   if (!info.frames_topic.empty()) {
     std::printf("frames: bag:%s reads %s\n", path.c_str(), info.frames_topic.c_str());
-    // Whether its frames come with poses: the first one's, as a run reads it.
-    std::string why;
-    auto source = OpenBag("bag:" + path, CameraIntrinsics{}, &why);
-    Frame first;
-    if (source && source->Next(&first, &why) == FrameSource::Status::kFrame) {
-      if (first.T_world_camera)
+    switch (info.poses) {
+      case BagInfo::Poses::kFromTf:
         std::printf("poses: from /tf (the first frame's camera at %.2f, %.2f, %.2f m)\n",
-                    first.T_world_camera->translation().x(),
-                    first.T_world_camera->translation().y(),
-                    first.T_world_camera->translation().z());
-      else
+                    info.first_camera.x(), info.first_camera.y(), info.first_camera.z());
+        break;
+      case BagInfo::Poses::kNone:
         std::printf(
             "poses: none (no /tf from the camera's frame to odom: --poses, world=, or the "
             "floor frame)\n");
-    } else {
-      std::printf("poses: unknown (its first frame does not read: %s)\n", why.c_str());
+        break;
+      case BagInfo::Poses::kUnknown:
+        std::printf("poses: unknown (its first frame does not read: %s)\n", info.poses_why.c_str());
+        break;
     }
   } else
     std::printf("frames: bag:%s reads none without ?topic=: %s\n", path.c_str(), info.why.c_str());

@@ -429,6 +429,14 @@ bool ReadBagInfo(const std::string& path, BagInfo* info, std::string* error) {
   info->topics.clear();
   for (const auto& [name, t] : b.topics) info->topics.push_back(t);
   info->frames_topic = PickFramesTopic(b.topics, &info->why);
+  info->poses = BagInfo::Poses::kUnknown;
+  if (info->frames_topic.empty()) return true;
+  auto source = BagSource::Open("bag:" + path, CameraIntrinsics{}, &info->poses_why);
+  Frame first;
+  if (source && source->Next(&first, &info->poses_why) == FrameSource::Status::kFrame) {
+    info->poses = first.T_world_camera ? BagInfo::Poses::kFromTf : BagInfo::Poses::kNone;
+    if (first.T_world_camera) info->first_camera = first.T_world_camera->translation();
+  }
   return true;
 }
 

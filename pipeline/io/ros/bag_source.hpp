@@ -1,6 +1,7 @@
 #pragma once
 /// @file ROS 1 bags as input (issue 20): `bag:FILE.bag[?topic=T&color=C]`, read with ROS's own
 /// rosbag_storage. This header is ROS-free; only bag_source.cpp includes ROS headers.
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,10 @@ struct BagInfo {
   std::vector<BagTopic> topics;  ///< by name
   std::string frames_topic;      ///< the topic `bag:PATH` reads frames from ("" when none or many)
   std::string why;               ///< when frames_topic is "": why (no candidate, or which ones)
+  /// Whether those frames come with camera poses, as a run reads them: from its first frame.
+  enum class Poses { kUnknown, kNone, kFromTf } poses = Poses::kUnknown;
+  Eigen::Vector3f first_camera{0, 0, 0};  ///< kFromTf: the first frame's camera position [m]
+  std::string poses_why;                  ///< kUnknown: why the first frame did not read
 };
 
 /// @brief The topics of the bag at `path`; false + *error naming the file when it is no bag, is
