@@ -174,12 +174,9 @@ int MortonAxis(std::uint64_t update, int axis) {
 }
 
 octomap::OcTreeKey MortonKey(std::uint64_t update) {
-  octomap::OcTreeKey k(0, 0, 0);
-  for (int i = 0; i < 16; ++i) {
-    const unsigned pos = unsigned(update >> (3 * i + 1)) & 7u;
-    for (int a = 0; a < 3; ++a) k[a] = octomap::key_type(k[a] | (((pos >> a) & 1u) << i));
-  }
-  return k;
+  return octomap::OcTreeKey(octomap::key_type(MortonAxis(update, 0)),
+                            octomap::key_type(MortonAxis(update, 1)),
+                            octomap::key_type(MortonAxis(update, 2)));
 }
 
 // Sorts Morton updates (49 bits) in four passes of 13 bits, least significant first,
