@@ -15,3 +15,8 @@ set_source_files_properties(dalal_triggs_hog.cpp PROPERTIES
 # The area resizing: OpenCV's float arithmetic in its order, so no fused multiply-adds either.
 set_source_files_properties(area_resize.cpp PROPERTIES
   COMPILE_OPTIONS "-O3;-fno-math-errno;-ffp-contract=off")
+# The colour bins of a row at once: -O3 and no floating-point traps (none is ever enabled), so that
+# GCC if-converts and vectorises BinsOf's loop; no fused multiply-adds, so that the kernel weights
+# round as before.
+set_source_files_properties(color_histogram.cpp PROPERTIES
+  COMPILE_OPTIONS "-O3;-fno-trapping-math;-ffp-contract=off")

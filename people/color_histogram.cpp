@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include "people/vector_clones.hpp"
 
 namespace pptrack {
 
@@ -23,6 +26,38 @@ int ColorHistogram::BinOf(std::uint8_t r8, std::uint8_t g8, std::uint8_t b8) {
   return hb * kSatBins + sb;
 }
 
+namespace {
+
+// ColorHistogram::BinsOf, here so that it can be built twice (a member function cannot).
+PPTRACK_VECTOR_CLONES
+void BinRow(const std::uint8_t* __restrict rgb, int n, std::int32_t* __restrict bins) {
+  constexpr int kHueBins = ColorHistogram::kHueBins, kSatBins = ColorHistogram::kSatBins,
+                kGreyBins = ColorHistogram::kGreyBins;
+  for (int i = 0; i < n; ++i) {
+    const float r = rgb[3 * i] / 255.0f, g = rgb[3 * i + 1] / 255.0f, b = rgb[3 * i + 2] / 255.0f;
+    const float v = std::max(r, std::max(g, b)), mn = std::min(r, std::min(g, b)), c = v - mn;
+    const float s = c / (v > 0 ? v : 1.0f);  // 0 for black, as BinOf's
+    const bool grey = (s < 0.2f) | (v < 0.15f);
+    // Every branch of BinOf computed, then chosen. A grey pixel's hue is not used: its divisor
+    // is made 1 so that no lane divides by 0. fmod(y, 6) of y in [5, 7] is y − 6 from 6 on,
+    // exactly (Sterbenz).
+    const float cc = grey ? 1.0f : c;
+    const float hr = (g - b) / cc + 6.0f, hg = (b - r) / cc + 2.0f, hb = (r - g) / cc + 4.0f;
+    const float hr6 = hr - 6.0f;
+    const float h = v == r ? (hr >= 6.0f ? hr6 : hr) : v == g ? hg : hb;
+    const int hue = std::min(kHueBins - 1, int(h / 6.0f * kHueBins));
+    const int sat = std::min(kSatBins - 1, int((s - 0.2f) / 0.8f * kSatBins));
+    const int grey_bin = kHueBins * kSatBins + std::min(kGreyBins - 1, int(v * kGreyBins));
+    bins[i] = grey ? grey_bin : hue * kSatBins + sat;
+  }
+}
+
+}  // namespace
+
+void ColorHistogram::BinsOf(const std::uint8_t* rgb, int n, std::int32_t* bins) {
+  BinRow(rgb, n, bins);
+}
+
 void ColorHistogram::Blend(const ColorHistogram& other, float rate) {
   if (other.mass <= 0) return;
   if (mass <= 0) {
@@ -34,10 +69,37 @@ void ColorHistogram::Blend(const ColorHistogram& other, float rate) {
 
 namespace {
 
+// Epanechnikov weights of one row of the ellipse: w = 1 − r², r² = dx² + dy², 0 outside (r² ≥ 1).
+PPTRACK_VECTOR_CLONES
+void RowWeights(const float* __restrict dx2, float dy2, int n, float* __restrict w) {
+  for (int i = 0; i < n; ++i) {
+    const float r2 = dx2[i] + dy2;
+    w[i] = r2 < 1.0f ? 1.0f - r2 : 0.0f;
+  }
+}
+
+// Weights of the pixels whose depth z[i · stride] is not within `tolerance` of `z0` (NaN: none)
+// set to 0.
+PPTRACK_VECTOR_CLONES
+void KeepNear(const float* __restrict z, std::size_t stride, float z0, float tolerance, int n,
+              float* __restrict w) {
+  for (int i = 0; i < n; ++i)
+    w[i] = std::fabs(z[std::size_t(i) * stride] - z0) <= tolerance ? w[i] : 0.0f;
+}
+
+// Weights of the pixels whose mask is 0 set to 0.
+PPTRACK_VECTOR_CLONES
+void KeepMasked(const std::uint8_t* __restrict mask, int n, float* __restrict w) {
+  for (int i = 0; i < n; ++i) w[i] = mask[i] != 0 ? w[i] : 0.0f;
+}
+
 // Eq. (4) of cooperative-surveillance.txt / Comaniciu et al.: each pixel of the ellipse inscribed
-// in `box` for which keep(u, v) holds adds the Epanechnikov profile 1 − r² to its bin.
-template <class Keep>
-ColorHistogram Accumulate(const RgbImage& image, const ImageBox& box, Keep keep) {
+// in `box` that keep_row leaves adds the Epanechnikov profile 1 − r² to its bin. Row by row: the
+// weights and the bins of a row at once (vectorised), then summed pixel by pixel in the order of
+// a plain loop over the box (so the sums round as they always did). keep_row(v, u0, n, w) sets to
+// 0 the weights of the row's pixels not to count.
+template <class KeepRow>
+ColorHistogram Accumulate(const RgbImage& image, const ImageBox& box, KeepRow keep_row) {
   ColorHistogram h;
   if (image.empty() || !(box.width > 1) || !(box.height > 1)) return h;
   const float cx = box.x + box.width / 2, cy = box.y + box.height / 2;
@@ -46,15 +108,25 @@ ColorHistogram Accumulate(const RgbImage& image, const ImageBox& box, Keep keep)
             u1 = std::min(image.width - 1, int(box.x + box.width));
   const int v0 = std::max(0, int(std::floor(box.y))),
             v1 = std::min(image.height - 1, int(box.y + box.height));
+  if (u1 < u0 || v1 < v0) return h;
+  const int n = u1 - u0 + 1;
+  std::vector<float> dx2(std::size_t(n), 0.0f), w(std::size_t(n), 0.0f);
+  std::vector<std::int32_t> bins(std::size_t(n), 0);
+  for (int i = 0; i < n; ++i) {
+    const float dx = (float(u0 + i) - cx) / ax;
+    dx2[std::size_t(i)] = dx * dx;
+  }
   for (int v = v0; v <= v1; ++v) {
-    const float dy = (v - cy) / ay;
-    for (int u = u0; u <= u1; ++u) {
-      const float dx = (u - cx) / ax, r2 = dx * dx + dy * dy;
-      if (r2 >= 1.0f || !keep(u, v)) continue;
-      const std::uint8_t* px = image.At(u, v);
-      const float k = 1.0f - r2;  // Epanechnikov profile
-      h.bins[ColorHistogram::BinOf(px[0], px[1], px[2])] += k;
-      h.mass += k;
+    const float dy = (float(v) - cy) / ay;
+    RowWeights(dx2.data(), dy * dy, n, w.data());
+    keep_row(v, u0, n, w.data());
+    ColorHistogram::BinsOf(image.At(u0, v), n, bins.data());
+    for (int i = 0; i < n; ++i) {
+      const float k = w[std::size_t(i)];  // > 0 exactly where counted: 1 − r² of r² < 1
+      if (k > 0.0f) {
+        h.bins[bins[std::size_t(i)]] += k;
+        h.mass += k;
+      }
     }
   }
   if (h.mass > 0)
@@ -65,18 +137,20 @@ ColorHistogram Accumulate(const RgbImage& image, const ImageBox& box, Keep keep)
 }  // namespace
 
 ColorHistogram ComputeColorHistogram(const RgbImage& image, const ImageBox& box, const float* depth,
-                                     float person_z_m, float depth_tolerance_m) {
-  if (!depth) return Accumulate(image, box, [](int, int) { return true; });
-  return Accumulate(image, box, [&](int u, int v) {
-    const float z = depth[std::size_t(v) * image.width + u];
-    return std::fabs(z - person_z_m) <= depth_tolerance_m;
+                                     float person_z_m, float depth_tolerance_m,
+                                     std::size_t depth_stride) {
+  if (!depth) return Accumulate(image, box, [](int, int, int, float*) {});
+  return Accumulate(image, box, [&](int v, int u0, int n, float* w) {
+    KeepNear(depth + (std::size_t(v) * image.width + u0) * depth_stride, depth_stride, person_z_m,
+             depth_tolerance_m, n, w);
   });
 }
 
 ColorHistogram ComputeMaskedColorHistogram(const RgbImage& image, const ImageBox& box,
                                            const std::uint8_t* mask) {
-  return Accumulate(image, box,
-                    [&](int u, int v) { return mask[std::size_t(v) * image.width + u] != 0; });
+  return Accumulate(image, box, [&](int v, int u0, int n, float* w) {
+    KeepMasked(mask + std::size_t(v) * image.width + u0, n, w);
+  });
 }
 
 float BhattacharyyaCoefficient(const ColorHistogram& p, const ColorHistogram& q) {

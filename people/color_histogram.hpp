@@ -1,5 +1,7 @@
 #pragma once
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "people/camera.hpp"
@@ -18,17 +20,26 @@ struct ColorHistogram {
 
   /// @brief Bin of an RGB colour.
   static int BinOf(std::uint8_t r, std::uint8_t g, std::uint8_t b);
+  /// @brief BinOf of each of `n` interleaved RGB pixels, into `bins`: the same float operations,
+  /// without branches, so that the compiler vectorises them (tested on every colour).
+  static void BinsOf(const std::uint8_t* rgb, int n, std::int32_t* bins);
   /// @brief this ← (1 − rate)·this + rate·other (slow adaptation of a track's model).
   void Blend(const ColorHistogram& other, float rate);
 };
 
+/// @brief How far [m] from a person's depth a pixel may lie and still count as theirs.
+constexpr float kColorDepthToleranceM = 0.4f;
+
 /// @brief Histogram of the pixels inside `box`, each weighted by the Epanechnikov kernel
 /// k = 1 − r² over the ellipse inscribed in the box (Comaniciu et al. 2003). With `depth` (camera
 /// z per pixel, row-major, NaN where none), only pixels within `depth_tolerance_m` of `person_z_m`
-/// count, so the background between the legs and beside the arms stays out.
+/// count, so the background between the legs and beside the arms stays out. The z of pixel i is
+/// depth[i · depth_stride]: 1 for a depth image, sizeof(point) / sizeof(float) for the z field
+/// of an organized point cloud, read in place.
 ColorHistogram ComputeColorHistogram(const RgbImage& image, const ImageBox& box,
                                      const float* depth = nullptr, float person_z_m = 0.0f,
-                                     float depth_tolerance_m = 0.4f);
+                                     float depth_tolerance_m = kColorDepthToleranceM,
+                                     std::size_t depth_stride = 1);
 
 /// @brief The same over the pixels whose `mask` (row-major, the image's size) is non-zero: a
 /// segmented person's colour model without the background around it (cooperative-surveillance

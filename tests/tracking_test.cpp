@@ -136,6 +136,26 @@ TEST(ColorHistogram, BinsAgreeWithOpenCvHsv) {
   EXPECT_GT(compared, 2500);
 }
 
+TEST(ColorHistogram, BinsOfARowAreBinOfEveryColour) {
+  // Every one of the 2^24 colours, a row of 256 blues at a time, against the branching BinOf.
+  std::vector<std::uint8_t> row(3 * 256);
+  std::vector<std::int32_t> bins(256);
+  int wrong = 0;
+  for (int r = 0; r < 256; ++r)
+    for (int g = 0; g < 256; ++g) {
+      for (int b = 0; b < 256; ++b) {
+        row[3 * b] = std::uint8_t(r), row[3 * b + 1] = std::uint8_t(g),
+                row[3 * b + 2] = std::uint8_t(b);
+      }
+      ColorHistogram::BinsOf(row.data(), 256, bins.data());
+      for (int b = 0; b < 256; ++b)
+        if (bins[b] != ColorHistogram::BinOf(std::uint8_t(r), std::uint8_t(g), std::uint8_t(b)) &&
+            ++wrong <= 5)
+          ADD_FAILURE() << r << " " << g << " " << b << ": " << bins[b];
+    }
+  EXPECT_EQ(wrong, 0);
+}
+
 RgbImage Stripes(std::uint8_t r1, std::uint8_t g1, std::uint8_t b1, std::uint8_t r2,
                  std::uint8_t g2, std::uint8_t b2) {
   RgbImage img{100, 200, std::vector<std::uint8_t>(100 * 200 * 3)};
