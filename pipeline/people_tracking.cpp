@@ -71,10 +71,11 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
   }
   const Eigen::Isometry3f T_camera_world = out.T_world_camera.inverse();
 
-  if (organized) {
-    depth_.resize(cloud->size());
-    for (std::size_t i = 0; i < cloud->size(); ++i) depth_[i] = (*cloud)[i].z;
-  }
+  // The per-pixel z of an organized cloud, read in place (a copy would read all of its 32-byte
+  // points; the colour models and the probes read a small part).
+  static_assert(sizeof(PointT) % sizeof(float) == 0);
+  constexpr std::size_t kZStride = sizeof(PointT) / sizeof(float);
+  const float* const depth = organized ? &(*cloud)[0].z : nullptr;
   if (out.detection.ok) {
     std::vector<const PersonCandidate*> seen;
     for (const PersonCandidate& p : out.detection.people) seen.push_back(&p);
@@ -96,8 +97,8 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
       d.width_m = p.width_m;
       d.rho_hog = p.rho_hog;
       if (frame.has_color && !frame.image.empty())
-        d.color = ComputeColorHistogram(frame.image, p.box, organized ? depth_.data() : nullptr,
-                                        p.centroid.z());
+        d.color = ComputeColorHistogram(frame.image, p.box, depth, p.centroid.z(),
+                                        kColorDepthToleranceM, kZStride);
       out.inputs.push_back(d);
     }
   }
@@ -119,7 +120,7 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
       for (int du = -half; du <= half; du += step) {
         const int u = int(uv.x()) + du, v = int(uv.y()) + dv;
         if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
-        const float z = depth_[std::size_t(v) * K.width + u];
+        const float z = depth[(std::size_t(v) * K.width + u) * kZStride];
         if (std::isfinite(z)) zs.push_back(z);
       }
     if (int(zs.size()) < config_.probe_min_pixels) return false;

@@ -65,7 +65,6 @@ class PeopleTracking {
   std::unique_ptr<PeopleDetector> detector_;
   std::unique_ptr<Tracker> tracker_;
   std::optional<Eigen::Isometry3f> floor_frame_;  // T_world_camera of a camera without pose
-  std::vector<float> depth_;                      // per-pixel z of the current frame
 };
 
 /// @brief T_world_camera of the floor frame under a camera that sees `ground` (camera frame).
