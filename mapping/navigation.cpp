@@ -130,7 +130,9 @@ void Navigator::UpdateMap(const TrackingResult& r, NavigationStep* out) {
                      [this, points = std::move(points), origin = Eigen::Vector3f(T.translation()),
                       people = std::move(people)] { map_.Insert(points, origin, people); });
     } else if (config_.map_spread) {
-      map_.BeginInsert(points, T.translation(), people, config_.map_every);
+      map_.BeginInsert(points, T.translation(), people, config_.spread_steps());
+      insertion_due_ = frame + config_.map_every - 1;
+      grid_due_ = true;
     } else {
       map_.Insert(points, T.translation(), people);
       stale_ = true;
@@ -147,7 +149,16 @@ void Navigator::UpdateMap(const TrackingResult& r, NavigationStep* out) {
   if (Inserting()) out->map_updated = true;  // a part of the scan is going in, on the thread
   if (map_.pending()) {
     out->map_updated = true;
-    if (!map_.Continue()) stale_ = true;  // the whole scan is in: project the grid again
+    map_.Continue();
+  }
+  // The spread scan went in in the frames before; its floor grid is projected in the frame in
+  // which the thread's insertion is taken in, which does nothing else for the map (the frame
+  // whose call completed the scan would carry its last updates and the grid).
+  if (grid_due_ && frame >= insertion_due_) {
+    map_.Finish();  // (done already unless map_every is 1)
+    out->map_updated = true;
+    stale_ = true;
+    grid_due_ = false;
   }
   if (out->map_updated) out->map_ms = MsSince(start);
 }

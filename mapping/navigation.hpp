@@ -22,7 +22,12 @@ struct NavigationConfig {
   int map_every = 5;
   /// Each map frame's insertion is spread over the map_every frames until the next one, so no
   /// frame pays a whole ray cast (the map is the same once the scan is in); false: at once.
+  /// The last frame of the cycle projects the floor grid from the completed map and inserts
+  /// nothing (spread_steps()); plans see the new grid from that frame on either way.
   bool map_spread = true;
+  /// The frames a spread insertion takes: all of a map cycle but its last, which is the floor
+  /// grid's (1 when every frame is a map frame).
+  int spread_steps() const { return map_every > 1 ? map_every - 1 : 1; }
   /// 1: everything on the caller's thread (the reference figure). 2 or more: each map frame is
   /// inserted whole on a thread of its own while the next frames are processed, and taken in in
   /// the frame in which the spread insertion would be complete: the same map in every frame, so
@@ -101,7 +106,8 @@ class Navigator {
   ThinnedSeries<Eigen::Vector2f> robot_path_, target_path_;
   std::future<void> insertion_;  // the map insertion running on its own thread (threads >= 2)
   bool Inserting() const { return insertion_.valid(); }
-  int insertion_due_ = 0;   // the frame in which it is waited for
+  int insertion_due_ = 0;   // the frame in which it is waited for, or the spread one's grid due
+  bool grid_due_ = false;   // a spread insertion's grid is projected in frame insertion_due_
   void CollectInsertion();  // waits for it, then marks the grid stale
   // The phases of Step: the map, then one handler per drive mode.
   void UpdateMap(const TrackingResult& r, NavigationStep* out);

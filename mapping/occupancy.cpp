@@ -120,11 +120,10 @@ void OccupancyMap::BeginInsert(const std::vector<Eigen::Vector3f>& points,
   s.scan = WithoutPeople(points, people, config_.person_radius_m);
   s.origin = octomap::point3d(sensor.x(), sensor.y(), sensor.z());
   // The rays take about 60 % of the time, sorting the cells 15–20 % and updating them the rest
-  // (five_people.pcd: 5.7, 1.1 and 2.4 ms). The call that applies the last updates also
-  // projects the floor grid again (Navigator, 3 ms), so of five steps three cast rays (the
-  // third also sorts) and two update, so the frame that completes it carries half of them.
+  // (five_people.pcd: 5.7, 1.1 and 2.4 ms), so of four steps three cast rays (the third also
+  // sorts) and one updates; a quarter of the steps update (at least one).
   steps = std::max(1, steps);
-  const int ray_steps = steps <= 2 ? 1 : std::clamp((steps * 60 + 50) / 100, 1, steps - 1);
+  const int ray_steps = steps <= 2 ? 1 : steps - std::max(1, steps / 4);
   s.update_steps = steps - ray_steps;  // 0: all in one call
   s.rays_per_step = std::max<std::size_t>(1, (s.scan.size() + ray_steps - 1) / ray_steps);
   // The marks' box: the origin's cell and every ray's end cell (a ray cut at the maximum range

@@ -170,7 +170,7 @@ bool MeasureClustering(const ClusteringInput& in, PipelineConfig config, const s
     // The same insertion spread over the frames until the next map frame, as track does: the
     // longest part is what the worst frame of the cycle pays.
     OccupancyMap spread{OccupancyConfig{}};
-    const int steps = NavigationConfig{}.map_every;
+    const int steps = NavigationConfig{}.spread_steps();
     auto t1 = Clock::now();
     spread.BeginInsert(points, r.T_world_camera.translation(), {}, steps);
     double longest = 0, all = 0;

@@ -61,7 +61,7 @@ ReferenceConfig ReferenceConfigFor(const PipelineConfig& config, const CameraInt
 
 /// @brief `options.repeats` runs of pptrack's stages (and of `reference` unless null, alternating
 /// repeat by repeat) on `input` with `config`, then the octree insertion of its voxel cloud, whole
-/// and spread over NavigationConfig::map_every frames as `track --map` does.
+/// and spread over NavigationConfig::spread_steps() frames as `track --map` does.
 bool MeasureClustering(const ClusteringInput& input, PipelineConfig config,
                        const std::string& setting, PclReferenceDetector* reference,
                        const ClusteringMeasureOptions& options, ClusteringRow* row,

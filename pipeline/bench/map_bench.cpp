@@ -158,7 +158,7 @@ FloorMapFigures MeasureFloorMap() {
     if (map.Save(path, &error)) copy = OccupancyMap::Load(path, OccupancyConfig{}, &error);
     std::filesystem::remove(path);
     auto t0 = Clock::now();
-    map.BeginInsert(pts, Tc.translation(), {}, NavigationConfig{}.map_every);
+    map.BeginInsert(pts, Tc.translation(), {}, NavigationConfig{}.spread_steps());
     map.Finish();
     m.spread_ms = MsSince(t0);
     if (copy) {
