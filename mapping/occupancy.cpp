@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "filters/validate.hpp"
 
@@ -498,6 +499,43 @@ struct BoxLeaves {
   }
 };
 
+// The x, y bounds of the leaves that reach within a cell of the columns [lo, hi] (x, y keys)
+// or past them, computed as OctoMap's calcMinMax computes them from its leaf iterator (the same
+// keys, centres and sizes): a leaf's near corner is its centre − size / 2, its far corner that
+// + size. Into b = {min x, min y, max x, max y}, lowered and raised.
+struct EdgeLeaves {
+  const octomap::OcTree& tree;
+  int lo[2], hi[2];
+  double* b;
+
+  void Visit(const octomap::OcTreeNode* node, const octomap::OcTreeKey& key, int depth) const {
+    const int depth_max = int(tree.getTreeDepth());
+    if (depth < depth_max && tree.nodeHasChildren(node)) {
+      const octomap::key_type offset = octomap::key_type((1u << (depth_max - 1)) >> (depth + 1));
+      octomap::OcTreeKey child;
+      for (unsigned i = 0; i < 8; ++i) {
+        if (!tree.nodeChildExists(node, i)) continue;
+        octomap::computeChildKey(i, offset, key, child);
+        bool edge = false;  // its columns (child ± offset, a little wide) near an edge or past it
+        for (int a = 0; a < 2; ++a)
+          edge = edge || int(child[a]) - int(offset) <= lo[a] + 1 ||
+                 int(child[a]) + int(offset) >= hi[a] - 1;
+        if (edge) Visit(tree.getNodeChild(node, i), child, depth + 1);
+      }
+      return;
+    }
+    const double size = tree.getNodeSize(unsigned(depth)), half = size / 2.0;
+    double x = tree.keyToCoord(key[0], unsigned(depth)) - half;
+    double y = tree.keyToCoord(key[1], unsigned(depth)) - half;
+    if (x < b[0]) b[0] = x;
+    if (y < b[1]) b[1] = y;
+    x += size;
+    y += size;
+    if (x > b[2]) b[2] = x;
+    if (y > b[3]) b[3] = y;
+  }
+};
+
 }  // namespace
 
 void OccupancyMap::Changed(const int lo[2], const int hi[2]) {
@@ -508,23 +546,47 @@ void OccupancyMap::Changed(const int lo[2], const int hi[2]) {
   changed_.any = true;
 }
 
-Grid2D OccupancyMap::Project() const {
-  if (tree_->size() == 0) return Grid2D{};
-  // The map's bounds: OctoMap's (a pass over every leaf, 3 ms on a 130 000-leaf map) unless the
-  // cells updated since lie within their columns.
-  if (!bounds_valid_ || changed_.all) {
+void OccupancyMap::Bounds(double min[2], double max[2]) const {
+  if (tree_->size() == 0) {
+    min[0] = min[1] = max[0] = max[1] = 0.0;
+    return;
+  }
+  // OctoMap's bounds (a pass over every leaf, 3 ms on a 130 000-leaf map) after Insert and the
+  // first time; after spread insertions they stand while the cells updated lie within their
+  // columns, and otherwise come from the leaves at the old bounds' edges or past them: a spread
+  // insertion never removes a leaf (pruned and expanded nodes cover what they covered), so no
+  // leaf further in can be a bound, and those leaves give OctoMap's very values.
+  if (changed_.all || !bounds_known_) {
     double z0, z1;
     tree_->getMetricMin(bounds_[0], bounds_[1], z0);
     tree_->getMetricMax(bounds_[2], bounds_[3], z1);
+  } else if (!bounds_valid_) {
+    const int depth = int(tree_->getTreeDepth());
+    const octomap::key_type root_key = octomap::key_type(1u << (depth - 1));
+    for (int a = 0; a < 2; ++a) {
+      bounds_[a] = std::numeric_limits<double>::max();
+      bounds_[2 + a] = -std::numeric_limits<double>::max();
+    }
+    const EdgeLeaves walk{
+        *tree_, {bounds_keys_[0], bounds_keys_[1]}, {bounds_keys_[2], bounds_keys_[3]}, bounds_};
+    walk.Visit(tree_->getRoot(), octomap::OcTreeKey(root_key, root_key, root_key), 0);
+  }
+  if (!bounds_valid_ || changed_.all) {
     const double half = 0.5 * tree_->getResolution();
     for (int a = 0; a < 2; ++a) {
       bounds_keys_[a] = tree_->coordToKey(bounds_[a] + half);
       bounds_keys_[2 + a] = tree_->coordToKey(bounds_[2 + a] - half);
     }
-    bounds_valid_ = true;
+    bounds_valid_ = bounds_known_ = true;
   }
-  const Eigen::Vector2f min{float(bounds_[0]), float(bounds_[1])},
-      max{float(bounds_[2]), float(bounds_[3])};
+  min[0] = bounds_[0], min[1] = bounds_[1], max[0] = bounds_[2], max[1] = bounds_[3];
+}
+
+Grid2D OccupancyMap::Project() const {
+  if (tree_->size() == 0) return Grid2D{};
+  double lo[2], hi[2];
+  Bounds(lo, hi);
+  const Eigen::Vector2f min{float(lo[0]), float(lo[1])}, max{float(hi[0]), float(hi[1])};
   if (!projected_valid_ || changed_.all) {
     projected_ = Project(min, max);
     projected_valid_ = true;

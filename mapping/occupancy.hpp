@@ -59,6 +59,10 @@ class OccupancyMap {
   /// again (the same grid as projecting every leaf; after Insert, all of it is). It keeps that
   /// grid in the map: not to be called from two threads at once.
   Grid2D Project() const;
+  /// @brief The x, y bounds of the map's leaves [m], OctoMap's getMetricMin / getMetricMax; after
+  /// spread insertions found again from the leaves at the old bounds only. {0, 0} when empty.
+  /// Not to be called from two threads at once (as Project).
+  void Bounds(double min[2], double max[2]) const;
   /// @brief What Project() gives, projected anew from every leaf.
   Grid2D ProjectAll() const;
   /// @brief The same over a fixed window [min, max] (world x, y), from every leaf.
@@ -99,7 +103,8 @@ class OccupancyMap {
   mutable bool projected_valid_ = false;
   mutable double bounds_[4] = {0, 0, 0, 0};      // the tree's metric x, y min and max
   mutable int bounds_keys_[4] = {0, 0, -1, -1};  // their first and last columns' keys
-  mutable bool bounds_valid_ = false;
+  mutable bool bounds_valid_ = false;            // the tree's bounds are bounds_
+  mutable bool bounds_known_ = false;  // bounds_ were the tree's at some time since the last Insert
 };
 
 }  // namespace pptrack

@@ -318,7 +318,7 @@ TEST(FloorGrid, ProjectedWhereTheMapChangedIsTheWholeProjection) {
   world.boxes = Flat();
   OccupancyMap map{OccupancyConfig{}};
   int k = 0;
-  for (const Eigen::Vector2f spot :
+  for (const Eigen::Vector2f& spot :
        {Eigen::Vector2f(1.0f, 0.0f), Eigen::Vector2f(3.0f, 0.5f), Eigen::Vector2f(5.0f, -1.0f)}) {
     Scan(&map, world, {spot}, {}, 5);
     const Grid2D grid = map.Project();
@@ -329,6 +329,35 @@ TEST(FloorGrid, ProjectedWhereTheMapChangedIsTheWholeProjection) {
   }
   Scan(&map, world, {{1.0f, 0.0f}}, {});
   ExpectSameGrid(map.Project(), map.ProjectAll(), "after Insert");
+}
+
+// A robot driving out of the map: after each spot's spread insertions the bounds, found again
+// from the leaves at the old bounds' edges only, are OctoMap's own to the last bit (those of the
+// same scans inserted whole, where they come from every leaf), and so is the grid.
+TEST(FloorGrid, BoundsFoundAtTheEdgesAreOctoMapsAsTheMapGrows) {
+  SimWorld world;
+  world.boxes = Flat();
+  OccupancyMap map{OccupancyConfig{}}, whole{OccupancyConfig{}};
+  double first = 0, grew = 0;
+  int k = 0;
+  for (const Eigen::Vector2f& spot : {Eigen::Vector2f(1.0f, 0.0f), Eigen::Vector2f(2.5f, 0.8f),
+                                      Eigen::Vector2f(3.5f, -1.2f), Eigen::Vector2f(0.2f, 1.5f)}) {
+    const std::string what = "spot " + std::to_string(++k);
+    Scan(&map, world, {spot}, {}, 4);
+    Scan(&whole, world, {spot}, {});
+    double lo[2], hi[2], lo_all[2], hi_all[2];
+    map.Bounds(lo, hi);
+    whole.Bounds(lo_all, hi_all);
+    for (int a = 0; a < 2; ++a) {
+      EXPECT_EQ(lo[a], lo_all[a]) << what << ", axis " << a;
+      EXPECT_EQ(hi[a], hi_all[a]) << what << ", axis " << a;
+    }
+    const double area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+    if (k == 1) first = area;
+    grew = std::max(grew, area / first);
+    ExpectSameGrid(map.Project(), map.ProjectAll(), what);
+  }
+  EXPECT_GT(grew, 1.04) << "the map grew, so its bounds were found again";
 }
 
 // Scans into a map that already holds them: the same views again and again (cells clamp, so
