@@ -90,8 +90,11 @@ std::vector<std::vector<int>> EuclideanClusters(const Cloud& cloud, const std::v
   }
   neighbour_start[cells] = int(neighbours.size());
 
-  // Breadth-first flood fill, seeded in input order.
+  // Breadth-first flood fill, seeded in input order. A cell whose points are all visited is
+  // passed over (`left`: its points not visited yet), which skips nothing the search would take.
   std::vector<char> visited(n, 0);
+  std::vector<int> left(cells);
+  for (int ci = 0; ci < cells; ++ci) left[ci] = cell_start[ci + 1] - cell_start[ci];
   std::vector<int> queue;
   std::vector<std::vector<int>> clusters;
   for (int seed_a = 0; seed_a < n; ++seed_a) {
@@ -100,17 +103,20 @@ std::vector<std::vector<int>> EuclideanClusters(const Cloud& cloud, const std::v
     queue.clear();
     queue.push_back(seed);
     visited[seed] = 1;
+    --left[cell_of[seed]];
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const int sa = queue[q];
       const float ax = xyz[3 * sa], ay = xyz[3 * sa + 1], az = xyz[3 * sa + 2];
       const int ci = cell_of[sa];
       for (int k = neighbour_start[ci]; k < neighbour_start[ci + 1]; ++k) {
         const int cell = neighbours[k];
+        if (left[cell] == 0) continue;
         for (int sb = cell_start[cell]; sb < cell_start[cell + 1]; ++sb) {
           if (visited[sb]) continue;
           const float dx = ax - xyz[3 * sb], dy = ay - xyz[3 * sb + 1], dz = az - xyz[3 * sb + 2];
           if (dx * dx + dy * dy + dz * dz < tol2) {
             visited[sb] = 1;
+            --left[cell];
             queue.push_back(sb);
           }
         }
