@@ -42,9 +42,16 @@ void BinRow(const std::uint8_t* __restrict rgb, int n, std::int32_t* __restrict 
     // is made 1 so that no lane divides by 0. fmod(y, 6) of y in [5, 7] is y − 6 from 6 on,
     // exactly (Sterbenz).
     const float cc = grey ? 1.0f : c;
-    const float hr = (g - b) / cc + 6.0f, hg = (b - r) / cc + 2.0f, hb = (r - g) / cc + 4.0f;
-    const float hr6 = hr - 6.0f;
-    const float h = v == r ? (hr >= 6.0f ? hr6 : hr) : v == g ? hg : hb;
+    const bool red = v == r, green = v == g;
+    const float h0 = (red     ? g - b
+                      : green ? b - r
+                              : r - g) /
+                         cc +
+                     (red     ? 6.0f
+                      : green ? 2.0f
+                              : 4.0f);
+    const float h0_6 = h0 - 6.0f;
+    const float h = red && h0 >= 6.0f ? h0_6 : h0;
     const int hue = std::min(kHueBins - 1, int(h / 6.0f * kHueBins));
     const int sat = std::min(kSatBins - 1, int((s - 0.2f) / 0.8f * kSatBins));
     const int grey_bin = kHueBins * kSatBins + std::min(kGreyBins - 1, int(v * kGreyBins));
@@ -116,6 +123,11 @@ ColorHistogram Accumulate(const RgbImage& image, const ImageBox& box, KeepRow ke
     const float dx = (float(u0 + i) - cx) / ax;
     dx2[std::size_t(i)] = dx * dx;
   }
+  // The total and the sum of the bin of the current run of pixels (neighbours mostly share a
+  // bin) are kept in registers, each still summed pixel by pixel: a sum through memory would wait
+  // for its own store at every pixel.
+  float mass = 0.0f, run = 0.0f;
+  int run_bin = 0;
   for (int v = v0; v <= v1; ++v) {
     const float dy = (float(v) - cy) / ay;
     RowWeights(dx2.data(), dy * dy, n, w.data());
@@ -123,12 +135,19 @@ ColorHistogram Accumulate(const RgbImage& image, const ImageBox& box, KeepRow ke
     ColorHistogram::BinsOf(image.At(u0, v), n, bins.data());
     for (int i = 0; i < n; ++i) {
       const float k = w[std::size_t(i)];  // > 0 exactly where counted: 1 − r² of r² < 1
-      if (k > 0.0f) {
-        h.bins[bins[std::size_t(i)]] += k;
-        h.mass += k;
+      if (!(k > 0.0f)) continue;
+      const int b = bins[std::size_t(i)];
+      if (b != run_bin) {
+        h.bins[std::size_t(run_bin)] = run;
+        run_bin = b;
+        run = h.bins[std::size_t(b)];
       }
+      run += k;
+      mass += k;
     }
   }
+  h.bins[std::size_t(run_bin)] = run;
+  h.mass = mass;
   if (h.mass > 0)
     for (float& b : h.bins) b /= h.mass;
   return h;

@@ -17,6 +17,7 @@
 #include "filters/ground_plane.hpp"
 #include "filters/voxel_grid.hpp"
 #include "people/area_resize.hpp"
+#include "people/color_histogram.hpp"
 #include "people/dalal_triggs_hog.hpp"
 #include "people/euclidean_clustering.hpp"
 #include "people/hog_classifier.hpp"
@@ -293,6 +294,50 @@ void BM_HogRegion_pptrack(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HogRegion_pptrack)->Unit(benchmark::kMicrosecond);
+
+// A person's colour model on the real frame five_people.pcd: the kernel-weighted hue-saturation
+// histogram of a 120 x 300 px box, the pixels within 0.4 m of 2.5 m counting (the cloud's z read
+// in place), beside OpenCV's nearest path: cvtColor to HSV and calcHist (8 x 4 bins) over the
+// box with the same depth mask (no kernel weights, no grey bins).
+const Cloud* RealCloudOrSkip(benchmark::State& state) { return Input(state, true); }
+
+void BM_ColorHistogram_pptrack(benchmark::State& state) {
+  const RgbImage* image = RealImage(state);
+  const Cloud* cloud = image ? RealCloudOrSkip(state) : nullptr;
+  if (!cloud) return;
+  const ImageBox box{260, 120, 120, 300};
+  for (auto _ : state) {
+    const ColorHistogram h = ComputeColorHistogram(
+        *image, box, &(*cloud)[0].z, 2.5f, kColorDepthToleranceM, sizeof(PointT) / sizeof(float));
+    benchmark::DoNotOptimize(h.bins.data());
+  }
+}
+BENCHMARK(BM_ColorHistogram_pptrack)->Unit(benchmark::kMicrosecond);
+
+void BM_ColorHistogram_opencv(benchmark::State& state) {
+  const RgbImage* image = RealImage(state);
+  const Cloud* cloud = image ? RealCloudOrSkip(state) : nullptr;
+  if (!cloud) return;
+  const cv::Rect box(260, 120, 120, 300);
+  const cv::Mat frame(image->height, image->width, CV_8UC3,
+                      const_cast<std::uint8_t*>(image->rgb.data()));
+  cv::setNumThreads(1);
+  cv::Mat hsv, mask(box.size(), CV_8U), hist;
+  const int channels[] = {0, 1}, bins[] = {8, 4};
+  const float hue[] = {0, 180}, sat[] = {51, 256};
+  const float* ranges[] = {hue, sat};
+  for (auto _ : state) {
+    for (int v = 0; v < box.height; ++v)
+      for (int u = 0; u < box.width; ++u) {
+        const float z = (*cloud)[std::size_t(v + box.y) * image->width + u + box.x].z;
+        mask.at<std::uint8_t>(v, u) = std::fabs(z - 2.5f) <= kColorDepthToleranceM ? 255 : 0;
+      }
+    cv::cvtColor(frame(box), hsv, cv::COLOR_RGB2HSV);
+    cv::calcHist(&hsv, 1, channels, mask, hist, 2, bins, ranges);
+    benchmark::DoNotOptimize(hist.data);
+  }
+}
+BENCHMARK(BM_ColorHistogram_opencv)->Unit(benchmark::kMicrosecond);
 
 // The area resizing of one search region, 140 × 200 → 89 × 179 px (a candidate's scale 1):
 // OpenCV's INTER_AREA and pptrack's AreaResizer, which gives the same pixels.
