@@ -277,7 +277,7 @@ TEST(SpreadInsertion, OverFramesGivesTheSameMap) {
   const std::vector<Eigen::Vector2f> spots = {{3.0f, 0.5f}};  // 8 views through both rooms
   OccupancyMap at_once{OccupancyConfig{}};
   Scan(&at_once, world, spots, {someone.position});
-  for (int steps : {1, 5}) {
+  for (int steps : {1, 4, 5}) {  // 4: what track --map gives it
     OccupancyMap spread{OccupancyConfig{}};
     Scan(&spread, world, spots, {someone.position}, steps);
     EXPECT_FALSE(spread.pending());
