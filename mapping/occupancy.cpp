@@ -469,6 +469,27 @@ void MarkLeaves(const octomap::OcTree& tree, double z_lo, double z_hi, const Eig
              z_hi, lo, hi, grid);
 }
 
+// The leaves below `node` (key `key` at `depth`) with the keys OctoMap's leaf iterators give
+// them, without their stack: a child (key, half its size in keys) is entered where
+// enter(child, offset) holds, and leaf(node, key, depth) is called at each leaf reached.
+template <class Enter, class Leaf>
+void WalkLeaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node,
+                const octomap::OcTreeKey& key, int depth, const Enter& enter, const Leaf& leaf) {
+  const int depth_max = int(tree.getTreeDepth());
+  if (depth < depth_max && tree.nodeHasChildren(node)) {
+    const octomap::key_type offset = octomap::key_type((1u << (depth_max - 1)) >> (depth + 1));
+    octomap::OcTreeKey child;
+    for (unsigned i = 0; i < 8; ++i) {
+      if (!tree.nodeChildExists(node, i)) continue;
+      octomap::computeChildKey(i, offset, key, child);
+      if (enter(child, offset))
+        WalkLeaves(tree, tree.getNodeChild(node, i), child, depth + 1, enter, leaf);
+    }
+    return;
+  }
+  leaf(node, key, depth);
+}
+
 // The leaves of the nodes whose keys meet the box [min, max], walked down from `node` (key `key`
 // at `depth`): the nodes, keys and coordinates of OctoMap's leaf_bbx_iterator, without its stack.
 struct BoxLeaves {
@@ -479,23 +500,17 @@ struct BoxLeaves {
   Grid2D* grid;
 
   void Visit(const octomap::OcTreeNode* node, const octomap::OcTreeKey& key, int depth) const {
-    const int depth_max = int(tree.getTreeDepth());
-    if (depth < depth_max && tree.nodeHasChildren(node)) {
-      const octomap::key_type offset = octomap::key_type((1u << (depth_max - 1)) >> (depth + 1));
-      octomap::OcTreeKey child;
-      for (unsigned i = 0; i < 8; ++i) {
-        if (!tree.nodeChildExists(node, i)) continue;
-        octomap::computeChildKey(i, offset, key, child);
-        bool meets = true;
-        for (int a = 0; a < 3; ++a)
-          meets = meets && min[a] <= child[a] + offset && max[a] >= child[a] - offset;
-        if (meets) Visit(tree.getNodeChild(node, i), child, depth + 1);
-      }
-      return;
-    }
-    MarkLeaf(tree.keyToCoord(key[0], unsigned(depth)), tree.keyToCoord(key[1], unsigned(depth)),
-             tree.keyToCoord(key[2], unsigned(depth)), tree.getNodeSize(unsigned(depth)),
-             tree.isNodeOccupied(node), res, z_lo, z_hi, lo, hi, grid);
+    const auto meets = [&](const octomap::OcTreeKey& child, octomap::key_type offset) {
+      for (int a = 0; a < 3; ++a)
+        if (!(min[a] <= child[a] + offset && max[a] >= child[a] - offset)) return false;
+      return true;
+    };
+    WalkLeaves(tree, node, key, depth, meets,
+               [&](const octomap::OcTreeNode* n, const octomap::OcTreeKey& k, int d) {
+                 MarkLeaf(tree.keyToCoord(k[0], unsigned(d)), tree.keyToCoord(k[1], unsigned(d)),
+                          tree.keyToCoord(k[2], unsigned(d)), tree.getNodeSize(unsigned(d)),
+                          tree.isNodeOccupied(n), res, z_lo, z_hi, lo, hi, grid);
+               });
   }
 };
 
@@ -509,30 +524,25 @@ struct EdgeLeaves {
   double* b;
 
   void Visit(const octomap::OcTreeNode* node, const octomap::OcTreeKey& key, int depth) const {
-    const int depth_max = int(tree.getTreeDepth());
-    if (depth < depth_max && tree.nodeHasChildren(node)) {
-      const octomap::key_type offset = octomap::key_type((1u << (depth_max - 1)) >> (depth + 1));
-      octomap::OcTreeKey child;
-      for (unsigned i = 0; i < 8; ++i) {
-        if (!tree.nodeChildExists(node, i)) continue;
-        octomap::computeChildKey(i, offset, key, child);
-        bool edge = false;  // its columns (child ± offset, a little wide) near an edge or past it
-        for (int a = 0; a < 2; ++a)
-          edge = edge || int(child[a]) - int(offset) <= lo[a] + 1 ||
-                 int(child[a]) + int(offset) >= hi[a] - 1;
-        if (edge) Visit(tree.getNodeChild(node, i), child, depth + 1);
-      }
-      return;
-    }
-    const double size = tree.getNodeSize(unsigned(depth)), half = size / 2.0;
-    double x = tree.keyToCoord(key[0], unsigned(depth)) - half;
-    double y = tree.keyToCoord(key[1], unsigned(depth)) - half;
-    if (x < b[0]) b[0] = x;
-    if (y < b[1]) b[1] = y;
-    x += size;
-    y += size;
-    if (x > b[2]) b[2] = x;
-    if (y > b[3]) b[3] = y;
+    // Its columns (child ± offset, a little wide) near an edge or past it.
+    const auto at_edge = [&](const octomap::OcTreeKey& child, octomap::key_type offset) {
+      for (int a = 0; a < 2; ++a)
+        if (int(child[a]) - int(offset) <= lo[a] + 1 || int(child[a]) + int(offset) >= hi[a] - 1)
+          return true;
+      return false;
+    };
+    WalkLeaves(tree, node, key, depth, at_edge,
+               [&](const octomap::OcTreeNode*, const octomap::OcTreeKey& k, int d) {
+                 const double size = tree.getNodeSize(unsigned(d)), half = size / 2.0;
+                 double x = tree.keyToCoord(k[0], unsigned(d)) - half;
+                 double y = tree.keyToCoord(k[1], unsigned(d)) - half;
+                 if (x < b[0]) b[0] = x;
+                 if (y < b[1]) b[1] = y;
+                 x += size;
+                 y += size;
+                 if (x > b[2]) b[2] = x;
+                 if (y > b[3]) b[3] = y;
+               });
   }
 };
 
