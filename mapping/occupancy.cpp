@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 
+#include "filters/radix_sort.hpp"
 #include "filters/validate.hpp"
 
 namespace pptrack {
@@ -179,30 +180,6 @@ octomap::OcTreeKey MortonKey(std::uint64_t update) {
                             octomap::key_type(MortonAxis(update, 2)));
 }
 
-// Sorts Morton updates (49 bits) in four passes of 13 bits, least significant first,
-// each a counting sort; a pass whose digit is the same for all (the high levels of a scan's
-// keys mostly are) is skipped.
-void RadixSort(std::vector<std::uint64_t>* v, std::vector<std::uint64_t>* buffer) {
-  constexpr int kBits = 13;
-  constexpr std::size_t kBuckets = std::size_t(1) << kBits;
-  buffer->resize(v->size());
-  std::vector<std::uint32_t> count(kBuckets);
-  for (int pass = 0; pass < 4; ++pass) {
-    const int shift = kBits * pass;
-    std::fill(count.begin(), count.end(), 0u);
-    for (const std::uint64_t x : *v) ++count[(x >> shift) & (kBuckets - 1)];
-    if (std::find(count.begin(), count.end(), std::uint32_t(v->size())) != count.end()) continue;
-    std::uint32_t sum = 0;
-    for (std::uint32_t& c : count) {
-      const std::uint32_t n = c;
-      c = sum;
-      sum += n;
-    }
-    for (const std::uint64_t x : *v) (*buffer)[count[(x >> shift) & (kBuckets - 1)]++] = x;
-    v->swap(*buffer);
-  }
-}
-
 // Appends `key` to `list` unless it is in it (by its mark, or else by `set`).
 void AddOnce(const octomap::OcTreeKey& key, std::uint8_t* mark, std::uint8_t bit,
              octomap::KeySet* set, std::vector<octomap::OcTreeKey>* list) {
@@ -286,7 +263,9 @@ bool OccupancyMap::Continue() {
     s.occupied = {};
     s.free_set.clear();
     s.occupied_set.clear();
-    RadixSort(&s.updates, &s.sort_buffer);
+    // Morton updates have 49 bits: four passes of 13 bits, the high levels of a scan's keys
+    // (mostly the same for all) skipped.
+    RadixSortBits(&s.updates, &s.sort_buffer, 0, 49);
     s.sort_buffer = {};
     s.sorted = true;
     const std::size_t updates = s.updates.size();
