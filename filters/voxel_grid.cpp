@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "filters/radix_sort.hpp"
 #include "filters/validate.hpp"
 
 namespace pptrack {
@@ -96,17 +97,20 @@ VoxelGridResult VoxelGrid::Filter(const Cloud& input) {
   keys_.resize(voxels_.size());
   for (std::uint32_t s = 0; s < voxels_.size(); ++s) {
     const Cell& c = voxels_[s].cell;
-    keys_[s] = {static_cast<std::uint32_t>((c.c[0] - lo[0]) + (c.c[1] - lo[1]) * dx +
-                                           (c.c[2] - lo[2]) * dx * dy),
-                s};
+    const auto key = static_cast<std::uint32_t>((c.c[0] - lo[0]) + (c.c[1] - lo[1]) * dx +
+                                                (c.c[2] - lo[2]) * dx * dy);
+    keys_[s] = std::uint64_t(key) << 32 | s;
   }
-  std::sort(keys_.begin(), keys_.end(),
-            [](const KeyedVoxel& a, const KeyedVoxel& b) { return a.key < b.key; });
+  // Every voxel has a key of its own, so any sort by key gives PCL's order; a radix sort over the
+  // key's bits (at most 31: the index fits an int) is several times std::sort's speed here.
+  const std::uint64_t largest = std::uint64_t(dx * dy * dz - 1);
+  const int key_bits = largest == 0 ? 1 : 64 - __builtin_clzll(largest);
+  RadixSortBits(&keys_, &sort_buffer_, 32, key_bits);
 
   // One centroid per voxel in key order (pcl::CentroidPoint: float sums, truncated colour).
   result.cloud.resize(keys_.size());
   for (std::size_t i = 0; i < keys_.size(); ++i) {
-    const Accumulator& v = voxels_[keys_[i].voxel];
+    const Accumulator& v = voxels_[std::uint32_t(keys_[i])];
     const auto cnt = static_cast<float>(v.count);
     PointT& out = result.cloud[i];
     out.x = v.x / cnt;

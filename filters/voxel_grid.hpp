@@ -51,10 +51,6 @@ class VoxelGrid {
     std::uint32_t count = 0;
     float x = 0, y = 0, z = 0, r = 0, g = 0, b = 0, a = 0;
   };
-  struct KeyedVoxel {
-    std::uint32_t key;    // PCL's linear voxel index
-    std::uint32_t voxel;  // index into voxels_
-  };
   std::size_t Hash(const Cell& c) const {  // Fibonacci hashing into the table's size
     const std::uint64_t h = (std::uint64_t(std::uint32_t(c.c[0])) * 73856093u) ^
                             (std::uint64_t(std::uint32_t(c.c[1])) * 19349663u) ^
@@ -67,7 +63,8 @@ class VoxelGrid {
   std::vector<std::uint32_t> table_;  // hash slot -> index into voxels_, kEmpty when free
   int shift_ = 54;
   std::vector<Accumulator> voxels_;  // in order of first appearance
-  std::vector<KeyedVoxel> keys_;     // voxels_ sorted by PCL's key
+  // voxels_ sorted by PCL's linear voxel index: index << 32 | position in voxels_
+  std::vector<std::uint64_t> keys_, sort_buffer_;
 };
 
 /// @brief One-off `VoxelGrid(config).Filter(input)`.
