@@ -131,9 +131,16 @@ ColorHistogram Accumulate(const RgbImage& image, const ImageBox& box, KeepRow ke
   for (int v = v0; v <= v1; ++v) {
     const float dy = (float(v) - cy) / ay;
     RowWeights(dx2.data(), dy * dy, n, w.data());
-    keep_row(v, u0, n, w.data());
-    ColorHistogram::BinsOf(image.At(u0, v), n, bins.data());
-    for (int i = 0; i < n; ++i) {
+    // The ellipse's span of the row (its weights > 0 are contiguous): only there are the depths
+    // read and the bins found.
+    int first = 0, last = n - 1;
+    while (first <= last && !(w[std::size_t(first)] > 0.0f)) ++first;
+    while (last >= first && !(w[std::size_t(last)] > 0.0f)) --last;
+    if (first > last) continue;
+    const int span = last - first + 1;
+    keep_row(v, u0 + first, span, w.data() + first);
+    ColorHistogram::BinsOf(image.At(u0 + first, v), span, bins.data() + first);
+    for (int i = first; i <= last; ++i) {
       const float k = w[std::size_t(i)];  // > 0 exactly where counted: 1 − r² of r² < 1
       if (!(k > 0.0f)) continue;
       const int b = bins[std::size_t(i)];
