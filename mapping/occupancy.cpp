@@ -180,6 +180,49 @@ octomap::OcTreeKey MortonKey(std::uint64_t update) {
                             octomap::key_type(MortonAxis(update, 2)));
 }
 
+// OctoMap's computeRayKeys (OcTreeBaseImpl.hxx: Amanatides & Woo's 3-D DDA) step for step, in
+// the same float and double arithmetic, each key handed to `visit` instead of stored in a KeyRay
+// and read back: the cells from the origin's to the one before the end's. False, with nothing
+// visited, when an end lies outside the tree (OctoMap also prints a warning then).
+template <class Visit>
+bool CastRay(const octomap::OcTree& tree, const octomap::point3d& origin,
+             const octomap::point3d& end, const Visit& visit) {
+  octomap::OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end))
+    return false;
+  if (key_origin == key_end) return true;
+  visit(key_origin);
+  octomap::point3d direction = end - origin;
+  const float length = float(direction.norm());
+  direction /= length;
+  const double resolution = tree.getResolution();
+  int step[3];
+  double t_max[3], t_delta[3];
+  octomap::OcTreeKey current = key_origin;
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : direction(i) < 0.0 ? -1 : 0;
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(current[i]);  // the cell's corner the ray heads for
+      border += float(step[i] * resolution * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  for (;;) {
+    const unsigned dim =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    current[dim] += step[dim];
+    t_max[dim] += t_delta[dim];
+    if (current == key_end) break;
+    // past the end point: the ray has left its last cell
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) break;
+    visit(current);
+  }
+  return true;
+}
+
 // Appends `key` to `list` unless it is in it (by its mark, or else by `set`).
 void AddOnce(const octomap::OcTreeKey& key, std::uint8_t* mark, std::uint8_t bit,
              octomap::KeySet* set, std::vector<octomap::OcTreeKey>* list) {
@@ -211,7 +254,6 @@ bool OccupancyMap::Continue() {
       for (std::size_t i = s.next_ray; i < end; ++i) part.push_back(s.scan[i]);
       tree_->computeDiscreteUpdate(part, s.origin, s.free_set, s.occupied_set, max_range);
     } else {
-      octomap::KeyRay ray;
       VoxelMarks* marks = s.marked ? marks_.get() : nullptr;
       auto add = [&](const octomap::OcTreeKey& key, std::uint8_t bit, octomap::KeySet* set,
                      std::vector<octomap::OcTreeKey>* list) {
@@ -229,8 +271,9 @@ bool OccupancyMap::Continue() {
         const bool in_range = (p - s.origin).norm() <= max_range;
         const octomap::point3d ray_end =
             in_range ? p : s.origin + (p - s.origin).normalized() * float(max_range);
-        if (tree_->computeRayKeys(s.origin, ray_end, ray))
-          for (const octomap::OcTreeKey& k : ray) add(k, VoxelMarks::kFree, &s.free_set, &s.free);
+        CastRay(*tree_, s.origin, ray_end, [&](const octomap::OcTreeKey& k) {
+          add(k, VoxelMarks::kFree, &s.free_set, &s.free);
+        });
         octomap::OcTreeKey key;
         if (in_range && tree_->coordToKeyChecked(p, key))
           add(key, VoxelMarks::kOccupied, &s.occupied_set, &s.occupied);
