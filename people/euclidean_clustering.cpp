@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "filters/radix_sort.hpp"
 #include "filters/validate.hpp"
 
 namespace pptrack {
@@ -40,19 +41,41 @@ std::vector<std::vector<int>> EuclideanClusters(const Cloud& cloud, const std::v
   // Points sorted by cell, then the start of each occupied cell.
   std::vector<CellPoint> grid(n);
   std::vector<std::int32_t> coord(3 * std::size_t(n));
+  std::int64_t lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX}, hi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
   for (int a = 0; a < n; ++a) {
     const PointT& p = cloud[indices[a]];
-    const auto i = FloorToInt(p.x * inv);
-    const auto j = FloorToInt(p.y * inv);
-    const auto k = FloorToInt(p.z * inv);
-    coord[3 * a] = i;
-    coord[3 * a + 1] = j;
-    coord[3 * a + 2] = k;
-    grid[a] = {CellKey(i, j, k), a};
+    const std::int32_t c[3] = {FloorToInt(p.x * inv), FloorToInt(p.y * inv), FloorToInt(p.z * inv)};
+    for (int d = 0; d < 3; ++d) {
+      coord[3 * a + d] = c[d];
+      lo[d] = std::min<std::int64_t>(lo[d], c[d]);
+      hi[d] = std::max<std::int64_t>(hi[d], c[d]);
+    }
   }
-  std::sort(grid.begin(), grid.end(), [](const CellPoint& l, const CellPoint& r) {
-    return l.cell < r.cell || (l.cell == r.cell && l.point < r.point);
-  });
+  // A cell's key orders the cells by i, then j, then k, and the three k-neighbours of a cell are
+  // consecutive keys. Compact (the cells' box with a cell to spare on each side, linearised) when
+  // that fits 32 bits, so that a radix sort of key << 32 | point orders the points by cell, then
+  // by point; otherwise 21 bits a coordinate and std::sort.
+  const std::int64_t size[3] = {hi[0] - lo[0] + 3, hi[1] - lo[1] + 3, hi[2] - lo[2] + 3};
+  const bool compact = n > 0 && size[0] * size[1] * size[2] < (std::int64_t(1) << 32);
+  const auto key = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return compact ? std::uint64_t(((i - lo[0] + 1) * size[1] + (j - lo[1] + 1)) * size[2] +
+                                   (k - lo[2] + 1))
+                   : CellKey(i, j, k);
+  };
+  if (compact) {
+    std::vector<std::uint64_t> keyed(n), buffer;
+    for (int a = 0; a < n; ++a)
+      keyed[a] = key(coord[3 * a], coord[3 * a + 1], coord[3 * a + 2]) << 32 | std::uint32_t(a);
+    const std::uint64_t largest = std::uint64_t(size[0] * size[1] * size[2] - 1);
+    RadixSortBits(&keyed, &buffer, 32, largest == 0 ? 1 : 64 - __builtin_clzll(largest));
+    for (int s = 0; s < n; ++s) grid[s] = {keyed[s] >> 32, int(std::uint32_t(keyed[s]))};
+  } else {
+    for (int a = 0; a < n; ++a)
+      grid[a] = {key(coord[3 * a], coord[3 * a + 1], coord[3 * a + 2]), a};
+    std::sort(grid.begin(), grid.end(), [](const CellPoint& l, const CellPoint& r) {
+      return l.cell < r.cell || (l.cell == r.cell && l.point < r.point);
+    });
+  }
   // The occupied cells, each point's position in sorted order, and the positions themselves in
   // that order (the flood fill reads them cell by cell).
   std::vector<std::uint64_t> cell_keys;
@@ -81,7 +104,7 @@ std::vector<std::vector<int>> EuclideanClusters(const Cloud& cloud, const std::v
     const std::int32_t* c = &coord[3 * grid[cell_start[ci]].point];
     for (int di = -1; di <= 1; ++di) {
       for (int dj = -1; dj <= 1; ++dj) {
-        const std::uint64_t first = CellKey(c[0] + di, c[1] + dj, c[2] - 1);
+        const std::uint64_t first = key(c[0] + di, c[1] + dj, c[2] - 1);
         auto it = std::lower_bound(cell_keys.begin(), cell_keys.end(), first);
         for (; it != cell_keys.end() && *it <= first + 2; ++it)
           neighbours.push_back(int(it - cell_keys.begin()));

@@ -100,5 +100,29 @@ TEST(EuclideanClustering, SeparatesByToleranceAndSizeLimits) {
   EXPECT_TRUE(EuclideanClusters(c, {}, cfg).empty());
 }
 
+// The built-in scene's points with a copy of them 4 km away, and one 400 m up: the cells' box no
+// longer fits 32 bits, so the cells are keyed by their coordinates and sorted another way; the
+// clusters are still PCL's, the far ones apart from the near ones.
+TEST(EuclideanClustering, MatchesPclOverAWideExtent) {
+  const SyntheticSceneConfig s = DefaultSyntheticScene();
+  Cloud cloud = VoxelGridFilter(RenderSyntheticScene(s), VoxelGridConfig{}).cloud;
+  const auto near = AboveFloor(cloud, test::TrueFloor(s));
+  const std::size_t n = cloud.size();
+  std::vector<int> all = near;
+  for (const Eigen::Vector3f& shift :
+       {Eigen::Vector3f(4000, 4000, 0), Eigen::Vector3f(0, 0, 400)}) {
+    for (int i : near) {
+      PointT p = cloud[i];
+      p.getVector3fMap() += shift;
+      all.push_back(int(cloud.size()));
+      cloud.push_back(p);
+    }
+  }
+  ASSERT_GT(cloud.size(), n);
+  ExpectSameAsPcl(cloud, all, ClusterConfig{});
+  EXPECT_EQ(EuclideanClusters(cloud, all, ClusterConfig{}).size(),
+            3 * EuclideanClusters(cloud, near, ClusterConfig{}).size());
+}
+
 }  // namespace
 }  // namespace pptrack
