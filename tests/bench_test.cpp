@@ -8,6 +8,7 @@
 
 #include "mapping/navigation.hpp"
 #include "pipeline/bench/clustering_measure.hpp"
+#include "pipeline/bench/follow_trial.hpp"
 #include "pipeline/bench/thermal_eval.hpp"
 #include "pipeline/open_source.hpp"
 #include "pipeline/people_detector.hpp"
@@ -195,6 +196,32 @@ TEST(ThermalTrackers, CorrelationFiltersHoldTheSyntheticWalker) {
     EXPECT_GE(rows[c].success, 0.9) << rows[c].name;
     EXPECT_LT(rows[c].mae_px, 10) << rows[c].name;
   }
+}
+
+// bench follow's verdict on a trial, on hand-made trials at and past each bound.
+TEST(FollowTrialVerdict,
+     FollowNeedsTheTargetInViewNoContactAndTheDistanceLossNeedsEveryReacquisition) {
+  NavigationConfig nav;
+  nav.control.follow_distance_m = 0.8f;
+  FollowTrial good;
+  good.in_view = 0.95, good.median_distance = 0.95, good.collisions = 0;
+  EXPECT_TRUE(FollowTrialSucceeded("follow", good, nav));
+  FollowTrial t = good;
+  t.in_view = 0.94;
+  EXPECT_FALSE(FollowTrialSucceeded("follow", t, nav)) << "in view under 95 %";
+  t = good, t.collisions = 1;
+  EXPECT_FALSE(FollowTrialSucceeded("follow", t, nav)) << "a contact";
+  t = good, t.median_distance = 1.05;
+  EXPECT_FALSE(FollowTrialSucceeded("follow", t, nav)) << "0.25 m from the follow distance";
+  t = good, t.error = "could not run";
+  EXPECT_FALSE(FollowTrialSucceeded("follow", t, nav));
+  FollowTrial loss;
+  loss.losses = 2, loss.reacquired = 2;
+  EXPECT_TRUE(FollowTrialSucceeded("loss", loss, nav));
+  loss.reacquired = 1;
+  EXPECT_FALSE(FollowTrialSucceeded("loss", loss, nav)) << "one loss not re-acquired";
+  loss.losses = 0, loss.reacquired = 0;
+  EXPECT_FALSE(FollowTrialSucceeded("loss", loss, nav)) << "never lost: nothing shown";
 }
 
 }  // namespace

@@ -96,4 +96,13 @@ FollowTrial RunFollowTrial(const std::string& scenario, std::uint32_t seed,
   return out;
 }
 
+bool FollowTrialSucceeded(const std::string& scenario, const FollowTrial& trial,
+                          const NavigationConfig& nav) {
+  if (!trial.error.empty()) return false;
+  if (scenario == "follow")
+    return trial.in_view >= 0.95 && trial.collisions == 0 &&
+           std::abs(trial.median_distance - nav.control.follow_distance_m) <= 0.2;
+  return trial.losses > 0 && trial.reacquired >= trial.losses;
+}
+
 }  // namespace pptrack

@@ -23,4 +23,11 @@ struct FollowTrial {
 FollowTrial RunFollowTrial(const std::string& scenario, std::uint32_t seed,
                            const NavigationConfig& nav);
 
+/// @brief Whether a trial of `scenario` succeeded (`bench follow`'s tally): a "follow" trial when
+/// the target was in view ≥ 95 % of the frames, with no contact, at a median distance within
+/// 0.2 m of the follow distance; a "loss" trial when it was lost at least once and re-acquired
+/// after every loss. False for a trial that could not run.
+bool FollowTrialSucceeded(const std::string& scenario, const FollowTrial& trial,
+                          const NavigationConfig& nav);
+
 }  // namespace pptrack

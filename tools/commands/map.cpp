@@ -162,11 +162,11 @@ int RunFollowBench(const FollowArgs& a) {
     std::printf("  %-8s %5d %8.1f%% %14.2f %11d %7d %11d %14d   (%.0f s) %s\n", scenario.c_str(),
                 work[i].second, 100 * f.in_view, f.median_distance, f.collisions, f.losses,
                 f.reacquired, f.search_frames, seconds[i], f.first_collision.c_str());
+    const bool ok = FollowTrialSucceeded(scenario, f, a.nav);
     if (scenario == "follow")
-      follow_ok += f.in_view >= 0.95 && f.collisions == 0 &&
-                   std::abs(f.median_distance - a.nav.control.follow_distance_m) <= 0.2;
+      follow_ok += ok;
     else
-      loss_ok += f.losses > 0 && f.reacquired >= f.losses, loss_contacts += f.collisions;
+      loss_ok += ok, loss_contacts += f.collisions;
   }
   std::printf(
       "follow: %d of %d trials in view >= 95 %%, median distance within 0.2 m of %.2f, no "
