@@ -5,6 +5,11 @@
 
 namespace pptrack {
 
+/// @brief The bits a value up to `largest` needs (at least 1).
+inline int BitsFor(std::uint64_t largest) {
+  return largest == 0 ? 1 : 64 - __builtin_clzll(largest);
+}
+
 /// @brief Sorts `v` by bits [first_bit, first_bit + bits) of its values: a least-significant-
 /// digit radix sort in digits of 13 bits, stable (values equal in those bits keep their order),
 /// `buffer` its scratch space (kept by the caller from call to call). A digit that all values

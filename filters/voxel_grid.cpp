@@ -103,9 +103,7 @@ VoxelGridResult VoxelGrid::Filter(const Cloud& input) {
   }
   // Every voxel has a key of its own, so any sort by key gives PCL's order; a radix sort over the
   // key's bits (at most 31: the index fits an int) is several times std::sort's speed here.
-  const std::uint64_t largest = std::uint64_t(dx * dy * dz - 1);
-  const int key_bits = largest == 0 ? 1 : 64 - __builtin_clzll(largest);
-  RadixSortBits(&keys_, &sort_buffer_, 32, key_bits);
+  RadixSortBits(&keys_, &sort_buffer_, 32, BitsFor(std::uint64_t(dx * dy * dz - 1)));
 
   // One centroid per voxel in key order (pcl::CentroidPoint: float sums, truncated colour).
   result.cloud.resize(keys_.size());

@@ -66,8 +66,7 @@ std::vector<std::vector<int>> EuclideanClusters(const Cloud& cloud, const std::v
     std::vector<std::uint64_t> keyed(n), buffer;
     for (int a = 0; a < n; ++a)
       keyed[a] = key(coord[3 * a], coord[3 * a + 1], coord[3 * a + 2]) << 32 | std::uint32_t(a);
-    const std::uint64_t largest = std::uint64_t(size[0] * size[1] * size[2] - 1);
-    RadixSortBits(&keyed, &buffer, 32, largest == 0 ? 1 : 64 - __builtin_clzll(largest));
+    RadixSortBits(&keyed, &buffer, 32, BitsFor(std::uint64_t(size[0] * size[1] * size[2] - 1)));
     for (int s = 0; s < n; ++s) grid[s] = {keyed[s] >> 32, int(std::uint32_t(keyed[s]))};
   } else {
     for (int a = 0; a < n; ++a)

@@ -73,8 +73,6 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
 
   // The per-pixel z of an organized cloud, read in place (a copy would read all of its 32-byte
   // points; the colour models and the probes read a small part).
-  static_assert(sizeof(PointT) % sizeof(float) == 0);
-  constexpr std::size_t kZStride = sizeof(PointT) / sizeof(float);
   const float* const depth = organized ? &(*cloud)[0].z : nullptr;
   if (out.detection.ok) {
     std::vector<const PersonCandidate*> seen;
@@ -98,7 +96,7 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
       d.rho_hog = p.rho_hog;
       if (frame.has_color && !frame.image.empty())
         d.color = ComputeColorHistogram(frame.image, p.box, depth, p.centroid.z(),
-                                        kColorDepthToleranceM, kZStride);
+                                        kColorDepthToleranceM, kPointStrideFloats);
       out.inputs.push_back(d);
     }
   }
@@ -120,7 +118,7 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
       for (int du = -half; du <= half; du += step) {
         const int u = int(uv.x()) + du, v = int(uv.y()) + dv;
         if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
-        const float z = depth[(std::size_t(v) * K.width + u) * kZStride];
+        const float z = depth[(std::size_t(v) * K.width + u) * kPointStrideFloats];
         if (std::isfinite(z)) zs.push_back(z);
       }
     if (int(zs.size()) < config_.probe_min_pixels) return false;

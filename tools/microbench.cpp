@@ -299,16 +299,14 @@ BENCHMARK(BM_HogRegion_pptrack)->Unit(benchmark::kMicrosecond);
 // histogram of a 120 x 300 px box, the pixels within 0.4 m of 2.5 m counting (the cloud's z read
 // in place), beside OpenCV's nearest path: cvtColor to HSV and calcHist (8 x 4 bins) over the
 // box with the same depth mask (no kernel weights, no grey bins).
-const Cloud* RealCloudOrSkip(benchmark::State& state) { return Input(state, true); }
-
 void BM_ColorHistogram_pptrack(benchmark::State& state) {
   const RgbImage* image = RealImage(state);
-  const Cloud* cloud = image ? RealCloudOrSkip(state) : nullptr;
+  const Cloud* cloud = image ? Input(state, true) : nullptr;
   if (!cloud) return;
   const ImageBox box{260, 120, 120, 300};
   for (auto _ : state) {
-    const ColorHistogram h = ComputeColorHistogram(
-        *image, box, &(*cloud)[0].z, 2.5f, kColorDepthToleranceM, sizeof(PointT) / sizeof(float));
+    const ColorHistogram h = ComputeColorHistogram(*image, box, &(*cloud)[0].z, 2.5f,
+                                                   kColorDepthToleranceM, kPointStrideFloats);
     benchmark::DoNotOptimize(h.bins.data());
   }
 }
@@ -316,7 +314,7 @@ BENCHMARK(BM_ColorHistogram_pptrack)->Unit(benchmark::kMicrosecond);
 
 void BM_ColorHistogram_opencv(benchmark::State& state) {
   const RgbImage* image = RealImage(state);
-  const Cloud* cloud = image ? RealCloudOrSkip(state) : nullptr;
+  const Cloud* cloud = image ? Input(state, true) : nullptr;
   if (!cloud) return;
   const cv::Rect box(260, 120, 120, 300);
   const cv::Mat frame(image->height, image->width, CV_8UC3,
