@@ -16,6 +16,12 @@ bool MeanShiftConfig::IsValid(std::string* error) const {
   if (!(min_shift_px > 0)) return Violation(error, "mean-shift min_shift_px > 0");
   if (max_iterations < 1 || max_iterations > 1000)
     return Violation(error, "1 <= mean-shift max_iterations <= 1000");
+  if (parts < 1 || parts > 16) return Violation(error, "1 <= mean-shift parts <= 16");
+  if (!(parts_weight >= 0 && parts_weight <= 1))
+    return Violation(error, "0 <= mean-shift parts_weight <= 1");
+  for (float s : side_starts)
+    if (!(s > 0 && s <= 10)) return Violation(error, "0 < mean-shift side start <= 10 widths");
+  if (max_samples < 0) return Violation(error, "mean-shift max_samples >= 0");
   if (scales.empty()) return Violation(error, "mean-shift scales not empty");
   for (float s : scales)
     if (!(s > 0.1f && s < 10.0f)) return Violation(error, "0.1 < mean-shift scale < 10");
@@ -23,6 +29,14 @@ bool MeanShiftConfig::IsValid(std::string* error) const {
   if (!(lost_distance > 0 && lost_distance <= 1))
     return Violation(error, "0 < mean-shift lost_distance <= 1");
   return true;
+}
+
+MeanShiftConfig MeanShiftConfig::Thesis() {
+  MeanShiftConfig c;
+  c.parts = 1;
+  c.side_starts.clear();
+  c.max_samples = 0;
+  return c;
 }
 
 namespace {
@@ -112,19 +126,22 @@ namespace {
 // Calls fn(u, v, bin, k) for each pixel of the ellipse inscribed in `box`, k = 1 − r² the
 // Epanechnikov profile at its normalised distance r from the centre.
 template <class Fn>
-void ForEachInEllipse(const cv::Mat& features, const ImageBox& box, Fn fn) {
+void ForEachInEllipse(const cv::Mat& features, const ImageBox& box, Fn fn, int step = 1) {
   const float a = box.width / 2, b = box.height / 2, cx = box.cx(), cy = box.cy();
   if (!(a > 0 && b > 0)) return;
-  const int v0 = std::max(0, int(std::ceil(cy - b))), v1 = std::min(features.rows - 1, int(cy + b));
+  // Every step-th row and column of the image (a grid fixed to the image, not to the box).
+  auto up = [step](int x) { return (x + step - 1) / step * step; };
+  const int v0 = up(std::max(0, int(std::ceil(cy - b)))),
+            v1 = std::min(features.rows - 1, int(cy + b));
   const float inv_a2 = 1 / (a * a), inv_b2 = 1 / (b * b);
-  for (int v = v0; v <= v1; ++v) {
+  for (int v = v0; v <= v1; v += step) {
     const float dv2 = (v - cy) * (v - cy) * inv_b2;
     if (dv2 >= 1) continue;
     const float half = a * std::sqrt(1 - dv2);  // the ellipse's half-width on this row
-    const int u0 = std::max(0, int(std::ceil(cx - half)));
+    const int u0 = up(std::max(0, int(std::ceil(cx - half))));
     const int u1 = std::min(features.cols - 1, int(std::floor(cx + half)));
     const std::uint16_t* f = features.ptr<std::uint16_t>(v);
-    for (int u = u0; u <= u1; ++u) {
+    for (int u = u0; u <= u1; u += step) {
       const float r2 = (u - cx) * (u - cx) * inv_a2 + dv2;
       if (r2 < 1) fn(u, v, f[u], 1 - r2);
     }
@@ -144,6 +161,54 @@ cv::Rect EllipseBounds(const ImageBox& box) {
 
 ImageBox Centred(const ImageBox& b, float cx, float cy) {
   return {cx - b.width / 2, cy - b.height / 2, b.width, b.height};
+}
+
+// The band of row v in the ellipse of `box` cut into `parts` horizontal bands.
+struct Bands {
+  Bands(const ImageBox& box, int parts)
+      : top(box.y), scale(parts / std::max(1e-6f, box.height)), last(parts - 1) {}
+  int operator()(int v) const { return std::clamp(int((v - top) * scale), 0, last); }
+  float top, scale;
+  int last;
+};
+
+// The whole ellipse's kernel-weighted histogram (Eqs. 9–10), then one per band: `bins` entries
+// each, each normalised to sum 1; each band's share of the kernel's mass in `mass`. Every
+// step-th row and column.
+void BandHistograms(const cv::Mat& features, const ImageBox& box, int bins, int parts, int step,
+                    std::vector<float>* hist, std::vector<double>* mass) {
+  hist->assign(std::size_t(bins * (parts + 1)), 0.0f);
+  mass->assign(std::size_t(parts), 0.0);
+  float* h = hist->data();
+  double* m = mass->data();
+  const Bands band(box, parts);
+  ForEachInEllipse(
+      features, box,
+      [&](int, int v, std::uint16_t bin, float k) {
+        const int j = band(v);
+        h[(j + 1) * bins + bin] += k;  // Eq. (9) in band j
+        m[j] += k;
+      },
+      step);
+  double all = 0;
+  for (int j = 0; j < parts; ++j) all += m[j];
+  for (int j = 0; j < parts; ++j) {
+    float* hj = h + (j + 1) * bins;
+    for (int u = 0; u < bins; ++u) {
+      h[u] += hj[u];                              // the whole ellipse's
+      if (m[j] > 0) hj[u] = float(hj[u] / m[j]);  // Eq. (10) in band j
+    }
+    m[j] = all > 0 ? m[j] / all : 0.0;
+  }
+  if (all > 0)
+    for (int u = 0; u < bins; ++u) h[u] = float(h[u] / all);  // Eq. (10)
+}
+
+// Eq. (29) of `bins` entries of two histograms, without the clamp to 1.
+double BhattacharyyaAt(const float* p, const float* q, int bins) {
+  double rho = 0;
+  for (int u = 0; u < bins; ++u) rho += std::sqrt(double(p[u]) * q[u]);
+  return rho;
 }
 
 }  // namespace
@@ -197,45 +262,82 @@ bool MeanShiftTracker::Init(const cv::Mat& grey, const ImageBox& box, std::strin
   size_ = grey.size();
   box_ = box;
   vx_ = vy_ = 0;
-  model_ = EllipseHistogram(FeatureImage(grey, config_), box, bins());  // q̂, Eqs. (8)–(10)
+  std::vector<double> mass;  // q̂, Eqs. (8)–(10), from every pixel of the first box
+  BandHistograms(FeatureImage(grey, config_), box, bins(), config_.parts, 1, &model_, &mass);
   return true;
 }
 
+int MeanShiftTracker::SampleStep(const ImageBox& box) const {
+  if (config_.max_samples <= 0) return 1;
+  const double pixels = 0.25 * M_PI * double(box.width) * double(box.height);  // the ellipse's
+  return std::max(1, int(std::ceil(std::sqrt(pixels / config_.max_samples))));
+}
+
+double MeanShiftTracker::Rho(const cv::Mat& features, const ImageBox& box, int step,
+                             std::vector<float>* p) const {
+  const int n = bins(), parts = config_.parts;
+  std::vector<double> mass;
+  BandHistograms(features, box, n, parts, step, p, &mass);
+  const double whole = BhattacharyyaAt(p->data(), model_.data(), n);
+  if (parts == 1) return std::min(1.0, whole);  // Eq. (29)
+  // ρ = (1 − λ) ρ_whole + λ Σ_j m_j ρ_j: each band's Eq. (29) weighted by its share of the
+  // candidate's kernel mass.
+  double banded = 0;
+  for (int j = 0; j < parts; ++j)
+    banded += mass[std::size_t(j)] *
+              BhattacharyyaAt(p->data() + (j + 1) * n, model_.data() + (j + 1) * n, n);
+  const double lambda = config_.parts_weight;
+  return std::min(1.0, (1 - lambda) * whole + lambda * banded);
+}
+
+double MeanShiftTracker::Likeness(const cv::Mat& grey, const ImageBox& box) const {
+  if (model_.empty() || grey.empty() || grey.type() != CV_8UC1) return 0;
+  std::vector<float> p;
+  return Rho(FeatureImage(grey, config_), box, SampleStep(box), &p);
+}
+
 MeanShiftResult MeanShiftTracker::Search(LazyFeatureImage* lazy, ImageBox box) const {
-  const int n = bins();
+  const int n = bins(), parts = config_.parts, step = SampleStep(box);
+  const float lambda = parts > 1 ? config_.parts_weight : 0.0f;
   // The bins of the pixels the ellipse of `b` covers (computed on first use).
   auto features = [lazy](const ImageBox& b) -> const cv::Mat& {
     return lazy->Ensure(EllipseBounds(b));
   };
-  std::vector<float> p = EllipseHistogram(features(box), box, n);
-  double rho = Bhattacharyya(p, model_);
+  std::vector<float> p, pn;
+  double rho = Rho(features(box), box, step, &p);
   MeanShiftResult r;
+  std::vector<float> w(p.size());
   for (r.iterations = 0; r.iterations < config_.max_iterations; ++r.iterations) {
     // Eq. (17): w_i = sqrt(q_u / p_u(y0)) for the bin u of pixel i; with the Epanechnikov
-    // profile the new centre is the w-weighted mean of the pixels in the ellipse.
-    std::vector<float> w(std::size_t(n), 0.0f);
-    for (int u = 0; u < n; ++u)
-      if (p[u] > 0) w[u] = std::sqrt(model_[u] / p[u]);
+    // profile the new centre is the w-weighted mean of the pixels in the ellipse. With bands,
+    // ρ's linear term is (1 − λ) of the whole ellipse's plus λ of pixel i's band's (m_j C_j is
+    // the same for every band), so w_i = (1 − λ) w_whole + λ w_band.
+    for (std::size_t u = 0; u < w.size(); ++u) w[u] = p[u] > 0 ? std::sqrt(model_[u] / p[u]) : 0.0f;
     double sw = 0, sx = 0, sy = 0;
-    ForEachInEllipse(features(box), box, [&](int u, int v, std::uint16_t bin, float) {
-      sw += w[bin];
-      sx += w[bin] * u;
-      sy += w[bin] * v;
-    });
+    const Bands band(box, parts);
+    ForEachInEllipse(
+        features(box), box,
+        [&](int u, int v, std::uint16_t bin, float) {
+          const float wi =
+              lambda > 0 ? (1 - lambda) * w[bin] + lambda * w[(band(v) + 1) * n + bin] : w[bin];
+          sw += wi;
+          sx += wi * u;
+          sy += wi * v;
+        },
+        step);
     if (!(sw > 0)) break;
     ImageBox next = Centred(box, float(sx / sw), float(sy / sw));
-    std::vector<float> pn = EllipseHistogram(features(next), next, n);
-    double rn = Bhattacharyya(pn, model_);
+    double rn = Rho(features(next), next, step, &pn);
     // Comaniciu et al.'s step 5: while ρ fell, move half-way back.
     for (int k = 0; k < 5 && rn < rho; ++k) {
       const float dx = next.cx() - box.cx(), dy = next.cy() - box.cy();
       if (std::hypot(dx, dy) < config_.min_shift_px) break;
       next = Centred(box, box.cx() + dx / 2, box.cy() + dy / 2);
-      pn = EllipseHistogram(features(next), next, n);
-      rn = Bhattacharyya(pn, model_);
+      rn = Rho(features(next), next, step, &pn);
     }
     const float moved = std::hypot(next.cx() - box.cx(), next.cy() - box.cy());
-    box = next, p = std::move(pn), rho = rn;
+    box = next, rho = rn;
+    std::swap(p, pn);
     if (moved < config_.min_shift_px) {
       ++r.iterations;
       break;
@@ -265,14 +367,27 @@ MeanShiftResult MeanShiftTracker::Track(const cv::Mat& grey) {
     const MeanShiftResult r = Search(&features_, start);
     if (r.rho > best.rho) best = r;
   }
+  // The side starts, at the last size: scored where they start, the search run from the best.
+  std::vector<float> p;
+  double top = -1;
+  ImageBox from;
+  for (float side : config_.side_starts)
+    for (float dir : {-1.0f, 1.0f}) {
+      const ImageBox b = Centred(box_, px + dir * side * box_.width, py);
+      const double rho = Rho(features_.Ensure(EllipseBounds(b)), b, SampleStep(b), &p);
+      if (rho > top) top = rho, from = b;
+    }
+  if (top >= 0) {
+    const MeanShiftResult r = Search(&features_, from);
+    if (r.rho > best.rho) best = r;
+  }
   const float g = config_.scale_gamma;
   const float w = g * best.box.width + (1 - g) * box_.width,
               h = g * best.box.height + (1 - g) * box_.height;
   vx_ = best.box.cx() - box_.cx(), vy_ = best.box.cy() - box_.cy();
   box_ = {best.box.cx() - w / 2, best.box.cy() - h / 2, w, h};
   best.box = box_;
-  best.rho =
-      Bhattacharyya(EllipseHistogram(features_.Ensure(EllipseBounds(box_)), box_, bins()), model_);
+  best.rho = Rho(features_.Ensure(EllipseBounds(box_)), box_, SampleStep(box_), &p);
   best.distance = std::sqrt(std::max(0.0, 1 - best.rho));  // Eq. (30)
   best.lost = best.distance > config_.lost_distance;
   return best;

@@ -32,6 +32,25 @@ struct MeanShiftConfig {
   /// rule of 0.5 px meets the shrinking steps of a uniformly warm target first), so a walking
   /// person is otherwise trailed by 2–5 px; false: the thesis's tracker as it is.
   bool predict_motion = true;
+  /// The target's ellipse is also cut into this many horizontal bands (head, body, legs), each
+  /// with its own histogram; 1: one histogram, the thesis's model. A person's parts keep their
+  /// order, so a box sliding down onto the warm legs or across to a person dressed otherwise
+  /// loses likeness the one histogram does not see (docs/BENCHMARKS.md, thermal).
+  int parts = 4;
+  /// λ: ρ = (1 − λ) ρ_whole + λ Σ_j m_j ρ_j (m_j the band's share of the kernel), with parts > 1.
+  float parts_weight = 0.5f;
+  /// Further starts of the search, this many box widths left and right of the predicted centre
+  /// at the last size: each is scored where it starts and the search runs from the best one.
+  /// Mean shift climbs only to the nearest maximum of ρ: after a person walks past in front,
+  /// the target can stand a box width away. Empty: the one start of the thesis.
+  std::vector<float> side_starts{0.75f, 1.5f};
+  /// Every k-th row and column of a candidate's ellipse (k the smallest that leaves at most
+  /// this many pixels; the model takes every pixel); 0: every pixel. A person 200 px tall holds
+  /// 8000: a quarter of them gives the same histogram within its noise for a quarter the time.
+  int max_samples = 2500;
+  /// @brief The thesis's tracker (thermal-tracking.txt §3.4): one histogram, one start (at each
+  /// of the scales), every pixel.
+  static MeanShiftConfig Thesis();
   bool IsValid(std::string* error) const;
 };
 
@@ -89,7 +108,9 @@ double Bhattacharyya(const std::vector<float>& p, const std::vector<float>& q);
 
 /// @brief The mean-shift tracker of Comaniciu et al. on the multi-feature histogram: the model
 /// of the first box (Eq. 9), in each frame mean-shift iterations with the weights of Eq. (17)
-/// from the last position at each of the scales, the best ρ kept.
+/// from the last position at each of the scales, the best ρ kept. By default the model is also
+/// one histogram per horizontal band and the search also starts beside the target
+/// (MeanShiftConfig::parts, side_starts); MeanShiftConfig::Thesis() is the thesis's tracker.
 class MeanShiftTracker {
  public:
   explicit MeanShiftTracker(const MeanShiftConfig& config) : config_(config) {}
@@ -98,12 +119,20 @@ class MeanShiftTracker {
   bool Init(const cv::Mat& grey, const ImageBox& box, std::string* error);
   /// @brief The target in the next frame (8-bit grey, the size of the first).
   MeanShiftResult Track(const cv::Mat& grey);
+  /// @brief ρ of the model with `box` in `grey` (the likeness Track maximises).
+  double Likeness(const cv::Mat& grey, const ImageBox& box) const;
   int bins() const { return (config_.edge_feature ? 2 : 1) << config_.grey_bits; }
+  /// The target model: the whole ellipse's histogram (bins() entries), then each band's.
   const std::vector<float>& model() const { return model_; }
 
  private:
   /// Mean shift at one size from `start`; returns the converged box and its ρ.
   MeanShiftResult Search(LazyFeatureImage* features, ImageBox start) const;
+  /// The histograms of `box` (the whole ellipse's, then each band's) and ρ against the model.
+  double Rho(const cv::Mat& features, const ImageBox& box, int step,
+             std::vector<float>* histograms) const;
+  /// The row and column step of the samples in a candidate's ellipse (max_samples).
+  int SampleStep(const ImageBox& box) const;
   MeanShiftConfig config_;
   std::vector<float> model_;
   ImageBox box_;

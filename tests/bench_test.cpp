@@ -10,6 +10,7 @@
 #include "pipeline/bench/clustering_measure.hpp"
 #include "pipeline/bench/follow_trial.hpp"
 #include "pipeline/bench/thermal_eval.hpp"
+#include "pipeline/io/image_sequence.hpp"
 #include "pipeline/open_source.hpp"
 #include "pipeline/people_detector.hpp"
 #include "pipeline/report/recording.hpp"
@@ -170,12 +171,13 @@ TEST(ThermalTrackers, EveryTrackerRunsOnEveryConditionWithAFiniteError) {
   for (ThermalCondition c : {ThermalCondition::kS1, ThermalCondition::kS2, ThermalCondition::kS3}) {
     std::string name;
     const auto rows = CompareThermalTrackers(c, 1, 12, 1, &name);
-    ASSERT_EQ(rows.size(), 8u) << name;
+    ASSERT_EQ(rows.size(), 10u) << name;
     EXPECT_EQ(rows[0].name, "pptrack mean shift, multi-feature");
-    EXPECT_EQ(rows[3].name, "cv::meanShift, single-feature");
-    EXPECT_EQ(rows[4].name, "cv::CamShift, multi-feature");
-    EXPECT_EQ(rows[6].name, "OpenCV CSRT");
-    EXPECT_EQ(rows[7].name, "OpenCV KCF");
+    EXPECT_EQ(rows[3].name, "pptrack thesis mean shift, single-feature");
+    EXPECT_EQ(rows[5].name, "cv::meanShift, single-feature");
+    EXPECT_EQ(rows[6].name, "cv::CamShift, multi-feature");
+    EXPECT_EQ(rows[8].name, "OpenCV CSRT");
+    EXPECT_EQ(rows[9].name, "OpenCV KCF");
     for (const auto& r : rows) {
       EXPECT_TRUE(std::isfinite(r.mae_px)) << r.name;
       EXPECT_GE(r.far_frames, 0);
@@ -191,11 +193,32 @@ TEST(ThermalTrackers, EveryTrackerRunsOnEveryConditionWithAFiniteError) {
 TEST(ThermalTrackers, CorrelationFiltersHoldTheSyntheticWalker) {
   std::string name;
   const auto rows = CompareThermalTrackers(ThermalCondition::kS1, 1, 120, 1, &name);
-  ASSERT_EQ(rows.size(), 8u);
-  for (std::size_t c : {6u, 7u}) {
+  ASSERT_EQ(rows.size(), 10u);
+  for (std::size_t c : {8u, 9u}) {
     EXPECT_GE(rows[c].success, 0.9) << rows[c].name;
     EXPECT_LT(rows[c].mae_px, 10) << rows[c].name;
   }
+}
+
+// issue 24's goal on the real VOT-TIR birds, the trackers as `bench thermal` runs them: pptrack's
+// multi-feature tracker ahead of the thesis's, of KCF, and within 1.5x of CSRT's error.
+// Measured: 31.4 px against the thesis's 65.3, KCF 45.6, CSRT 47.3.
+TEST(ThermalTrackers, OnTheRealBirdsOursIsAheadOfKcfAndWithinCsrtsReach) {
+  PPTRACK_REQUIRE_DATA(gt, "thermal/vot-tir-birds/groundtruth.txt");
+  std::string error;
+  auto seq = ImageSequence::Open(fs::path(gt).parent_path().string(), GreyScaling{}, &error);
+  ASSERT_TRUE(seq) << error;
+  std::vector<ThermalTrackerFigures> rows;
+  ASSERT_TRUE(CompareThermalTrackers(*seq, 1, &rows, &error)) << error;
+  ASSERT_EQ(rows.size(), 10u);
+  for (const auto& r : rows)
+    std::printf("%-42s MAE %6.1f px, success %.3f\n", r.name.c_str(), r.mae_px, r.success);
+  const ThermalTrackerFigures &ours = rows[0], &thesis = rows[2], &csrt = rows[8], &kcf = rows[9];
+  ASSERT_EQ(thesis.name, "pptrack thesis mean shift, multi-feature");
+  EXPECT_LT(ours.mae_px, thesis.mae_px);
+  EXPECT_LT(ours.mae_px, kcf.mae_px);
+  EXPECT_LT(ours.mae_px, 1.5 * csrt.mae_px);
+  EXPECT_GT(ours.success, thesis.success);
 }
 
 // bench follow's verdict on a trial, on hand-made trials at and past each bound.

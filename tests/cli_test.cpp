@@ -895,6 +895,9 @@ TEST_F(CliTest, ThermalSynthTrackAndEvalAndTheirBadInputs) {
   r = Pptrack("thermal eval " + Path("s2"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("MAE"), std::string::npos) << r.out;
+  // --thesis: the thesis's tracker, other boxes than the default's
+  ASSERT_EQ(Pptrack("thermal track " + Path("s2") + " --thesis --out " + Path("th")).code, 0);
+  EXPECT_NE(FileText(Path("th/boxes.csv")), FileText(Path("t/boxes.csv")));
   // The tracker follows the walking person through the drift: in the last frame the centre of
   // its box lies in the truth's box
   const std::string boxes = FileText(Path("t/boxes.csv"));
@@ -906,7 +909,6 @@ TEST_F(CliTest, ThermalSynthTrackAndEvalAndTheirBadInputs) {
   ASSERT_EQ(std::sscanf(gt.c_str() + gt.rfind('\n', gt.size() - 2) + 1, "%f,%f,%f,%f", &gx, &gy,
                         &gw, &gh),
             4);
-  // (it keeps the person, though it has drifted to the upper body and shrunk as the greys moved)
   EXPECT_GT(x + w / 2, gx);
   EXPECT_LT(x + w / 2, gx + gw);
   EXPECT_GT(y + h / 2, gy);
@@ -958,6 +960,7 @@ TEST_F(CliTest, ThermalSynthTrackAndEvalAndTheirBadInputs) {
         "neither a directory of images nor a video file", 1);
   fails("thermal synth s9 --out " + Path("x"), "s1, s2, s3 or lockon", 2);
   fails("thermal track " + Path("s2") + " --grey-bits 12 --out " + Path("x"), "grey_bits", 2);
+  fails("thermal track " + Path("s2") + " --parts 0 --out " + Path("x"), "parts", 2);
   fails("thermal track " + Path("s2") + " --lock-on pose --out " + Path("x"), "needs --poses", 2);
   fails("thermal track " + Path("s2") + " --lock-on best --out " + Path("x"), "first or pose", 2);
   fails("thermal track " + Path("s2") + " --lock-on first --init 1,2,3,4 --out " + Path("x"),

@@ -20,8 +20,8 @@ struct SequenceRun {
   int flagged_lost = 0;  // frames with d(y) above lost_distance
 };
 
-SequenceRun TrackSequence(const ThermalSequence& s, bool edges) {
-  MeanShiftConfig c;
+SequenceRun TrackSequence(const ThermalSequence& s, bool edges,
+                          MeanShiftConfig c = MeanShiftConfig{}) {
   c.edge_feature = edges;
   MeanShiftTracker tracker(c);
   std::string error;
@@ -143,6 +143,16 @@ TEST(MeanShift, BadInitialBoxesAreClearErrors) {
   bad.grey_bits = 9;
   EXPECT_FALSE(MeanShiftTracker(bad).Init(g, {10, 10, 20, 40}, &error));
   EXPECT_NE(error.find("grey_bits"), std::string::npos) << error;
+  MeanShiftConfig no_parts, far_start, no_samples;
+  no_parts.parts = 0;
+  far_start.side_starts = {0.75f, 20.0f};
+  no_samples.max_samples = -1;
+  EXPECT_FALSE(MeanShiftTracker(no_parts).Init(g, {10, 10, 20, 40}, &error));
+  EXPECT_NE(error.find("parts"), std::string::npos) << error;
+  EXPECT_FALSE(MeanShiftTracker(far_start).Init(g, {10, 10, 20, 40}, &error));
+  EXPECT_NE(error.find("side start"), std::string::npos) << error;
+  EXPECT_FALSE(MeanShiftTracker(no_samples).Init(g, {10, 10, 20, 40}, &error));
+  EXPECT_NE(error.find("max_samples"), std::string::npos) << error;
   EXPECT_TRUE(t.Track(g).lost) << "no model yet";
 }
 
@@ -163,7 +173,8 @@ TEST(ThermalSynth, TheSameSeedGivesTheSameFramesAndTheBoxHoldsTheWarmTarget) {
   EXPECT_FALSE(ParseThermalCondition("s4", &c));
 }
 
-// The thesis's goal on its three conditions (Table 4, issue 6): the multi-feature tracker's error
+// The thesis's goal on its three conditions (Table 4, issue 6), for the thesis's tracker
+// (MeanShiftConfig::Thesis(): one histogram, one start): the multi-feature tracker's error
 // at most half the single-feature one's, and the target kept (no frame's error above 30 px, a
 // third of the person's height). Four seeds each. Met on S3 (the single-feature tracker follows
 // the crossing person: ~44 px against ~8) and on S2 seed 1 (0.48 of it; 0.50–0.58 on seeds
@@ -180,7 +191,8 @@ class Conditions : public ::testing::TestWithParam<Goal> {};
 TEST_P(Conditions, MultiFeatureKeepsTheTargetWithAFractionOfTheError) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const ThermalSequence s = MakeThermalSequence(GetParam().condition, seed, 120);
-    const SequenceRun multi = TrackSequence(s, true), single = TrackSequence(s, false);
+    const SequenceRun multi = TrackSequence(s, true, MeanShiftConfig::Thesis()),
+                      single = TrackSequence(s, false, MeanShiftConfig::Thesis());
     std::printf(
         "%s seed %d: MAE multi-feature %.2f px (worst %.1f), single-feature %.2f px "
         "(worst %.1f)\n",
@@ -198,6 +210,70 @@ INSTANTIATE_TEST_SUITE_P(S1S2S3, Conditions,
                          [](const ::testing::TestParamInfo<Goal>& info) {
                            return MakeThermalSequence(info.param.condition, 1, 1).name;
                          });
+
+// pptrack's tracker (the bands and the side starts) against the thesis's on its own conditions:
+// a smaller error on every sequence, the target kept and never flagged lost. Measured, seeds
+// 1-4: S1 5-6 px against 7-9, S2 5-7 against 7-10, S3 4-6 against 7-9.
+TEST(MeanShift, BandsAndSideStartsTrackCloserThanTheThesissTracker) {
+  for (ThermalCondition c : {ThermalCondition::kS1, ThermalCondition::kS2, ThermalCondition::kS3})
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const ThermalSequence s = MakeThermalSequence(c, seed, 120);
+      const SequenceRun ours = TrackSequence(s, true),
+                        thesis = TrackSequence(s, true, MeanShiftConfig::Thesis());
+      std::printf("%s seed %d: MAE pptrack %.2f px (worst %.1f), thesis %.2f px (worst %.1f)\n",
+                  s.name.c_str(), int(seed), ours.mae, ours.worst, thesis.mae, thesis.worst);
+      EXPECT_LT(ours.mae, thesis.mae) << s.name << " seed " << seed;
+      EXPECT_LT(ours.worst, 30.0) << s.name << " seed " << seed;
+      EXPECT_EQ(ours.flagged_lost, 0) << s.name << " seed " << seed;
+    }
+}
+
+// The bands see where in the box each grey lies. A person as birds' target is: a warm head and
+// legs, a coat as cool as the ground. A box slid down a quarter of her height (legs and ground)
+// holds much the same greys, so the one histogram barely changes; the bands see the coat's grey
+// where the head was. And a ninth of the pixels (max_samples) gives the likeness of every
+// pixel within 0.02 (measured 0.011-0.016).
+TEST(MeanShift, BandsPenaliseABoxSlidDownAndSamplingKeepsTheLikeness) {
+  cv::Mat frame(240, 320, CV_8UC1, cv::Scalar(90));
+  cv::randu(frame(cv::Rect(0, 200, 320, 40)), 60, 100);  // the ground, textured
+  frame(cv::Rect(150, 40, 20, 20)).setTo(200);           // head
+  frame(cv::Rect(140, 60, 40, 70)).setTo(95);            // coat
+  frame(cv::Rect(145, 130, 12, 70)).setTo(190);          // legs
+  frame(cv::Rect(163, 130, 12, 70)).setTo(190);
+  const ImageBox truth{140, 40, 40, 160};
+  ImageBox down = truth;
+  down.y += truth.height / 4;
+  std::string error;
+  MeanShiftTracker ours{MeanShiftConfig{}}, thesis{MeanShiftConfig::Thesis()};
+  ASSERT_TRUE(ours.Init(frame, truth, &error)) << error;
+  ASSERT_TRUE(thesis.Init(frame, truth, &error)) << error;
+  EXPECT_GT(ours.Likeness(frame, truth), 0.99) << "every 2nd row and column of 5027 pixels";
+  EXPECT_NEAR(thesis.Likeness(frame, truth), 1.0, 1e-6);
+  const double ours_loss = 1 - ours.Likeness(frame, down);
+  const double thesis_loss = 1 - thesis.Likeness(frame, down);
+  std::printf("likeness lost sliding down h/4: bands %.3f, one histogram %.3f\n", ours_loss,
+              thesis_loss);
+  EXPECT_GT(ours_loss, 1.5 * thesis_loss);  // measured 0.173 against 0.088
+  EXPECT_GT(thesis_loss, 0);
+  const ThermalSequence s = MakeThermalSequence(ThermalCondition::kS1, 1, 2);
+  // S1 three times as large, 66 × 270 px (about 14000 pixels in the ellipse): every 3rd row
+  // and column at 2500.
+  cv::Mat big;
+  cv::resize(s.frames[1], big, {}, 3, 3, cv::INTER_LINEAR);
+  const ImageBox large{s.truth[1].x * 3, s.truth[1].y * 3, s.truth[1].width * 3,
+                       s.truth[1].height * 3};
+  MeanShiftConfig every = MeanShiftConfig{};
+  every.max_samples = 0;
+  MeanShiftTracker all{every}, sampled{MeanShiftConfig{}};
+  ASSERT_TRUE(all.Init(big, large, &error)) << error;
+  ASSERT_TRUE(sampled.Init(big, large, &error)) << error;
+  for (float dy : {0.0f, 10.0f, 30.0f}) {
+    ImageBox b = large;
+    b.y += dy;
+    EXPECT_NEAR(sampled.Likeness(big, b), all.Likeness(big, b), 0.02) << dy;
+    EXPECT_LT(sampled.Likeness(big, b), 1.0);
+  }
+}
 
 // Against OpenCV's trackers on the same feature bins (cv::calcBackProject, masked to warm
 // pixels, then cv::meanShift with the same stop rule; `pptrack bench thermal` prints all six

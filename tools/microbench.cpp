@@ -191,13 +191,14 @@ const Birds* BirdsInput(benchmark::State& state) {
   return &TheBirds();
 }
 
-// The thermal tracker's frame (multi- or single-feature) along the real birds sequence, started
-// again from its first box at the end; `bench thermal` has the same beside OpenCV's trackers.
-void BM_MeanShiftTrack_birds(benchmark::State& state, bool edges) {
+// The thermal tracker's frame (multi- or single-feature; pptrack's or the thesis's) along the real
+// birds sequence, started again from its first box at the end; `bench thermal` has the same beside
+// OpenCV's trackers.
+void BM_MeanShiftTrack_birds(benchmark::State& state, bool edges, bool thesis) {
   const Birds* in = BirdsInput(state);
   if (!in) return;
   const Birds& b = *in;
-  MeanShiftConfig c;
+  MeanShiftConfig c = thesis ? MeanShiftConfig::Thesis() : MeanShiftConfig{};
   c.edge_feature = edges;
   MeanShiftTracker tracker(c);
   std::string error;
@@ -212,8 +213,12 @@ void BM_MeanShiftTrack_birds(benchmark::State& state, bool edges) {
     benchmark::DoNotOptimize(tracker.Track(b.frames[k++]).rho);
   }
 }
-BENCHMARK_CAPTURE(BM_MeanShiftTrack_birds, multi_feature, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_MeanShiftTrack_birds, single_feature, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_MeanShiftTrack_birds, multi_feature, true, false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_MeanShiftTrack_birds, single_feature, false, false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_MeanShiftTrack_birds, thesis_multi_feature, true, true)
+    ->Unit(benchmark::kMicrosecond);
 
 // The whole frame's feature bins against the lazy tiles one box needs (the birds target's size).
 void BM_FeatureImage_whole(benchmark::State& state) {

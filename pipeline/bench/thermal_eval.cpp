@@ -31,18 +31,21 @@ struct Candidate {
 
 std::vector<Candidate> Candidates() {
   std::vector<Candidate> c;
-  for (bool edges : {true, false}) {
-    c.push_back({std::string("pptrack mean shift, ") + (edges ? "multi-feature" : "single-feature"),
-                 [edges](const cv::Mat& g, const ImageBox& b) {
-                   MeanShiftConfig cfg;
-                   cfg.edge_feature = edges;
-                   auto t = std::make_shared<MeanShiftTracker>(cfg);
-                   std::string e;
-                   t->Init(g, b, &e);
-                   return std::function<ImageBox(const cv::Mat&)>(
-                       [t](const cv::Mat& f) { return t->Track(f).box; });
-                 }});
-  }
+  // pptrack's tracker (bands, side starts) and the thesis's (one histogram, one start).
+  for (bool thesis : {false, true})
+    for (bool edges : {true, false}) {
+      c.push_back({std::string(thesis ? "pptrack thesis mean shift, " : "pptrack mean shift, ") +
+                       (edges ? "multi-feature" : "single-feature"),
+                   [edges, thesis](const cv::Mat& g, const ImageBox& b) {
+                     MeanShiftConfig cfg = thesis ? MeanShiftConfig::Thesis() : MeanShiftConfig{};
+                     cfg.edge_feature = edges;
+                     auto t = std::make_shared<MeanShiftTracker>(cfg);
+                     std::string e;
+                     t->Init(g, b, &e);
+                     return std::function<ImageBox(const cv::Mat&)>(
+                         [t](const cv::Mat& f) { return t->Track(f).box; });
+                   }});
+    }
   for (auto method :
        {OpenCvHistogramTracker::Method::kMeanShift, OpenCvHistogramTracker::Method::kCamShift})
     for (bool edges : {true, false}) {

@@ -27,7 +27,7 @@ void PrintRows(const std::string& seq, const std::vector<ThermalTrackerFigures>&
     char ratio[32] = "1";
     if (c > 0)
       std::snprintf(ratio, sizeof(ratio), "%.2f", rows[c].ms_per_frame / rows[0].ms_per_frame);
-    std::printf("%-14s %-38s %9.2f %8.3f %11d %9.3f %8s\n", seq.c_str(), rows[c].name.c_str(),
+    std::printf("%-14s %-42s %9.2f %8.3f %11d %9.3f %8s\n", seq.c_str(), rows[c].name.c_str(),
                 rows[c].mae_px, rows[c].success, rows[c].far_frames, rows[c].ms_per_frame, ratio);
   }
 }
@@ -54,7 +54,7 @@ int RunThermalBench(const ThermalBenchArgs& a) {
       "bench thermal: S1-S3 at 320x240, %d frames, seeds 1-%d, %zu real sequences; %d timing "
       "repeats; one core\n",
       a.frames, a.seeds, a.sequences.size(), a.repeats);
-  std::printf("%-14s %-38s %9s %8s %11s %9s %8s\n", "seq", "tracker", "MAE [px]", "success",
+  std::printf("%-14s %-42s %9s %8s %11s %9s %8s\n", "seq", "tracker", "MAE [px]", "success",
               "frames >30", "ms/frame", "vs ours");
   for (ThermalCondition cond :
        {ThermalCondition::kS1, ThermalCondition::kS2, ThermalCondition::kS3}) {

@@ -29,7 +29,7 @@ namespace {
 
 struct ThermalArgs {
   std::string seq, out = "out/thermal", init, range, condition;
-  bool single_feature = false;
+  bool single_feature = false, thesis = false;
   MeanShiftConfig tracker;
   std::uint64_t seed = 1;
   int frames = 120;
@@ -39,6 +39,16 @@ struct ThermalArgs {
   std::string detector = "both", cascade;
   WarmRegionConfig warm;
 };
+
+// The tracker's settings: --thesis keeps the feature options and takes the thesis's model.
+MeanShiftConfig TrackerConfig(const ThermalArgs& a) {
+  if (!a.thesis) return a.tracker;
+  MeanShiftConfig c = MeanShiftConfig::Thesis();
+  c.grey_bits = a.tracker.grey_bits;
+  c.edge_threshold = a.tracker.edge_threshold;
+  c.lost_distance = a.tracker.lost_distance;
+  return c;
+}
 
 // The user's settings: the grey range and the first box (empty when not given). False + *error
 // for a bad value (a usage error, exit 2).
@@ -60,7 +70,7 @@ bool ParseSettings(const ThermalArgs& a, GreyScaling* scaling, std::optional<Ima
     }
     *init = ImageBox{(*v)[0], (*v)[1], (*v)[2], (*v)[3]};
   }
-  return a.tracker.IsValid(error);
+  return TrackerConfig(a).IsValid(error);
 }
 
 int RunSynth(const ThermalArgs& a) {
@@ -93,7 +103,7 @@ int RunTrack(const ThermalArgs& a) {
     return 2;
   }
   ThermalPluginConfig pc;
-  pc.tracker = a.tracker;
+  pc.tracker = TrackerConfig(a);
   pc.tracker.edge_feature = !a.single_feature;
   PoseModel poses;
   if (a.lock_on == "pose") {
@@ -204,7 +214,7 @@ int RunEval(const ThermalArgs& a) {
   if (seq && !seq->truth().empty() && seq->truth()[0].empty())
     error = a.seq + ": the target is not visible in the first frame (a NaN row), where the " +
             "trackers start from its box";
-  MeanShiftConfig m = a.tracker, s = a.tracker;
+  MeanShiftConfig m = TrackerConfig(a), s = m;
   m.edge_feature = true, s.edge_feature = false;
   std::vector<TrackerRun> runs;
   if (!seq || seq->truth().empty() || seq->truth()[0].empty() ||
@@ -322,6 +332,10 @@ void AddThermalCommand(CLI::App* app, int* exit_code) {
         ->capture_default_str();
     cmd->add_option("--lost-distance", c.lost_distance, "d(y) above this: lost")
         ->capture_default_str();
+    cmd->add_option("--parts", c.parts, "horizontal bands of the target, each with a histogram")
+        ->capture_default_str();
+    cmd->add_flag("--thesis", args->thesis,
+                  "the thesis's tracker: one histogram, one start, every pixel");
     cmd->add_option("--range", args->range,
                     "16-bit frames: raw low,high mapped to 0-255 "
                     "(default: the first frame's min, max)");
