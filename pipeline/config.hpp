@@ -19,10 +19,14 @@ struct PipelineConfig {
   VoxelGridConfig voxel;                         ///< voxel grid + range crop
   GroundConfig ground;                           ///< automatic ground, refit, removal
   std::optional<Eigen::Vector4f> ground_coeffs;  ///< user's plane (any sign); unset = automatic
-  ClusterConfig cluster;                         ///< Euclidean clustering
-  SubclusterConfig person;                       ///< head sub-clustering and person limits
-  bool use_hog = true;                           ///< HOG confirmation (needs colour)
-  HogConfig hog;                                 ///< classifier and its search
+  /// "Up" in the camera frame for the automatic ground's tilt prior (gravity from an IMU, a
+  /// mount's known pitch). Unset: the world's z seen from the first frame's pose when it has
+  /// one (tf, a poses file, the simulator), else ground.camera_up (the camera's −y).
+  std::optional<Eigen::Vector3f> camera_up;
+  ClusterConfig cluster;    ///< Euclidean clustering
+  SubclusterConfig person;  ///< head sub-clustering and person limits
+  bool use_hog = true;      ///< HOG confirmation (needs colour)
+  HogConfig hog;            ///< classifier and its search
   /// Candidates scoring at or below this are rejected; NaN = the classifier's Eq. (18) minimum.
   double min_confidence = std::numeric_limits<double>::quiet_NaN();
 

@@ -99,16 +99,23 @@ bool AsPartialPerson(const Cloud& cloud, const GroundPlane& ground, const Subclu
   return true;
 }
 
+// Where the ground search's up came from.
+enum class UpSource { kCameraAxis, kPose, kGiven };
+
 /// What the automatic search tried, and what to give instead. The plane it would take with any
 /// tilt is named: a camera pitched steeply down sees its floor tilted that much (as a camera
-/// pitched up sees a wall ahead), which only the user can tell apart.
-std::string NoGroundError(const Cloud& cloud, const GroundConfig& config) {
-  char text[400];
+/// pitched up sees a wall ahead), which only the user (or a pose, an IMU) can tell apart.
+std::string NoGroundError(const Cloud& cloud, const GroundConfig& config, UpSource up) {
+  const char* up_name = up == UpSource::kGiven  ? "the given up (--camera-up)"
+                        : up == UpSource::kPose ? "the pose's up (world z)"
+                                                : "the camera's up axis (-y)";
+  char text[500];
   std::snprintf(text, sizeof text,
-                "no ground plane found: no plane within %g deg of the camera's up axis has %d "
+                "no ground plane found: no plane within %g deg of %s has %d "
                 "inliers (%g m band) and nothing under it, in %d-%d RANSAC hypotheses",
-                double(config.max_tilt_deg), config.min_inliers, double(config.inlier_band_m),
-                config.ransac_iterations, config.MaxRansacIterations());
+                double(config.max_tilt_deg), up_name, config.min_inliers,
+                double(config.inlier_band_m), config.ransac_iterations,
+                config.MaxRansacIterations());
   std::string error = text;
   GroundConfig any_tilt = config;
   any_tilt.max_tilt_deg = 89.0f;
@@ -126,6 +133,10 @@ std::string NoGroundError(const Cloud& cloud, const GroundConfig& config) {
         double(tilt), double(wide.plane.coeffs[3]), double(std::ceil(tilt + 10.0f)));
     error += text;
   }
+  if (up == UpSource::kCameraAxis)
+    error +=
+        "; a pitched camera: give --camera-up x,y,z (up in the camera frame, y down: "
+        "0,-0.71,-0.71 for 45 deg down) or a pose";
   return error + "; or give the plane with --ground a,b,c,d";
 }
 
@@ -160,7 +171,7 @@ DetectionResult PeopleDetector::Detect(const Frame& frame) {
   DetectionResult r;
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<int> above;
-  r.ok = Filter(frame, &r) && RemoveGround(&r, &above);
+  r.ok = Filter(frame, &r) && RemoveGround(frame, &r, &above);
   if (r.ok) {
     const std::vector<std::vector<int>> clusters = Cluster(above, &r);
     Confirm(frame, clusters, Subcluster(frame, clusters, &r), &r);
@@ -200,13 +211,23 @@ bool PeopleDetector::Filter(const Frame& frame, DetectionResult* r) {
 }
 
 // The ground plane (estimated once, then carried and refit), and the points above it.
-bool PeopleDetector::RemoveGround(DetectionResult* r, std::vector<int>* above) {
+bool PeopleDetector::RemoveGround(const Frame& frame, DetectionResult* r, std::vector<int>* above) {
   const ScopedTimer timer(&r->times.ground_ms);
   const Cloud& cloud = *r->filtered;
   if (!ground_) {
-    const GroundEstimate est = EstimateGroundRansac(cloud, config_.ground);
+    // The tilt prior's up: the user's, else the world's z (the tracking's up) as the frame's
+    // pose sees it, so a camera with a pose finds its floor at any pitch.
+    GroundConfig search = config_.ground;
+    UpSource up = UpSource::kCameraAxis;
+    if (config_.camera_up) {
+      search.camera_up = config_.camera_up->normalized(), up = UpSource::kGiven;
+    } else if (frame.T_world_camera) {
+      search.camera_up = frame.T_world_camera->linear().transpose() * Eigen::Vector3f::UnitZ();
+      up = UpSource::kPose;
+    }
+    const GroundEstimate est = EstimateGroundRansac(cloud, search);
     if (!est.found) {
-      r->error = NoGroundError(cloud, config_.ground);
+      r->error = NoGroundError(cloud, search, up);
       return false;
     }
     ground_ = anchor_ = est.plane;

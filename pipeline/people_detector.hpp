@@ -51,7 +51,7 @@ class PeopleDetector {
  private:
   // The stages of Detect, each timed into r->times by a ScopedTimer; false: r->error is set.
   bool Filter(const Frame& frame, DetectionResult* r);
-  bool RemoveGround(DetectionResult* r, std::vector<int>* above);
+  bool RemoveGround(const Frame& frame, DetectionResult* r, std::vector<int>* above);
   std::vector<std::vector<int>> Cluster(const std::vector<int>& above, DetectionResult* r);
   /// @brief The sub-clusters tall enough to be whole people (the low ones cut by the image's top
   /// edge go to r->partial).

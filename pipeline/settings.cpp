@@ -224,6 +224,24 @@ std::vector<SettingField> MakeFields() {
         s.tracking.detection.ground_coeffs = Eigen::Vector4f((*g)[0], (*g)[1], (*g)[2], (*g)[3]);
         return true;
       }));
+  v.push_back(Text(
+      "ground", "camera-up",
+      "up in the camera frame (x right, y down, z ahead) for the automatic plane's tilt prior, "
+      "e.g. gravity from an IMU; default: the pose's world z when frames have one, else -y",
+      [](const Settings& s) {
+        const auto& u = s.tracking.detection.camera_up;
+        if (!u) return std::string();
+        return Format((*u)[0]) + "," + Format((*u)[1]) + "," + Format((*u)[2]);
+      },
+      [](Settings& s, const std::string& text, std::string* error) {
+        const auto u = ParseNumberList(text, 3);
+        if (!u) {
+          *error = "--camera-up: expected three comma-separated numbers x,y,z, got '" + text + "'";
+          return false;
+        }
+        s.tracking.detection.camera_up = Eigen::Vector3f((*u)[0], (*u)[1], (*u)[2]);
+        return true;
+      }));
   v.push_back(Value(
       "ground", "ground-band", "points this close to the plane are ground [m] (default 2 x voxel)",
       [det](Settings & s) -> auto& { return det(s).given.ground_band_m; }));
@@ -384,9 +402,7 @@ std::vector<SettingField> MakeFields() {
       "hog", "hog-stride",
       "window step in the search region [px of the 64 x 128 window; a multiple of 8 with the "
       "pptrack classifier]",
-      [det](Settings & s) -> auto& {
-        return det(s).hog.stride_px;
-      }));
+      [det](Settings & s) -> auto& { return det(s).hog.stride_px; }));
   // tracker
   auto tr = [](Settings& s) -> TrackerConfig& { return s.tracking.tracker; };
   v.push_back(Text(

@@ -281,6 +281,29 @@ std::string FileText(const std::string& path) {
   return all.str();
 }
 
+TEST_F(CliTest, BadCameraUpIsRejectedAndALevelOneChangesNothing) {
+  for (const char* u : {"1,2", "a,b,c", "0,0,0", "1,2,3,4"}) {
+    const RunResult r = Pptrack("detect " + Scene() + " --camera-up " + u);
+    EXPECT_EQ(r.code, 2) << u << ": " << r.out;
+    EXPECT_NE(r.out.find("camera"), std::string::npos) << r.out;
+  }
+  // The built-in scene's camera is level: its own -y as up gives the same plane and people.
+  const RunResult plain = Pptrack("detect " + Scene() + " --json " + Path("plain.jsonl"));
+  const RunResult given =
+      Pptrack("detect " + Scene() + " --camera-up 0,-2,0 --json " + Path("given.jsonl"));
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  ASSERT_EQ(given.code, 0) << given.out;
+  const auto first = [](const std::string& text) {
+    return nlohmann::json::parse(text.substr(0, text.find('\n')), nullptr, false);
+  };
+  const auto a = first(FileText(Path("plain.jsonl"))), b = first(FileText(Path("given.jsonl")));
+  ASSERT_FALSE(a.is_discarded());
+  ASSERT_FALSE(b.is_discarded());
+  EXPECT_EQ(a["ground"], b["ground"]);
+  EXPECT_EQ(a["people"].size(), b["people"].size());
+  EXPECT_FALSE(a["people"].empty());
+}
+
 // Every command that writes files ends on SIGHUP as on SIGINT / SIGTERM: a stop after the item
 // in hand, its files whole, exit 128 + the signal. Also when the input hangs (a stalled read,
 // with or without --stall-timeout): the stop does not wait for it.

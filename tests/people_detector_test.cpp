@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -150,6 +151,40 @@ TEST(PeopleDetector, AFloorBeyondTheTiltPriorIsNamedInTheError) {
   EXPECT_LT(PlaneAngleDeg(again.ground, truth), 1.0f);
 }
 
+// Issue 24: the floor at any pitch when up is known. With the frame's pose (world z up, as tf or
+// a poses file gives it) or a given up (an IMU's), the automatic search finds the floor of a
+// camera pitched 0-80 deg within 1 deg; without either, a camera pitched past the prior fails
+// with an error that names --camera-up.
+TEST(PeopleDetector, APoseOrAGivenUpFindsTheFloorAtAnyPitch) {
+  for (float pitch : {0.0f, 20.0f, 46.0f, 60.0f, 80.0f}) {
+    auto s = DefaultSyntheticScene();
+    s.camera_pitch_deg = pitch;
+    s.camera_height_m = 1.4f;
+    Frame frame = test::RenderFrame(s);
+    GroundPlane truth;
+    ASSERT_TRUE(GroundPlane::FromCoefficients(test::TrueFloor(s), &truth));
+    PipelineConfig cfg;
+    cfg.use_hog = false;
+    const DetectionResult blind = Make(cfg)->Detect(frame);
+    if (pitch >= 46.0f) {
+      EXPECT_FALSE(blind.ok) << pitch;
+      EXPECT_NE(blind.error.find("give --camera-up"), std::string::npos) << blind.error;
+    }
+    PipelineConfig given = cfg;
+    given.camera_up = truth.Normal() + Eigen::Vector3f(0.05f, 0.0f, 0.0f);  // an IMU, 3 deg off
+    const DetectionResult with_up = Make(given)->Detect(frame);
+    ASSERT_TRUE(with_up.ok) << pitch << ": " << with_up.error;
+    EXPECT_LT(PlaneAngleDeg(with_up.ground, truth), 1.0f) << pitch;
+    // A pose whose world z is the floor's normal, turned about it (the robot's heading).
+    frame.T_world_camera = Eigen::Isometry3f(
+        Eigen::AngleAxisf(0.7f, Eigen::Vector3f::UnitZ()) *
+        Eigen::Quaternionf::FromTwoVectors(truth.Normal(), Eigen::Vector3f::UnitZ()));
+    const DetectionResult with_pose = Make(cfg)->Detect(frame);
+    ASSERT_TRUE(with_pose.ok) << pitch << ": " << with_pose.error;
+    EXPECT_LT(PlaneAngleDeg(with_pose.ground, truth), 1.0f) << pitch;
+  }
+}
+
 TEST(PeopleDetector, GroundIsCarriedFromFrameToFrame) {
   auto s = DefaultSyntheticScene();
   PipelineConfig cfg;
@@ -272,6 +307,61 @@ TEST(PeopleDetector, RealLivingRoomHasOneWomanAndNoFalsePeople) {
   ASSERT_FALSE(heights.empty());
   std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
   EXPECT_NEAR(heights[heights.size() / 2], 1.52f, 0.10f);
+}
+
+// The same on real frames: each of uc3m's 22 frames turned as if its camera were pitched further
+// down by 30-80 deg (each point rotated about the camera's x axis). Given the up an IMU would
+// report for the turned camera (the level camera's -y, turned: about 8 deg from these floors'
+// normals), the search finds the frame's own floor, turned, within 3 deg and 5 cm: measured in
+// 77 of 88 (4 of the misses are one frame, 15-46-24-254, whose level plane is itself 0.2 m off
+// the others; 7 are a sofa cushion or a diagonal 3-11 deg off, which RANSAC's 400 draws
+// preferred over a floor seen as a strip). Without it, from 46 deg on it finds none of them
+// and the error names --camera-up.
+TEST(PeopleDetector, RealFramesPitchedDownFindTheirFloorGivenUp) {
+  PPTRACK_REQUIRE_DATA(dir, "rgbd/uc3m-breast");
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".pcd") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(files.size(), 22u);
+  PipelineConfig cfg;
+  cfg.use_hog = false;
+  int tried = 0, found = 0, found_blind = 0;
+  for (const std::string& file : files) {
+    Frame frame;
+    std::string error;
+    ASSERT_TRUE(LoadPcdFrame(file, CameraIntrinsics{}, &frame, &error)) << error;
+    const DetectionResult level = Make(cfg)->Detect(frame);
+    ASSERT_TRUE(level.ok) << level.error;
+    for (float pitch : {30.0f, 46.0f, 60.0f, 80.0f}) {
+      // Pitching the camera down by θ turns the scene up by θ in its frame (y down, z ahead).
+      const Eigen::Matrix3f R =
+          Eigen::AngleAxisf(pitch * float(M_PI) / 180.0f, Eigen::Vector3f::UnitX()).matrix();
+      Frame turned = frame;
+      turned.cloud = pcl::make_shared<Cloud>(*frame.cloud);
+      for (auto& p : *turned.cloud) p.getVector3fMap() = R * p.getVector3fMap();
+      const Eigen::Vector3f normal = R * level.ground.Normal();
+      auto is_floor = [&](const DetectionResult& r) {
+        return r.ok && r.ground.Normal().dot(normal) > std::cos(3.0f * float(M_PI) / 180.0f) &&
+               std::fabs(r.ground.coeffs[3] - level.ground.coeffs[3]) < 0.05f;
+      };
+      PipelineConfig given = cfg;
+      given.camera_up = R * Eigen::Vector3f(0, -1, 0);
+      ++tried;
+      found += is_floor(Make(given)->Detect(turned));
+      if (pitch >= 46.0f) {
+        const DetectionResult blind = Make(cfg)->Detect(turned);
+        found_blind += is_floor(blind);
+        if (!blind.ok) {
+          EXPECT_NE(blind.error.find("give --camera-up"), std::string::npos) << blind.error;
+        }
+      }
+    }
+  }
+  std::printf("uc3m turned 30-80 deg down: the floor found in %d of %d given up, %d of %d blind\n",
+              found, tried, found_blind, tried * 3 / 4);
+  EXPECT_GE(found, tried * 8 / 10);
+  EXPECT_EQ(found_blind, 0);
 }
 
 TEST(PipelineConfig, DerivesFromVoxelAndValidates) {
