@@ -31,8 +31,10 @@ bool MeanShiftConfig::IsValid(std::string* error) const {
   return true;
 }
 
-MeanShiftConfig MeanShiftConfig::Thesis() {
-  MeanShiftConfig c;
+MeanShiftConfig MeanShiftConfig::Thesis() { return MeanShiftConfig{}.WithThesisModel(); }
+
+MeanShiftConfig MeanShiftConfig::WithThesisModel() const {
+  MeanShiftConfig c = *this;
   c.parts = 1;
   c.side_starts.clear();
   c.max_samples = 0;

@@ -51,6 +51,9 @@ struct MeanShiftConfig {
   /// @brief The thesis's tracker (thermal-tracking.txt §3.4): one histogram, one start (at each
   /// of the scales), every pixel.
   static MeanShiftConfig Thesis();
+  /// @brief This config with the thesis's model and search (parts, side starts, sampling), its
+  /// features (grey bits, edge bit and threshold) and loss test kept.
+  MeanShiftConfig WithThesisModel() const;
   bool IsValid(std::string* error) const;
 };
 

@@ -40,14 +40,8 @@ struct ThermalArgs {
   WarmRegionConfig warm;
 };
 
-// The tracker's settings: --thesis keeps the feature options and takes the thesis's model.
 MeanShiftConfig TrackerConfig(const ThermalArgs& a) {
-  if (!a.thesis) return a.tracker;
-  MeanShiftConfig c = MeanShiftConfig::Thesis();
-  c.grey_bits = a.tracker.grey_bits;
-  c.edge_threshold = a.tracker.edge_threshold;
-  c.lost_distance = a.tracker.lost_distance;
-  return c;
+  return a.thesis ? a.tracker.WithThesisModel() : a.tracker;
 }
 
 // The user's settings: the grey range and the first box (empty when not given). False + *error
@@ -335,7 +329,7 @@ void AddThermalCommand(CLI::App* app, int* exit_code) {
     cmd->add_option("--parts", c.parts, "horizontal bands of the target, each with a histogram")
         ->capture_default_str();
     cmd->add_flag("--thesis", args->thesis,
-                  "the thesis's tracker: one histogram, one start, every pixel");
+                  "the thesis's tracker: one histogram (--parts 1), one start, every pixel");
     cmd->add_option("--range", args->range,
                     "16-bit frames: raw low,high mapped to 0-255 "
                     "(default: the first frame's min, max)");
