@@ -19,13 +19,25 @@ struct Tracker::Track {
   bool confirmed_now = false;                         // tentative → confirmed this frame
   // The last time it was occluded or lost: last seen at gap_from, seen again at gap_to (−1: never).
   double gap_from = -1, gap_to = -1;
-  int hits = 1, age = 1;  // frames since creation
+  int hits = 1, age = 1;  // confident detections taken; frames since creation
+  // Started on a low-confidence detection: confirmed by weak_birth_hits frames in a row of walking
+  // weak_birth_travel_m from where it started (or by confirm_hits confident ones).
+  bool weak_born = false;
+  int weak_hits = 0;  // low-confidence detections it took while tentative
+  Eigen::Vector2f born_at = Eigen::Vector2f::Zero();
   float height_m = 1.7f, width_m = 0.5f;
   Track(int id_, const TrackerConfig& c) : id(id_), filter(c.filter, c.seed * 7919u + id_) {}
 };
 
 namespace {
 bool Live(TrackState s) { return s == TrackState::kConfirmed || s == TrackState::kOccluded; }
+
+/// A weak detection this close to a confident one is a part of that person.
+bool PartOfAConfidentOne(const std::vector<TrackDetection>& dets, std::size_t j, float within_m) {
+  return std::any_of(dets.begin(), dets.end(), [&](const TrackDetection& d) {
+    return !d.Weak() && (d.position - dets[j].position).norm() < within_m;
+  });
+}
 }  // namespace
 
 const char* ToString(TrackState s) {
@@ -61,6 +73,8 @@ bool TrackerConfig::IsValid(std::string* error) const {
   if (!(merge_distance_m >= 0)) return Violation(error, "tracker merge_distance_m >= 0");
   if (!(weak_separation_m >= 0)) return Violation(error, "tracker weak_separation_m >= 0");
   if (!(reid_speed_mps >= 0)) return Violation(error, "tracker reid_speed_mps >= 0");
+  if (weak_birth_hits < 0) return Violation(error, "tracker weak_birth_hits >= 0");
+  if (!(weak_birth_travel_m >= 0)) return Violation(error, "tracker weak_birth_travel_m >= 0");
   if (!(tentative_cost_penalty >= 0))
     return Violation(error, "tracker tentative_cost_penalty >= 0");
   if (target_id < -1 || target_id == 0)
@@ -133,8 +147,11 @@ Tracker::Costs Tracker::PairCosts(const std::vector<TrackDetection>& dets,
       if (d.Weak()) {
         // Only a person already tracked, within the gate, and (with colour) in its colours; a
         // low-confidence view (rejected by HOG: often a mixed view of people passing each other)
-        // only for a track in view, not for one coming out of an occlusion.
-        if (!Live(tr.state) || (d.low_confidence && tr.state != TrackState::kConfirmed) ||
+        // only for a track in view, not for one coming out of an occlusion. A track started on a
+        // low-confidence view lives on them until it is confirmed.
+        const bool weak_tentative = tr.weak_born && tr.state == TrackState::kTentative;
+        if ((!Live(tr.state) && !weak_tentative) ||
+            (d.low_confidence && tr.state != TrackState::kConfirmed && !weak_tentative) ||
             dm > c.gate_chi2 || (appearance && colour && dist_c > c.recover_max_color_distance))
           continue;
       } else if (appearance && tr.state == TrackState::kLost) {
@@ -175,10 +192,7 @@ std::vector<int> Tracker::Assign(const std::vector<TrackDetection>& dets,
     if (assigned[i] < 0) rows.push_back(i);
   for (std::size_t j = 0; j < dets.size(); ++j) {
     if (!dets[j].Weak()) continue;
-    const bool part_of_another = std::any_of(dets.begin(), dets.end(), [&](const auto& d) {
-      return !d.Weak() && (d.position - dets[j].position).norm() < config_.weak_separation_m;
-    });
-    if (!part_of_another) cols.push_back(j);
+    if (!PartOfAConfidentOne(dets, j, config_.weak_separation_m)) cols.push_back(j);
   }
   if (rows.empty() || cols.empty()) return assigned;
   std::vector<std::vector<double>> second(rows.size(), std::vector<double>(cols.size()));
@@ -217,10 +231,18 @@ void Tracker::Apply(double t, const std::vector<TrackDetection>& dets, const Cos
       tr.seen_at = d.position;
       tr.height_m = d.height_m;
       tr.width_m = d.width_m;
-      ++tr.hits;
-      tr.confirmed_now = tr.state == TrackState::kTentative && tr.hits >= c.confirm_hits;
-      if (tr.state != TrackState::kTentative || tr.hits >= c.confirm_hits)
-        tr.state = TrackState::kConfirmed;
+      if (d.Weak() && tr.state == TrackState::kTentative) {
+        ++tr.weak_hits;
+      } else {
+        ++tr.hits;
+      }
+      // Something HOG keeps rejecting is a person when it walks: a coat stand, a door frame or a
+      // plant of a person's size stands still in the world.
+      const bool walked = tr.weak_born && tr.weak_hits + tr.hits >= c.weak_birth_hits &&
+                          (tr.seen_at - tr.born_at).norm() >= c.weak_birth_travel_m;
+      const bool confirm = tr.hits >= c.confirm_hits || walked;
+      tr.confirmed_now = tr.state == TrackState::kTentative && confirm;
+      if (tr.state != TrackState::kTentative || confirm) tr.state = TrackState::kConfirmed;
     } else if (tr.state != TrackState::kTentative) {
       Missed(t, occluded, in_view, &tr);
     }
@@ -272,10 +294,11 @@ std::vector<char> Tracker::Merge(const std::vector<TrackDetection>& dets, Tracke
     out->tracks[i].id = old.id;
     merged[k] = 1;
   };
-  // Re-identification: a track confirmed this frame, born after an occluded or lost track was
-  // last seen, within the distance a hidden person can walk since, and in that track's colours, is
-  // that person come out (the prediction coasting on while the person turned behind the
-  // occluder): the old track takes it over, the nearest in colour if several could.
+  // Re-identification: a track confirmed this frame, born after an occluded, lost or coasting
+  // track was last seen, within the distance a person walks in the time since, and in that track's
+  // colours, is that person come out (the prediction coasting on while the person turned behind
+  // the occluder, or turned out of its gate in view): the old track takes it over, the nearest in
+  // colour if several could. Coasting: confirmed, and it took no detection this frame.
   for (std::size_t k = 0; k < tracks_.size() && c.use_appearance; ++k) {
     Track& back = *tracks_[k];
     if (!back.confirmed_now || back.model.mass <= 0) continue;
@@ -283,12 +306,15 @@ std::vector<char> Tracker::Merge(const std::vector<TrackDetection>& dets, Tracke
     float best_distance = c.recover_max_color_distance;
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
       const Track& old = *tracks_[i];
+      const bool coasting = old.state == TrackState::kConfirmed && out->tracks[i].detection < 0;
       if (i == k || merged[i] ||
-          (old.state != TrackState::kOccluded &&
+          (old.state != TrackState::kOccluded && !coasting &&
            (old.state != TrackState::kLost || old.id == target_)))
         continue;
       const double hidden = back.born - old.last_seen;
-      const float reach = c.reid_speed_mps * float(std::max(0.0, hidden)) + c.merge_distance_m;
+      // seen_at is where the new track is now, so the walk is from the old one's last view to now.
+      const double walked_s = back.last_seen - old.last_seen;
+      const float reach = c.reid_speed_mps * float(walked_s) + c.merge_distance_m;
       if (hidden <= 0 || old.model.mass <= 0 || (back.seen_at - old.seen_at).norm() > reach)
         continue;
       // Both the new track's young model and the view it took now: either may be mixed with
@@ -345,7 +371,8 @@ std::vector<char> Tracker::Merge(const std::vector<TrackDetection>& dets, Tracke
 
 void Tracker::Prune(double t, const std::vector<int>& assigned, const std::vector<char>& merged,
                     TrackerFrame* out) {
-  // Deletion: tentative tracks that miss within their window, others unseen for too long.
+  // Deletion: tentative tracks that can no longer reach confirm_hits within confirm_window (a
+  // missed frame is allowed while they still can), others unseen for too long.
   const TrackerConfig& c = config_;
   std::vector<std::unique_ptr<Track>> kept;
   std::vector<TrackReport> kept_reports;
@@ -353,7 +380,9 @@ void Tracker::Prune(double t, const std::vector<int>& assigned, const std::vecto
     Track& tr = *tracks_[i];
     const double unseen = t - tr.last_seen;
     const bool drop =
-        (tr.state == TrackState::kTentative && (assigned[i] < 0 || tr.age > c.confirm_window)) ||
+        (tr.state == TrackState::kTentative &&
+         (tr.weak_born ? assigned[i] < 0  // a weak candidate holds only while seen in every frame
+                       : tr.hits + (c.confirm_window - tr.age) < c.confirm_hits)) ||
         (tr.id != target_ && unseen > c.delete_after_s) ||
         (tr.id == target_ && unseen > c.target_forget_s);
     if (drop || merged[i]) continue;
@@ -366,18 +395,26 @@ void Tracker::Prune(double t, const std::vector<int>& assigned, const std::vecto
 
 void Tracker::Birth(double t, const std::vector<TrackDetection>& dets,
                     const std::vector<char>& taken, TrackerFrame* out) {
-  // New tentative tracks for the detections nobody took.
+  // New tentative tracks for the detections nobody took; a low-confidence one (not a partial
+  // view, nor a fragment of a confident detection) only with weak_birth_hits set.
   const TrackerConfig& c = config_;
   for (std::size_t j = 0; j < dets.size(); ++j) {
-    if (taken[j] || dets[j].Weak()) continue;
+    if (taken[j]) continue;
+    const bool weak_birth = dets[j].Weak();
+    if (weak_birth && (c.weak_birth_hits <= 0 || dets[j].partial ||
+                       PartOfAConfidentOne(dets, j, c.weak_separation_m)))
+      continue;
     auto tr = std::make_unique<Track>(next_id_++, c);
+    tr->weak_born = weak_birth;
+    tr->born_at = dets[j].position;
+    if (weak_birth) tr->hits = 0, tr->weak_hits = 1;
     tr->filter.Init(dets[j].position, ObservationNoise(c.voxel_m, dets[j].range_m, c.body_sigma_m));
     tr->model = dets[j].color;
     tr->last_seen = tr->born = t;
     tr->seen_at = dets[j].position;
     tr->height_m = dets[j].height_m;
     tr->width_m = dets[j].width_m;
-    if (c.confirm_hits <= 1) tr->state = TrackState::kConfirmed;
+    if (c.confirm_hits <= 1 && !weak_birth) tr->state = TrackState::kConfirmed;
     TrackReport r;
     r.id = tr->id;
     r.state = tr->state;

@@ -25,7 +25,8 @@ struct TrackDetection {
   bool low_confidence = false;
   /// Partial and low-confidence detections are weak: they are matched in a second stage, to the
   /// live tracks that no other detection took, within the gate and (with colour) in the track's
-  /// colours; they never start, confirm or recover a track, and never adapt a colour model.
+  /// colours; they never recover a track, and never adapt a colour model. A low-confidence one
+  /// may start a tentative track, which it confirms only by walking (weak_birth_hits).
   bool Weak() const { return partial || low_confidence; }
 };
 
@@ -59,6 +60,13 @@ struct TrackerConfig {
   /// merge_distance_m) of where an occluded or lost track was last seen, since then, in its
   /// colours, is that person out again and takes the old track's id [m/s].
   float reid_speed_mps = 2.0f;
+  /// A low-confidence detection nobody took starts a tentative track, confirmed when it has taken
+  /// a detection in this many frames in a row and walked weak_birth_travel_m from where it
+  /// started: a person the HOG stage keeps rejecting (far, side-on, unusual clothes) who walks.
+  /// 0: low-confidence detections start nothing (ByteTrack's rule).
+  int weak_birth_hits = 10;
+  /// Static clutter of a person's size stays put; odometry drifts by centimetres in a second [m].
+  float weak_birth_travel_m = 0.25f;
   /// Added to a tentative track's Eq. (20) cost in the assignment, so that confirmed tracks are
   /// served first: larger than any gated cost.
   double tentative_cost_penalty = 100.0;

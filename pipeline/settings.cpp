@@ -465,6 +465,15 @@ std::vector<SettingField> MakeFields() {
       "can be that person back [m/s]",
       [tr](Settings & s) -> auto& { return tr(s).reid_speed_mps; }));
   v.push_back(Value(
+      "tracker", "weak-birth-hits",
+      "a candidate HOG rejected starts a track, confirmed after this many frames in a row in "
+      "which it walks --weak-birth-travel; 0: rejected candidates start nothing",
+      [tr](Settings & s) -> auto& { return tr(s).weak_birth_hits; }));
+  v.push_back(Value(
+      "tracker", "weak-birth-travel",
+      "... this far from where it started (static clutter of a person's size stays put) [m]",
+      [tr](Settings & s) -> auto& { return tr(s).weak_birth_travel_m; }));
+  v.push_back(Value(
       "tracker", "occluded-for-at-most",
       "occluded and unseen this long: lost (its prediction has drifted) [s]",
       [tr](Settings & s) -> auto& { return tr(s).occluded_max_s; }));

@@ -35,6 +35,7 @@ pptrack_test(dalal_triggs_hog_test pptrack_io pptrack_people opencv_core opencv_
   opencv_imgcodecs opencv_objdetect)
 pptrack_test(pcd_source_test pptrack_io pptrack_sim ${PCL_IO_LIBRARIES})
 pptrack_test(people_detector_test pptrack_io pptrack_sim pptrack_pcl_reference)
+pptrack_test(people_tracking_test pptrack_io pptrack_sim)
 pptrack_test(simulator_test pptrack_sim pptrack_io)
 pptrack_test(tracking_test pptrack_people opencv_core opencv_imgproc)
 pptrack_test(mot_eval_test pptrack_report)

@@ -364,34 +364,84 @@ TEST(Tracker, OccludedTracksCoastWithoutColour) {
 TEST(Tracker, ADuplicateStartedOnASharpTurnIsMergedIntoTheTarget) {
   // A person walking 0.7 m/s along x turns 90° at t = 2 s into a 1.5 m/s sprint along y: the
   // target's constant-velocity prediction misses the turn and a second track starts on them.
-  Tracker tracker(TrackerConfig{});
-  std::mt19937 rng(4);
-  std::normal_distribution<float> n(0.0f, 0.03f);
-  int target = -1;
-  std::size_t most_live = 0;
-  for (int k = 0; k < 150; ++k) {
-    const float t = k / 30.0f;
-    TrackDetection me;
-    me.position = t < 2.0f ? Eigen::Vector2f(3.0f + 0.7f * t, 0.0f)
-                           : Eigen::Vector2f(4.4f, 1.5f * (t - 2.0f));
-    const Eigen::Vector2f truth = me.position;
-    me.position += Eigen::Vector2f(n(rng), n(rng));
-    me.color = Solid(220, 30, 30);
-    me.rho_hog = 0.7;
-    const TrackerFrame f = tracker.Update(t, {me}, kNever, kAlways);
-    if (k == 20) target = f.target_id;
-    std::vector<int> live;
-    for (const auto& r : f.tracks)
-      if (r.state == TrackState::kConfirmed || r.state == TrackState::kOccluded)
-        live.push_back(r.id);
-    most_live = std::max(most_live, live.size());
-    if (k >= 90) {  // 1 s after the turn: one track, the target's, on the person
-      ASSERT_EQ(live, std::vector<int>{target}) << "frame " << k;
-      EXPECT_LT((f.tracks[0].x.head<2>() - truth).norm(), 0.3f) << "frame " << k;
+  // The target, coasting, takes that track over when it is confirmed (re-identification of a
+  // coasting track); until 2026-12 both were live for a while, and the merge below did it.
+  const auto run = [](std::size_t* most_live, bool* second) {
+    Tracker tracker(TrackerConfig{});
+    std::mt19937 rng(4);
+    std::normal_distribution<float> n(0.0f, 0.03f);
+    int target = -1;
+    *most_live = 0, *second = false;
+    for (int k = 0; k < 150; ++k) {
+      const float t = k / 30.0f;
+      TrackDetection me;
+      me.position = t < 2.0f ? Eigen::Vector2f(3.0f + 0.7f * t, 0.0f)
+                             : Eigen::Vector2f(4.4f, 1.5f * (t - 2.0f));
+      const Eigen::Vector2f truth = me.position;
+      me.position += Eigen::Vector2f(n(rng), n(rng));
+      me.color = Solid(220, 30, 30);
+      me.rho_hog = 0.7;
+      const TrackerFrame f = tracker.Update(t, {me}, kNever, kAlways);
+      if (k == 20) target = f.target_id;
+      std::vector<int> live;
+      for (const auto& r : f.tracks) {
+        if (r.state == TrackState::kConfirmed || r.state == TrackState::kOccluded)
+          live.push_back(r.id);
+        *second |= k > 20 && r.id != target;
+      }
+      *most_live = std::max(*most_live, live.size());
+      if (k >= 90) {  // 1 s after the turn: one track, the target's, on the person
+        ASSERT_EQ(live, std::vector<int>{target}) << "frame " << k;
+        EXPECT_LT((f.tracks[0].x.head<2>() - truth).norm(), 0.3f) << "frame " << k;
+      }
     }
-  }
-  ASSERT_GT(target, 0);
-  EXPECT_EQ(most_live, 2u) << "the turn did start a second track (the case under test)";
+    ASSERT_GT(target, 0);
+  };
+  std::size_t most_live = 0;
+  bool second = false;
+  run(&most_live, &second);
+  EXPECT_TRUE(second) << "the turn did start a second track (the case under test)";
+  EXPECT_EQ(most_live, 1u) << "taken over as it was confirmed";
+}
+
+TEST(Tracker, TwoTracksBornOnOnePersonSplitInTwoAreMerged) {
+  // For the first 0.5 s one person is seen as two detections 0.3 m apart (a cluster split at the
+  // arm); then as one, between them. Both halves' tracks are confirmed in frame 2: two live tracks
+  // of one colour within merge_distance are one person, and the older (the target) keeps it. Born
+  // together, neither is the other come back, so re-identification leaves them alone.
+  const auto run = [](float merge_distance_m, int* most_confirmed, int* live_at_end) {
+    TrackerConfig c;
+    c.merge_distance_m = merge_distance_m;
+    Tracker tracker(c);
+    TrackerFrame f;
+    *most_confirmed = 0;
+    for (int k = 0; k < 30; ++k) {
+      const float t = k / 30.0f;
+      const Eigen::Vector2f at(3.0f + 0.5f * t, 0.0f);
+      std::vector<TrackDetection> d;
+      if (t < 0.5f) {
+        d = {Seen(at + Eigen::Vector2f(0, 0.15f), Solid(220, 30, 30)),
+             Seen(at - Eigen::Vector2f(0, 0.15f), Solid(220, 30, 30))};
+      } else {
+        d = {Seen(at, Solid(220, 30, 30))};
+      }
+      f = tracker.Update(t, d, kNever, kAlways);
+      int confirmed = 0;
+      for (const auto& r : f.tracks) confirmed += r.state == TrackState::kConfirmed;
+      *most_confirmed = std::max(*most_confirmed, confirmed);
+    }
+    *live_at_end = 0;
+    for (const auto& r : f.tracks)
+      *live_at_end += r.state == TrackState::kConfirmed || r.state == TrackState::kOccluded;
+    EXPECT_EQ(f.target_id, 1);
+  };
+  int most = 0, live = 0;
+  run(TrackerConfig{}.merge_distance_m, &most, &live);
+  EXPECT_EQ(most, 1) << "merged as they were confirmed";
+  EXPECT_EQ(live, 1);
+  run(0.0f, &most, &live);
+  EXPECT_EQ(most, 2) << "without the merge: two people (the case under test)";
+  EXPECT_EQ(live, 2) << "... and the second coasts on";
 }
 
 TEST(Tracker, ALostTargetTakesOverTheTrackItsReturnStarted) {
@@ -527,12 +577,80 @@ TEST(Tracker, LowConfidenceDetectionsAreMatchedSecondToTracksLeftWithoutOne) {
     if (k <= 10) continue;
     EXPECT_EQ(ids.count(0) ? ids.at(0) : -1, a) << "frame " << k << ": A kept by its weak views";
     EXPECT_EQ(ids.count(1) ? ids.at(1) : -1, b) << "frame " << k << ": B takes its confident one";
-    EXPECT_EQ(ids.count(2), 0u) << "frame " << k << ": the chair starts nothing";
     for (const auto& r : f.tracks) {
-      EXPECT_TRUE(r.id == a || r.id == b) << "frame " << k << ": track " << r.id;
-      EXPECT_EQ(r.state, TrackState::kConfirmed) << "frame " << k;
+      if (r.id == a || r.id == b) {
+        EXPECT_EQ(r.state, TrackState::kConfirmed) << "frame " << k;
+      } else {  // the chair: a candidate that never walks, so never a person
+        EXPECT_EQ(r.detection, 2) << "frame " << k << ": track " << r.id;
+        EXPECT_EQ(r.state, TrackState::kTentative) << "frame " << k << ": the chair";
+      }
     }
   }
+}
+
+TEST(Tracker, ATentativeTrackNeedsItsHitsWithinTheWindowNotInARow) {
+  // confirm_hits 3 within confirm_window 5: seen in frames 0, 1, 3 it is confirmed at frame 3
+  // (one frame missed); seen in frames 0, 2, 5 it cannot have 3 by frame 4 and is dropped, and
+  // the view at frame 5 starts a new tentative track.
+  const auto run = [](std::vector<int> seen_in) {
+    Tracker tracker(TrackerConfig{});
+    std::vector<TrackerFrame> out;
+    for (int k = 0; k < 6; ++k) {
+      std::vector<TrackDetection> d;
+      if (std::count(seen_in.begin(), seen_in.end(), k))
+        d.push_back(Seen({3.0f + 0.03f * k, 0.0f}, Solid(220, 30, 30)));
+      out.push_back(tracker.Update(k / 30.0, d, kNever, kAlways));
+    }
+    return out;
+  };
+  const auto a = run({0, 1, 3});
+  ASSERT_EQ(a[2].tracks.size(), 1u);
+  EXPECT_EQ(a[2].tracks[0].state, TrackState::kTentative) << "frame 2, missed, still tentative";
+  ASSERT_EQ(a[3].tracks.size(), 1u);
+  EXPECT_EQ(a[3].tracks[0].state, TrackState::kConfirmed);
+  EXPECT_EQ(a[3].tracks[0].id, a[0].tracks[0].id);
+  const auto b = run({0, 2, 5});
+  ASSERT_EQ(b[2].tracks.size(), 1u);
+  EXPECT_EQ(b[2].tracks[0].state, TrackState::kTentative);
+  EXPECT_TRUE(b[4].tracks.empty()) << "2 hits, and 1 frame left of 5";
+  ASSERT_EQ(b[5].tracks.size(), 1u);
+  EXPECT_EQ(b[5].tracks[0].state, TrackState::kTentative);
+  EXPECT_NE(b[5].tracks[0].id, b[0].tracks[0].id);
+}
+
+TEST(Tracker, ARejectedPersonWhoWalksBecomesATrackAndStaticClutterNever) {
+  // Two candidates HOG rejects in every frame for 3 s: a person walking at 1 m/s and a coat
+  // stand whose cluster jitters by 5 cm. The walker is confirmed once it has been seen in
+  // weak_birth_hits frames in a row and walked 0.25 m; the stand never. Without low-confidence
+  // births (weak_birth_hits 0, ByteTrack's rule) the walker is never a track.
+  const auto run = [](int weak_birth_hits, int* walker_confirmed_at, int* stand_confirmed) {
+    TrackerConfig c;
+    c.weak_birth_hits = weak_birth_hits;
+    Tracker tracker(c);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> jitter(-0.05f, 0.05f);
+    *walker_confirmed_at = -1, *stand_confirmed = 0;
+    for (int k = 0; k < 90; ++k) {
+      const float t = k / 30.0f;
+      std::vector<TrackDetection> d = {
+          Seen({3.0f, -1.0f + 1.0f * t}, Solid(30, 160, 60), 0.0),
+          Seen({4.0f + jitter(rng), 1.5f + jitter(rng)}, Solid(120, 110, 100), 0.0)};
+      for (auto& x : d) x.low_confidence = true;
+      const TrackerFrame f = tracker.Update(t, d, kNever, kAlways);
+      for (const auto& r : f.tracks) {
+        if (r.state != TrackState::kConfirmed) continue;
+        if (r.detection == 0 && *walker_confirmed_at < 0) *walker_confirmed_at = k;
+        if (r.detection == 1) ++*stand_confirmed;
+      }
+    }
+  };
+  int walker = -1, stand = 0;
+  run(TrackerConfig{}.weak_birth_hits, &walker, &stand);
+  EXPECT_EQ(walker, 9) << "10 frames seen, 0.3 m walked";
+  EXPECT_EQ(stand, 0);
+  run(0, &walker, &stand);
+  EXPECT_EQ(walker, -1);
+  EXPECT_EQ(stand, 0);
 }
 
 TEST(Tracker, AnOccludedTrackUnseenTooLongIsLost) {
