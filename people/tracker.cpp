@@ -19,11 +19,12 @@ struct Tracker::Track {
   bool confirmed_now = false;                         // tentative → confirmed this frame
   // The last time it was occluded or lost: last seen at gap_from, seen again at gap_to (−1: never).
   double gap_from = -1, gap_to = -1;
-  int hits = 1, age = 1;  // confident detections taken; frames since creation
-  // Started on a low-confidence detection: confirmed by weak_birth_hits frames in a row of walking
-  // weak_birth_travel_m from where it started (or by confirm_hits confident ones).
+  // Detections taken (while tentative, confident ones only); frames since creation.
+  int hits = 1, age = 1;
+  // Started on a low-confidence detection: dropped at its first miss, so while tentative it has
+  // been seen in all its `age` frames; confirmed at weak_birth_hits of them once it has walked
+  // weak_birth_travel_m from born_at (or by confirm_hits confident ones).
   bool weak_born = false;
-  int weak_hits = 0;  // low-confidence detections it took while tentative
   Eigen::Vector2f born_at = Eigen::Vector2f::Zero();
   float height_m = 1.7f, width_m = 0.5f;
   Track(int id_, const TrackerConfig& c) : id(id_), filter(c.filter, c.seed * 7919u + id_) {}
@@ -231,14 +232,10 @@ void Tracker::Apply(double t, const std::vector<TrackDetection>& dets, const Cos
       tr.seen_at = d.position;
       tr.height_m = d.height_m;
       tr.width_m = d.width_m;
-      if (d.Weak() && tr.state == TrackState::kTentative) {
-        ++tr.weak_hits;
-      } else {
-        ++tr.hits;
-      }
+      if (!d.Weak() || tr.state != TrackState::kTentative) ++tr.hits;
       // Something HOG keeps rejecting is a person when it walks: a coat stand, a door frame or a
       // plant of a person's size stands still in the world.
-      const bool walked = tr.weak_born && tr.weak_hits + tr.hits >= c.weak_birth_hits &&
+      const bool walked = tr.weak_born && tr.age >= c.weak_birth_hits &&
                           (tr.seen_at - tr.born_at).norm() >= c.weak_birth_travel_m;
       const bool confirm = tr.hits >= c.confirm_hits || walked;
       tr.confirmed_now = tr.state == TrackState::kTentative && confirm;
@@ -407,7 +404,7 @@ void Tracker::Birth(double t, const std::vector<TrackDetection>& dets,
     auto tr = std::make_unique<Track>(next_id_++, c);
     tr->weak_born = weak_birth;
     tr->born_at = dets[j].position;
-    if (weak_birth) tr->hits = 0, tr->weak_hits = 1;
+    if (weak_birth) tr->hits = 0;
     tr->filter.Init(dets[j].position, ObservationNoise(c.voxel_m, dets[j].range_m, c.body_sigma_m));
     tr->model = dets[j].color;
     tr->last_seen = tr->born = t;

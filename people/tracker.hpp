@@ -57,8 +57,8 @@ struct TrackerConfig {
   /// sub-clustering split off), not someone else: it is left out [m].
   float weak_separation_m = 0.5f;
   /// A hidden person walks at most this fast: a track confirmed within this reach (plus
-  /// merge_distance_m) of where an occluded or lost track was last seen, since then, in its
-  /// colours, is that person out again and takes the old track's id [m/s].
+  /// merge_distance_m) of where an occluded, lost or coasting track was last seen, since then, in
+  /// its colours, is that person out again and takes the old track's id [m/s].
   float reid_speed_mps = 2.0f;
   /// A low-confidence detection nobody took starts a tentative track, confirmed when it has taken
   /// a detection in this many frames in a row and walked weak_birth_travel_m from where it

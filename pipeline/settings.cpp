@@ -461,8 +461,8 @@ std::vector<SettingField> MakeFields() {
       }));
   v.push_back(Value(
       "tracker", "reid-speed",
-      "a hidden person walks at most this fast: how far from an occluded or lost track a new one "
-      "can be that person back [m/s]",
+      "a person walks at most this fast: how far from an occluded, lost or coasting track a new "
+      "one can be that person back [m/s]",
       [tr](Settings & s) -> auto& { return tr(s).reid_speed_mps; }));
   v.push_back(Value(
       "tracker", "weak-birth-hits",
