@@ -30,20 +30,42 @@ PersonCandidate MakeCandidate(const Cloud& cloud, std::vector<int> indices,
   c.width_m = hi - lo;
 
   // Head centroid: points in the top eighth of the height (Munaro et al. 2012; PCL PersonCluster).
+  // In the same pass, the profile: the extents across the view of 0.1 m slices below the top.
   const float head_floor = top_h - top_h / 8.0f;
   Eigen::Vector3d head = Eigen::Vector3d::Zero();
   int head_n = 0;
+  constexpr int kSlices = 6;
+  float slice_lo[kSlices], slice_hi[kSlices];
+  std::fill_n(slice_lo, kSlices, 1e30f);
+  std::fill_n(slice_hi, kSlices, -1e30f);
+  float lowest = top_h;
   for (int i : c.indices) {
     const Eigen::Vector3f p = cloud[i].getVector3fMap();
-    if (ground.HeightOf(p) >= head_floor) {
+    const float h = ground.HeightOf(p);
+    if (h >= head_floor) {
       head += p.cast<double>();
       ++head_n;
     }
+    lowest = std::min(lowest, h);
+    const int k = int((top_h - h) * 10.0f);
+    if (k >= kSlices) continue;
+    const float s = across.dot(p);
+    slice_lo[k] = std::min(slice_lo[k], s);
+    slice_hi[k] = std::max(slice_hi[k], s);
   }
+  auto extent = [&](int k) { return std::max(0.0f, slice_hi[k] - slice_lo[k]); };
+  c.head_width_m = std::max(extent(0), extent(1));
+  c.shoulder_width_m = std::max({extent(3), extent(4), extent(5)});
+  c.lowest_m = lowest;
   c.head_centroid = head_n ? Eigen::Vector3f((head / head_n).cast<float>()) : c.centroid;
   c.foot = ground.Project(c.head_centroid);
   c.top = c.foot + n * c.height_m;
   return c;
+}
+
+bool HasStandingProfile(const PersonCandidate& p) {
+  return p.lowest_m <= 0.5f && p.shoulder_width_m >= 0.3f &&
+         p.head_width_m <= 0.7f * p.shoulder_width_m;
 }
 
 void ProjectCandidate(const CameraIntrinsics& intrinsics, PersonCandidate* person) {

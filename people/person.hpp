@@ -19,6 +19,9 @@ struct PersonCandidate {
   Eigen::Vector3f top{0, 0, 0};            ///< foot + height along the ground normal [m]
   float height_m = 0;                      ///< highest point above the ground [m]
   float width_m = 0;                       ///< extent across the view, in the ground plane [m]
+  /// Extent across the view of the top 0.2 m (the head) and the widest 0.1 m slice 0.3–0.6 m
+  /// below the top (the shoulders), and the height of the lowest point above the ground [m].
+  float head_width_m = 0, shoulder_width_m = 0, lowest_m = 0;
   Eigen::Vector2f top_px{0, 0}, bottom_px{0, 0}, center_px{0, 0};  ///< projections [px]
   ImageBox box;  ///< top..foot, width = height / 2, around center_px [px]
   double confidence = std::numeric_limits<double>::quiet_NaN();  ///< raw HOG+SVM score
@@ -32,6 +35,12 @@ struct PersonCandidate {
 /// by `ProjectCandidate`.
 PersonCandidate MakeCandidate(const Cloud& cloud, std::vector<int> indices,
                               const GroundPlane& ground);
+
+/// @brief A standing person's profile in depth: seen from the legs (lowest point at most 0.5 m
+/// above the floor) to a head at most 0.7 of the width of shoulders at least 0.3 m wide. The
+/// clutter HOG rejects in real rooms (a lamp, a picture, a door frame's edge) has no such profile;
+/// a person seen head on or from behind has, side-on often not.
+bool HasStandingProfile(const PersonCandidate& person);
 
 /// @brief Fills the candidate's image-space fields from its 3-D top, foot and middle.
 void ProjectCandidate(const CameraIntrinsics& intrinsics, PersonCandidate* person);

@@ -21,11 +21,13 @@ struct Tracker::Track {
   double gap_from = -1, gap_to = -1;
   // Detections taken (while tentative, confident ones only); frames since creation.
   int hits = 1, age = 1;
-  // Started on a low-confidence detection: dropped at its first miss, so while tentative it has
+  // Started on a weak detection: dropped at its first miss, so while tentative it has
   // been seen in all its `age` frames; confirmed at weak_birth_hits of them once it has walked
   // weak_birth_travel_m from born_at (or by confirm_hits confident ones).
   bool weak_born = false;
-  Eigen::Vector2f born_at = Eigen::Vector2f::Zero();
+  Eigen::Vector2f born_at = Eigen::Vector2f::Zero();  ///< where the walk is counted from ...
+  double born_at_t = 0;                               ///< ... since then [s]
+  int profile_run = 0;  ///< weak-born: frames in a row with a standing person's profile, to now
   float height_m = 1.7f, width_m = 0.5f;
   Track(int id_, const TrackerConfig& c) : id(id_), filter(c.filter, c.seed * 7919u + id_) {}
 };
@@ -76,6 +78,7 @@ bool TrackerConfig::IsValid(std::string* error) const {
   if (!(reid_speed_mps >= 0)) return Violation(error, "tracker reid_speed_mps >= 0");
   if (weak_birth_hits < 0) return Violation(error, "tracker weak_birth_hits >= 0");
   if (!(weak_birth_travel_m >= 0)) return Violation(error, "tracker weak_birth_travel_m >= 0");
+  if (!(weak_birth_window_s > 0)) return Violation(error, "tracker weak_birth_window_s > 0");
   if (!(tentative_cost_penalty >= 0))
     return Violation(error, "tracker tentative_cost_penalty >= 0");
   if (target_id < -1 || target_id == 0)
@@ -233,10 +236,19 @@ void Tracker::Apply(double t, const std::vector<TrackDetection>& dets, const Cos
       tr.height_m = d.height_m;
       tr.width_m = d.width_m;
       if (!d.Weak() || tr.state != TrackState::kTentative) ++tr.hits;
+      if (d.Weak())
+        tr.profile_run = d.low_confidence && d.standing_profile ? tr.profile_run + 1 : 0;
       // Something HOG keeps rejecting is a person when it walks: a coat stand, a door frame or a
-      // plant of a person's size stands still in the world.
+      // plant of a person's size stands still in the world. Standing still, it is one when its
+      // depth has had a person's profile in as many frames in a row.
+      // The walk is counted afresh every weak_birth_window_s: odometry's slow drift never adds
+      // up to it.
+      if (tr.weak_born && tr.state == TrackState::kTentative &&
+          t - tr.born_at_t > c.weak_birth_window_s)
+        tr.born_at = d.position, tr.born_at_t = t;
       const bool walked = tr.weak_born && tr.age >= c.weak_birth_hits &&
-                          (tr.seen_at - tr.born_at).norm() >= c.weak_birth_travel_m;
+                          ((tr.seen_at - tr.born_at).norm() >= c.weak_birth_travel_m ||
+                           (c.weak_birth_profile && tr.profile_run >= c.weak_birth_hits));
       const bool confirm = tr.hits >= c.confirm_hits || walked;
       tr.confirmed_now = tr.state == TrackState::kTentative && confirm;
       if (tr.state != TrackState::kTentative || confirm) tr.state = TrackState::kConfirmed;
@@ -392,18 +404,21 @@ void Tracker::Prune(double t, const std::vector<int>& assigned, const std::vecto
 
 void Tracker::Birth(double t, const std::vector<TrackDetection>& dets,
                     const std::vector<char>& taken, TrackerFrame* out) {
-  // New tentative tracks for the detections nobody took; a low-confidence one (not a partial
-  // view, nor a fragment of a confident detection) only with weak_birth_hits set.
+  // New tentative tracks for the detections nobody took; a weak one (low-confidence, or a partial
+  // view with partial_births; not a fragment of a confident detection) only with weak_birth_hits
+  // set.
   const TrackerConfig& c = config_;
   for (std::size_t j = 0; j < dets.size(); ++j) {
     if (taken[j]) continue;
     const bool weak_birth = dets[j].Weak();
-    if (weak_birth && (c.weak_birth_hits <= 0 || dets[j].partial ||
+    if (weak_birth && (c.weak_birth_hits <= 0 || (dets[j].partial && !c.partial_births) ||
                        PartOfAConfidentOne(dets, j, c.weak_separation_m)))
       continue;
     auto tr = std::make_unique<Track>(next_id_++, c);
     tr->weak_born = weak_birth;
     tr->born_at = dets[j].position;
+    tr->born_at_t = t;
+    tr->profile_run = dets[j].low_confidence && dets[j].standing_profile ? 1 : 0;
     if (weak_birth) tr->hits = 0;
     tr->filter.Init(dets[j].position, ObservationNoise(c.voxel_m, dets[j].range_m, c.body_sigma_m));
     tr->model = dets[j].color;

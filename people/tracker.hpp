@@ -23,10 +23,13 @@ struct TrackDetection {
   bool partial = false;
   /// A candidate the HOG stage rejected: ByteTrack's low-confidence detection.
   bool low_confidence = false;
+  /// Its points have a standing person's profile (people/person.hpp HasStandingProfile).
+  bool standing_profile = false;
   /// Partial and low-confidence detections are weak: they are matched in a second stage, to the
   /// live tracks that no other detection took, within the gate and (with colour) in the track's
-  /// colours; they never recover a track, and never adapt a colour model. A low-confidence one
-  /// may start a tentative track, which it confirms only by walking (weak_birth_hits).
+  /// colours; they never recover a track, and never adapt a colour model. One nobody took may
+  /// start a tentative track, confirmed only by walking or, low-confidence, by a standing
+  /// person's profile (weak_birth_hits).
   bool Weak() const { return partial || low_confidence; }
 };
 
@@ -67,6 +70,17 @@ struct TrackerConfig {
   int weak_birth_hits = 10;
   /// Static clutter of a person's size stays put; odometry drifts by centimetres in a second [m].
   float weak_birth_travel_m = 0.25f;
+  /// ... within this time (it is counted afresh after it: a person walks it in a few seconds,
+  /// odometry drifting by 1–2 cm/s never does) [s].
+  double weak_birth_window_s = 3.0;
+  /// ... or, standing still, had a standing person's profile in depth in as many frames in a row
+  /// (TrackDetection::standing_profile): a person HOG rejects who waits. The rejected clutter of
+  /// real rooms (a lamp, a picture, a door frame's edge) has none.
+  bool weak_birth_profile = true;
+  /// A partial view (cut by the image border: someone too near to be seen whole, as one cutting
+  /// in before the robot) nobody took starts such a track too; it is confirmed only by walking,
+  /// as a partial view has no profile to show.
+  bool partial_births = true;
   /// Added to a tentative track's Eq. (20) cost in the assignment, so that confirmed tracks are
   /// served first: larger than any gated cost.
   double tentative_cost_penalty = 100.0;

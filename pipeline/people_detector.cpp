@@ -274,7 +274,8 @@ std::vector<PersonCandidate> PeopleDetector::Subcluster(
   for (auto& p : sub.people) ProjectCandidate(frame.intrinsics, &p);
   // A person nearer than the camera can see whole (at 0.8 m a camera 1 m up sees 0.7–1.3 m of
   // them): a cluster the top edge cuts. HOG cannot confirm such a view, so it is reported apart,
-  // as partial; the tracker lets it update someone already tracked and never start a track.
+  // as partial; the tracker lets it update someone already tracked, and start a track only
+  // on someone who walks.
   // The Euclidean cluster each point belongs to, for the partial views' width test.
   if (config_.person.partial_views) {
     cluster_of_.assign(cloud.size(), -1);

@@ -86,6 +86,7 @@ TrackingResult PeopleTracking::Process(const Frame& frame, const std::vector<Tra
       TrackDetection d;
       d.partial = p.partial;
       d.low_confidence = k >= rejected_from;
+      d.standing_profile = HasStandingProfile(p);
       const Eigen::Vector3f w = out.T_world_camera * p.foot;
       const Eigen::Vector2f ray = w.head<2>() - out.T_world_camera.translation().head<2>();
       d.position = w.head<2>();

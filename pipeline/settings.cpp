@@ -474,6 +474,21 @@ std::vector<SettingField> MakeFields() {
       "... this far from where it started (static clutter of a person's size stays put) [m]",
       [tr](Settings & s) -> auto& { return tr(s).weak_birth_travel_m; }));
   v.push_back(Value(
+      "tracker", "weak-birth-window",
+      "... within this time, counted afresh after it (odometry's slow drift never adds up to it) "
+      "[s]",
+      [tr](Settings & s) -> auto& { return tr(s).weak_birth_window_s; }));
+  v.push_back(Negated(
+      "tracker", "no-weak-birth-profile",
+      "a rejected candidate must walk to become a track, even with a standing person's profile in "
+      "depth (head narrower than shoulders, legs seen) in all those frames",
+      [tr](Settings & s) -> auto& { return tr(s).weak_birth_profile; }));
+  v.push_back(Negated(
+      "tracker", "no-partial-births",
+      "a partial view (cut by the image border) nobody took starts no track; by default it starts "
+      "one that is confirmed as a rejected candidate is, by walking",
+      [tr](Settings & s) -> auto& { return tr(s).partial_births; }));
+  v.push_back(Value(
       "tracker", "occluded-for-at-most",
       "occluded and unseen this long: lost (its prediction has drifted) [s]",
       [tr](Settings & s) -> auto& { return tr(s).occluded_max_s; }));

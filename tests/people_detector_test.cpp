@@ -4,6 +4,7 @@
 #include <pcl/common/io.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -307,6 +308,71 @@ TEST(PeopleDetector, RealLivingRoomHasOneWomanAndNoFalsePeople) {
   ASSERT_FALSE(heights.empty());
   std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
   EXPECT_NEAR(heights[heights.size() / 2], 1.52f, 0.10f);
+}
+
+// A standing person's profile in depth (people/person.hpp): a front surface at 3 m sampled every
+// 3 cm, heights above a floor 1 m below the camera.
+PersonCandidate Figure(const std::vector<std::array<float, 3>>& parts) {  // {half width, from, to}
+  Cloud cloud;
+  for (const auto& [half, from, to] : parts)
+    for (float h = from; h <= to + 1e-4f; h += 0.03f)
+      for (float x = -half; x <= half + 1e-4f; x += 0.03f) {
+        PointT p;
+        p.x = x, p.y = 1.0f - h, p.z = 3.0f;
+        cloud.push_back(p);
+      }
+  std::vector<int> all(cloud.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+  return MakeCandidate(cloud, all, GroundPlane{});
+}
+
+TEST(PersonProfile, AHeadAboveShouldersAndLegsSeenIsStandingAndClutterIsNot) {
+  const std::array<float, 3> legs{0.12f, 0.05f, 0.85f}, torso{0.22f, 0.85f, 1.45f},
+      head{0.09f, 1.45f, 1.72f};
+  const PersonCandidate person = Figure({legs, torso, head});
+  EXPECT_NEAR(person.head_width_m, 0.18f, 0.03f);  // within the sampling step
+  EXPECT_NEAR(person.shoulder_width_m, 0.44f, 0.03f);
+  EXPECT_NEAR(person.lowest_m, 0.05f, 0.01f);
+  EXPECT_TRUE(HasStandingProfile(person));
+  EXPECT_FALSE(HasStandingProfile(Figure({{0.25f, 0.05f, 1.75f}}))) << "a cabinet: no head";
+  EXPECT_FALSE(HasStandingProfile(Figure({{0.25f, 1.4f, 1.6f}, {0.09f, 1.6f, 1.75f}})))
+      << "a lamp on a wall: nothing under it";
+  EXPECT_FALSE(HasStandingProfile(Figure({{0.12f, 0.6f, 0.85f}, torso, head})))
+      << "legs hidden below 0.6 m";
+  EXPECT_FALSE(HasStandingProfile(Figure({{0.06f, 0.05f, 1.6f}, {0.03f, 1.6f, 1.75f}})))
+      << "a pole: shoulders under 0.3 m";
+}
+
+// Real frames: the candidates HOG rejects in uc3m's living room and in five_people.pcd's
+// background (lamps, pictures, door-frame edges: 8 of them, seen only in their top 0.2-0.4 m, or
+// 0.1-0.2 m wide) have no standing profile, so they never become people by standing; the woman
+// and five_people's five mostly have one (measured 20 of 22).
+TEST(PersonProfile, RealClutterHogRejectsHasNoneAndRealPeopleMostly) {
+  PPTRACK_REQUIRE_DATA(dir, "rgbd/uc3m-breast");
+  PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
+  std::vector<std::string> files{pcd};
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".pcd") files.push_back(e.path().string());
+  ASSERT_EQ(files.size(), 23u);
+  auto detector = Make(PipelineConfig{});
+  int people = 0, standing = 0, clutter = 0;
+  for (const std::string& file : files) {
+    detector->ResetGround();
+    Frame frame;
+    std::string error;
+    ASSERT_TRUE(LoadPcdFrame(file, CameraIntrinsics{}, &frame, &error)) << error;
+    const DetectionResult r = detector->Detect(frame);
+    ASSERT_TRUE(r.ok) << file << ": " << r.error;
+    for (const auto& p : r.people) ++people, standing += HasStandingProfile(p);
+    for (const auto& p : r.rejected) {
+      if (p.foot.z() < 3.0f) continue;  // her, bent over at 1.9 m (uc3m's last frame)
+      ++clutter;
+      EXPECT_FALSE(HasStandingProfile(p)) << file << ": at " << p.centroid.transpose();
+    }
+  }
+  EXPECT_EQ(people, 22);
+  EXPECT_EQ(clutter, 8);
+  EXPECT_GE(standing, 18);
 }
 
 // The same on real frames: each of uc3m's 22 frames turned as if its camera were pitched further

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <iostream>
 #include <map>
 #include <numeric>
@@ -511,9 +512,10 @@ TEST(Tracker, AnOccludedTrackDoesNotTakeSomeoneInFullViewOfAnotherColour) {
   }
 }
 
-TEST(Tracker, PartialViewsKeepATrackButNeverStartOrRecoverOne) {
+TEST(Tracker, PartialViewsKeepATrackButNeverRecoverOneNorMakeAStrangerStandingOneAPerson) {
   // The target walks towards the robot's camera until only its torso is seen (partial views),
-  // then leaves for 2 s and comes back partial; a stranger seen only partially stays untracked.
+  // then leaves for 2 s and comes back partial; a stranger standing, seen only partially, is
+  // never a person (a tentative track at most: a partial view is confirmed only by walking).
   Tracker tracker(TrackerConfig{});
   auto det = [](Eigen::Vector2f at, ColorHistogram c, bool partial) {
     TrackDetection d = Seen(at, c, partial ? std::numeric_limits<double>::quiet_NaN() : 0.7);
@@ -533,13 +535,17 @@ TEST(Tracker, PartialViewsKeepATrackButNeverStartOrRecoverOne) {
     const TrackerFrame f = tracker.Update(t, d, kNever, kAlways);
     if (target < 0) target = f.target_id;
     for (const auto& r : f.tracks) {
-      EXPECT_EQ(r.id, 1) << "frame " << k << ": partial views started a track";
+      if (r.id != 1) {
+        EXPECT_EQ(r.state, TrackState::kTentative) << "frame " << k << ": track " << r.id;
+        continue;
+      }
       if (r.detection >= 0) {
         EXPECT_NE(d[r.detection].color.bins, Solid(30, 200, 30).bins) << k;
       }
     }
     if (t > 1.0f && t < 5.0f) {
-      ASSERT_EQ(f.tracks.size(), 1u) << k;
+      ASSERT_FALSE(f.tracks.empty()) << k;
+      EXPECT_EQ(f.tracks[0].id, 1) << k;
       EXPECT_EQ(f.tracks[0].state, TrackState::kConfirmed) << "frame " << k;
       EXPECT_LT((f.tracks[0].x.head<2>() - me).norm(), 0.1f) << "frame " << k;
     }
@@ -548,6 +554,31 @@ TEST(Tracker, PartialViewsKeepATrackButNeverStartOrRecoverOne) {
     }
   }
   EXPECT_EQ(target, 1);
+}
+
+TEST(Tracker, SomeoneSeenOnlyPartiallyWhoWalksBecomesATrack) {
+  // One who cuts in 1 m before the robot, too near to be seen whole: partial views only, walking
+  // across at 1 m/s for 1 s. Confirmed once seen in weak_birth_hits frames in a row and 0.25 m
+  // from where it started; with partial_births off, never a track.
+  const auto run = [](bool partial_births) {
+    TrackerConfig c;
+    c.partial_births = partial_births;
+    Tracker tracker(c);
+    int confirmed_at = -1, started = 0;
+    for (int k = 0; k < 30; ++k) {
+      const float t = k / 30.0f;
+      TrackDetection d = Seen({1.0f, -0.5f + 1.0f * t}, Solid(200, 40, 40),
+                              std::numeric_limits<double>::quiet_NaN());
+      d.partial = true;
+      const TrackerFrame f = tracker.Update(t, {d}, kNever, kAlways);
+      started = std::max(started, int(f.tracks.size()));
+      for (const auto& r : f.tracks)
+        if (r.state == TrackState::kConfirmed && confirmed_at < 0) confirmed_at = k;
+    }
+    return std::make_pair(confirmed_at, started);
+  };
+  EXPECT_EQ(run(true), std::make_pair(9, 1)) << "10 frames, 0.3 m walked";
+  EXPECT_EQ(run(false), std::make_pair(-1, 0));
 }
 
 TEST(Tracker, LowConfidenceDetectionsAreMatchedSecondToTracksLeftWithoutOne) {
@@ -651,6 +682,63 @@ TEST(Tracker, ARejectedPersonWhoWalksBecomesATrackAndStaticClutterNever) {
   run(0, &walker, &stand);
   EXPECT_EQ(walker, -1);
   EXPECT_EQ(stand, 0);
+}
+
+TEST(Tracker, ClutterThatOdometryDriftsIsNeverAPerson) {
+  // A coat stand HOG rejects for 30 s, seen from a robot whose odometry drifts by 2 cm/s: in the
+  // world the stand creeps 0.6 m. The walk of weak_birth_travel_m is counted within
+  // weak_birth_window_s, so the stand never walks it; counted from its birth it would, at 12.5 s.
+  const auto confirmed_at = [](double window_s) {
+    TrackerConfig c;
+    c.weak_birth_window_s = window_s;
+    Tracker tracker(c);
+    for (int k = 0; k < 900; ++k) {
+      const float t = k / 30.0f;
+      TrackDetection d = Seen({4.0f + 0.02f * t, 1.5f}, Solid(120, 110, 100), 0.0);
+      d.low_confidence = true;
+      for (const auto& r : tracker.Update(t, {d}, kNever, kAlways).tracks)
+        if (r.state == TrackState::kConfirmed) return k;
+    }
+    return -1;
+  };
+  EXPECT_EQ(confirmed_at(TrackerConfig{}.weak_birth_window_s), -1);
+  EXPECT_NEAR(confirmed_at(1e9), 12.5 * 30, 2);
+}
+
+TEST(Tracker, ARejectedPersonWhoWaitsWithAPersonsProfileBecomesATrack) {
+  // Three candidates HOG rejects in every frame for 3 s, each jittering by 5 cm where it stands:
+  // a person with a standing person's profile in depth, a coat stand without one, and a person
+  // whose profile is lost in frame 5 (an arm raised). The first is confirmed after
+  // weak_birth_hits frames with the profile, the third 10 frames after its lapse, the stand
+  // never; with weak_birth_profile off none is.
+  const auto run = [](bool by_profile, std::array<int, 3>* confirmed_at) {
+    TrackerConfig c;
+    c.weak_birth_profile = by_profile;
+    Tracker tracker(c);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> jitter(-0.05f, 0.05f);
+    confirmed_at->fill(-1);
+    for (int k = 0; k < 90; ++k) {
+      std::vector<TrackDetection> d = {
+          Seen({3.0f + jitter(rng), -1.0f + jitter(rng)}, Solid(30, 160, 60), 0.0),
+          Seen({4.0f + jitter(rng), 1.5f + jitter(rng)}, Solid(120, 110, 100), 0.0),
+          Seen({5.0f + jitter(rng), 0.0f + jitter(rng)}, Solid(200, 40, 40), 0.0)};
+      for (auto& x : d) x.low_confidence = true;
+      d[0].standing_profile = true;
+      d[2].standing_profile = k != 5;
+      const TrackerFrame f = tracker.Update(k / 30.0, d, kNever, kAlways);
+      for (const auto& r : f.tracks)
+        if (r.state == TrackState::kConfirmed && (*confirmed_at)[r.detection] < 0)
+          (*confirmed_at)[r.detection] = k;
+    }
+  };
+  std::array<int, 3> at{};
+  run(true, &at);
+  EXPECT_EQ(at[0], 9) << "10 frames with the profile";
+  EXPECT_EQ(at[1], -1) << "the stand";
+  EXPECT_EQ(at[2], 15) << "frames 6-15 with the profile again";
+  run(false, &at);
+  EXPECT_EQ(at, (std::array<int, 3>{-1, -1, -1}));
 }
 
 TEST(Tracker, AnOccludedTrackUnseenTooLongIsLost) {

@@ -23,6 +23,7 @@ nlohmann::json PersonJson(const PersonCandidate& p, const GroundPlane& g) {
           {"ground_xy", {Num(across.dot(rel)), Num(forward.dot(rel))}},
           {"height", Num(p.height_m)},
           {"width", Num(p.width_m)},
+          {"standing_profile", HasStandingProfile(p)},
           {"points", p.indices.size()},
           {"confidence", Num(p.confidence)},
           {"rho_hog", Num(p.rho_hog)},
