@@ -21,9 +21,11 @@ struct Tracker::Track {
   double gap_from = -1, gap_to = -1;
   // Detections taken (while tentative, confident ones only); frames since creation.
   int hits = 1, age = 1;
-  // Started on a weak detection: dropped at its first miss, so while tentative it has
-  // been seen in all its `age` frames; confirmed at weak_birth_hits of them once it has walked
-  // weak_birth_travel_m from born_at (or by confirm_hits confident ones).
+  // Started on a weak detection: dropped at its first miss, so while tentative it has been seen
+  // in all its `age` frames; confirmed at weak_birth_hits of them once it has walked
+  // weak_birth_travel_m from born_at (re-anchored every weak_birth_window_s), or has had a
+  // standing profile in weak_birth_hits of them in a row (profile_run), or by confirm_hits
+  // confident ones.
   bool weak_born = false;
   Eigen::Vector2f born_at = Eigen::Vector2f::Zero();  ///< where the walk is counted from ...
   double born_at_t = 0;                               ///< ... since then [s]
