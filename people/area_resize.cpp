@@ -46,15 +46,15 @@ void SumRow(const float* src, const int* index, const float* weight, int taps, i
       return SumRowFixed<3>(src, index, weight, width, out);
     case 4:
       return SumRowFixed<4>(src, index, weight, width, out);
-    default:
+    default:  // a factor above 3 (a region past the image's edge, shrunk from a coarse level)
       for (int d = 0; d < width; ++d) {
-        float s[3] = {0.0f, 0.0f, 0.0f};
+        Float4 sum = {0.0f, 0.0f, 0.0f, 0.0f};
         for (int k = 0; k < taps; ++k) {
-          const float* p = src + 3 * index[d * taps + k];
-          const float w = weight[d * taps + k];
-          for (int c = 0; c < 3; ++c) s[c] = s[c] + p[c] * w;
+          Float4 p;
+          __builtin_memcpy(&p, src + 3 * index[d * taps + k], sizeof(p));
+          sum = sum + p * weight[d * taps + k];
         }
-        for (int c = 0; c < 3; ++c) out[3 * d + c] = s[c];
+        __builtin_memcpy(out + 3 * d, &sum, sizeof(sum));
       }
   }
 }
@@ -133,35 +133,58 @@ void AreaResizer::Table(int src_size, int dst_size, Axis* axis) {
 bool AreaResizer::Resize(const std::uint8_t* src, int src_width, int src_height,
                          std::size_t src_step, std::uint8_t* dst, int dst_width, int dst_height,
                          std::size_t dst_step) {
-  if (!Handles(src_width, src_height, dst_width, dst_height)) return false;
-  if (src_width != table_src_w_ || dst_width != table_dst_w_) {
-    Table(src_width, dst_width, &x_);
-    table_src_w_ = src_width;
+  return ResizeRegion(src, src_width, src_height, src_step, 0, 0, src_width, src_height, dst,
+                      dst_width, dst_height, dst_step);
+}
+
+bool AreaResizer::ResizeRegion(const std::uint8_t* image, int image_width, int image_height,
+                               std::size_t step, int x, int y, int width, int height,
+                               std::uint8_t* dst, int dst_width, int dst_height,
+                               std::size_t dst_step) {
+  if (!Handles(width, height, dst_width, dst_height)) return false;
+  if (image_width <= 0 || image_height <= 0 || x >= image_width || y >= image_height ||
+      x + width <= 0 || y + height <= 0)
+    return false;
+  if (width != table_src_w_ || dst_width != table_dst_w_) {
+    Table(width, dst_width, &x_);
+    table_src_w_ = width;
     table_dst_w_ = dst_width;
   }
-  if (src_height != table_src_h_ || dst_height != table_dst_h_) {
-    Table(src_height, dst_height, &y_);
-    table_src_h_ = src_height;
+  if (height != table_src_h_ || dst_height != table_dst_h_) {
+    Table(height, dst_height, &y_);
+    table_src_h_ = height;
     table_dst_h_ = dst_height;
   }
+  // BORDER_REPLICATE: region index i is image index clamp(origin + i); the indices stay in
+  // ascending order, so the image columns and rows read are the spans between the first's and
+  // the last's.
+  const auto column = [&](int i) { return std::clamp(x + i, 0, image_width - 1); };
+  const auto image_row = [&](int i) { return std::clamp(y + i, 0, image_height - 1); };
+  const int first_col = column(x_.index.front()), last_col = column(x_.index.back());
+  columns_.resize(x_.index.size());
+  for (std::size_t i = 0; i < x_.index.size(); ++i) columns_[i] = column(x_.index[i]) - first_col;
+  const int first_row = image_row(y_.index.front()), last_row = image_row(y_.index.back());
+
   const int n = 3 * dst_width;
-  // Every source row some destination row reads, summed along x once (with a float to spare:
-  // SumRow writes one past a row's end); the source row as float, read one past its end.
-  rows_.resize(std::size_t(src_height) * n + n + 1);
-  float* const acc = rows_.data() + std::size_t(src_height) * n;
-  row_.assign(std::size_t(3) * src_width + 1, 0.0f);
-  const int first_row = y_.index.front(), last_row = y_.index.back();
+  // Every image row some destination row reads, summed along x once (with a float to spare:
+  // SumRow writes one past a row's end); the row's part that is read as float, read one past
+  // its end.
+  const int rows = last_row - first_row + 1;
+  rows_.resize(std::size_t(rows) * n + n + 1);
+  float* const acc = rows_.data() + std::size_t(rows) * n;
+  row_.assign(std::size_t(3) * (last_col - first_col + 1) + 1, 0.0f);
   for (int r = first_row; r <= last_row; ++r) {
-    ToFloat(src + std::size_t(r) * src_step, row_.data(), 3 * src_width);
-    SumRow(row_.data(), x_.index.data(), x_.weight.data(), x_.taps, dst_width,
-           rows_.data() + std::size_t(r) * n);
+    ToFloat(image + std::size_t(r) * step + 3 * std::size_t(first_col), row_.data(),
+            3 * (last_col - first_col + 1));
+    SumRow(row_.data(), columns_.data(), x_.weight.data(), x_.taps, dst_width,
+           rows_.data() + std::size_t(r - first_row) * n);
   }
   for (int d = 0; d < dst_height; ++d) {
     for (int k = 0; k < y_.taps; ++k) {
       const std::size_t i = std::size_t(d) * y_.taps + k;
       const float w = y_.weight[i];
       if (k > 0 && w == 0.0f) break;  // the padding: adding 0 · row changes nothing
-      Weigh(rows_.data() + std::size_t(y_.index[i]) * n, w, k == 0, acc, n);
+      Weigh(rows_.data() + std::size_t(image_row(y_.index[i]) - first_row) * n, w, k == 0, acc, n);
     }
     Round(acc, dst + std::size_t(d) * dst_step, n);
   }

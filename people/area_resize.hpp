@@ -30,6 +30,17 @@ class AreaResizer {
   bool Resize(const std::uint8_t* src, int src_width, int src_height, std::size_t src_step,
               std::uint8_t* dst, int dst_width, int dst_height, std::size_t dst_step);
 
+  /// @brief Resizes the region `x, y, width, height` of `image` (`image_width × image_height`,
+  /// `step` bytes a row), which may reach past the image's edges, into `dst`: pixel for pixel
+  /// `cv::resize` with INTER_AREA of the region cut with `cv::copyMakeBorder`'s BORDER_REPLICATE
+  /// (each pixel outside the image repeats the nearest edge pixel). The border is never made:
+  /// the region's rows and columns are read at their clamped image coordinates, so a row the
+  /// border repeats is summed along x once. False and nothing written when !Handles(width,
+  /// height, dst_width, dst_height) or the region does not overlap the image.
+  bool ResizeRegion(const std::uint8_t* image, int image_width, int image_height, std::size_t step,
+                    int x, int y, int width, int height, std::uint8_t* dst, int dst_width,
+                    int dst_height, std::size_t dst_step);
+
  private:
   /// One axis: destination index d reads source index[d · taps + k] with weight[d · taps + k],
   /// k < taps, in ascending source order; taps past a pixel's own are weight 0 on its last one.
@@ -41,8 +52,9 @@ class AreaResizer {
   static void Table(int src_size, int dst_size, Axis* axis);
 
   Axis x_, y_;
+  std::vector<int> columns_;  ///< x_.index as columns of the part of a row that is read
   int table_src_w_ = -1, table_src_h_ = -1, table_dst_w_ = -1, table_dst_h_ = -1;
-  std::vector<float> rows_;  ///< every source row summed along x: [source row][dst_width · 3]
+  std::vector<float> rows_;  ///< every image row read, summed along x: [row][dst_width · 3]
   std::vector<float> row_;   ///< one source row as float
 };
 

@@ -80,9 +80,6 @@ class WindowSearchClassifier : public HogClassifier {
       const cv::Rect region(int(std::lround(cx * k - rw / 2)), int(std::lround(cy * k - rh / 2)),
                             std::max(1, int(std::lround(rw))), std::max(1, int(std::lround(rh))));
       const cv::Mat& img = pyramid[level];
-      const cv::Mat patch = (region & cv::Rect(0, 0, img.cols, img.rows)) == region
-                                ? img(region)
-                                : CropReplicate(img, region);
       const double fl = f / k;  // what is left to scale at this level (in [0.5, 1] or > 1)
       // Area resampling down, bilinear up. Bilinear down, as OpenCV's detectMultiScale scales its
       // levels, would cut the resize from 405 to 60 µs per patch (140 × 200 → 89 × 179 px, as
@@ -91,8 +88,12 @@ class WindowSearchClassifier : public HogClassifier {
       // with its own AreaResizer instead: the same pixels as INTER_AREA, in a fraction of the time.
       const cv::Size size(std::max(64, int(std::lround(region.width * fl))),
                           std::max(128, int(std::lround(region.height * fl))));
-      if (!(fl < 1.0 && Shrink(patch, size, &scaled)))
+      if (!(fl < 1.0 && Shrink(img, region, size, &scaled))) {
+        const cv::Mat patch = (region & cv::Rect(0, 0, img.cols, img.rows)) == region
+                                  ? img(region)
+                                  : CropReplicate(img, region);
         cv::resize(patch, scaled, size, 0, 0, fl < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+      }
       best = std::max(best, BestWindow(scaled));
     }
     return std::isfinite(best) ? best : std::numeric_limits<double>::quiet_NaN();
@@ -114,9 +115,10 @@ class WindowSearchClassifier : public HogClassifier {
  protected:
   /// The best SVM score of the 64×128 windows at the configured stride in `patch`; −∞ for none.
   virtual double BestWindow(const cv::Mat& patch) const = 0;
-  /// `cv::resize(patch, *out, size, 0, 0, INTER_AREA)` done another way, pixel for pixel the
-  /// same; false when this classifier leaves it to OpenCV.
-  virtual bool Shrink(const cv::Mat& /*patch*/, cv::Size /*size*/, cv::Mat* /*out*/) const {
+  /// `cv::resize(CropReplicate(img, region), *out, size, 0, 0, INTER_AREA)` done another way,
+  /// pixel for pixel the same; false when this classifier leaves it to OpenCV.
+  virtual bool Shrink(const cv::Mat& /*img*/, const cv::Rect& /*region*/, cv::Size /*size*/,
+                      cv::Mat* /*out*/) const {
     return false;
   }
 
@@ -168,15 +170,19 @@ class PptrackHogClassifier final : public WindowSearchClassifier {
   }
 
   // pptrack's area resizing (people/area_resize.hpp): OpenCV's pixels, each source row summed
-  // once instead of once for each destination row it weighs in.
-  bool Shrink(const cv::Mat& patch, cv::Size size, cv::Mat* out) const override {
-    if (patch.type() != CV_8UC3 ||
-        !AreaResizer::Handles(patch.cols, patch.rows, size.width, size.height))
+  // once instead of once for each destination row it weighs in, and a region past the image's
+  // edge read at its clamped coordinates instead of copied with its border (a near person's
+  // region at the coarsest level can be 5 times the image's height).
+  bool Shrink(const cv::Mat& img, const cv::Rect& region, cv::Size size,
+              cv::Mat* out) const override {
+    if (img.type() != CV_8UC3 ||
+        !AreaResizer::Handles(region.width, region.height, size.width, size.height))
       return false;
     thread_local AreaResizer resizer;
     out->create(size, CV_8UC3);
-    return resizer.Resize(patch.data, patch.cols, patch.rows, patch.step, out->data, size.width,
-                          size.height, out->step);
+    return resizer.ResizeRegion(img.data, img.cols, img.rows, img.step, region.x, region.y,
+                                region.width, region.height, out->data, size.width, size.height,
+                                out->step);
   }
 
   DalalTriggsHog hog_;

@@ -252,6 +252,61 @@ TEST(AreaResizer, EveryPixelIsOpenCvsOnARealFrame) {
   EXPECT_GE(cases, 17);
 }
 
+// The region cut with its border replicated, as the classifier did before ResizeRegion.
+cv::Mat CutReplicated(const cv::Mat& img, const cv::Rect& r) {
+  const cv::Rect inside = r & cv::Rect(0, 0, img.cols, img.rows);
+  cv::Mat out;
+  cv::copyMakeBorder(img(inside), out, inside.y - r.y, r.y + r.height - inside.y - inside.height,
+                     inside.x - r.x, r.x + r.width - inside.x - inside.width, cv::BORDER_REPLICATE);
+  return out;
+}
+
+// Regions past each edge and corner of a real frame (five_people.pcd, up to twice its height) and
+// of noise (up to five times; a near person's region at the pyramid's coarsest level is), and
+// regions inside them: every byte what cv::resize gives of the region cut with its border
+// replicated.
+TEST(AreaResizer, ARegionPastTheImagesEdgeIsOpenCvsOfItsReplicatedBorder) {
+  PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
+  Frame f;
+  std::string error;
+  ASSERT_TRUE(LoadPcdFrame(pcd, CameraIntrinsics{}, &f, &error)) << error;
+  const cv::Mat frame(f.image.height, f.image.width, CV_8UC3, f.image.rgb.data());
+  cv::Mat noise(97, 61, CV_8UC3);
+  cv::randu(noise, 0, 256);
+  std::mt19937 rng(5);
+  AreaResizer resizer;
+  int cases = 0, past_edge = 0;
+  for (const cv::Mat& img : {frame, noise}) {
+    const int most = img.cols > 100 ? 2 * img.rows : 5 * img.rows;
+    std::uniform_int_distribution<int> x0(-most / 2, img.cols - 1), y0(-most / 2, img.rows - 1);
+    std::uniform_int_distribution<int> side(2, most);
+    for (int n = 0; n < 100; ++n) {
+      cv::Rect r(x0(rng), y0(rng), side(rng), side(rng));
+      if ((r & cv::Rect(0, 0, img.cols, img.rows)).area() == 0) continue;
+      const double f_scale = 0.15 + 0.84 * (n % 11) / 10.0;
+      const cv::Size to(std::max(1, int(r.width * f_scale)), std::max(1, int(r.height * f_scale)));
+      if (!AreaResizer::Handles(r.width, r.height, to.width, to.height)) continue;
+      cv::Mat theirs, ours(to, CV_8UC3, cv::Scalar::all(7)), diff;
+      cv::resize(CutReplicated(img, r), theirs, to, 0, 0, cv::INTER_AREA);
+      ASSERT_TRUE(resizer.ResizeRegion(img.data, img.cols, img.rows, img.step, r.x, r.y, r.width,
+                                       r.height, ours.data, to.width, to.height, ours.step));
+      cv::compare(ours.reshape(1), theirs.reshape(1), diff, cv::CMP_NE);
+      EXPECT_EQ(cv::countNonZero(diff), 0) << r << " -> " << to;
+      ++cases;
+      past_edge += (r & cv::Rect(0, 0, img.cols, img.rows)) != r;
+    }
+  }
+  EXPECT_GT(cases, 120);
+  EXPECT_GT(past_edge, 90);
+  // A region wholly outside the image is refused, and nothing is written.
+  cv::Mat dst(20, 20, CV_8UC3, cv::Scalar::all(1));
+  EXPECT_FALSE(resizer.ResizeRegion(noise.data, noise.cols, noise.rows, noise.step, noise.cols, 0,
+                                    30, 30, dst.data, 20, 20, dst.step));
+  EXPECT_FALSE(resizer.ResizeRegion(noise.data, noise.cols, noise.rows, noise.step, -30, -30, 30,
+                                    30, dst.data, 20, 20, dst.step));
+  EXPECT_EQ(cv::countNonZero(dst.reshape(1) != 1), 0);
+}
+
 // Growing on either axis, whole factors on both (OpenCV's other paths) and empty sizes are
 // refused, and nothing is written.
 TEST(AreaResizer, RefusesWhatOpenCvDoesAnotherWay) {

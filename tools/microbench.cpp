@@ -342,14 +342,17 @@ void BM_ColorHistogram_opencv(benchmark::State& state) {
 }
 BENCHMARK(BM_ColorHistogram_opencv)->Unit(benchmark::kMicrosecond);
 
+// The frame as a cv::Mat (a view of its pixels).
+cv::Mat FrameMat(const RgbImage& image) {
+  return cv::Mat(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+}
+
 // The area resizing of one search region, 140 × 200 → 89 × 179 px (a candidate's scale 1):
 // OpenCV's INTER_AREA and pptrack's AreaResizer, which gives the same pixels.
 void BM_AreaResize_opencv(benchmark::State& state) {
   const RgbImage* image = RealImage(state);
   if (!image) return;
-  const cv::Mat frame(image->height, image->width, CV_8UC3,
-                      const_cast<std::uint8_t*>(image->rgb.data()));
-  const cv::Mat region = frame(cv::Rect(200, 120, 140, 200));
+  const cv::Mat region = FrameMat(*image)(cv::Rect(200, 120, 140, 200));
   cv::Mat out;
   cv::setNumThreads(1);
   for (auto _ : state) {
@@ -362,9 +365,7 @@ BENCHMARK(BM_AreaResize_opencv)->Unit(benchmark::kMicrosecond);
 void BM_AreaResize_pptrack(benchmark::State& state) {
   const RgbImage* image = RealImage(state);
   if (!image) return;
-  const cv::Mat frame(image->height, image->width, CV_8UC3,
-                      const_cast<std::uint8_t*>(image->rgb.data()));
-  const cv::Mat region = frame(cv::Rect(200, 120, 140, 200));
+  const cv::Mat region = FrameMat(*image)(cv::Rect(200, 120, 140, 200));
   cv::Mat out(179, 89, CV_8UC3);
   AreaResizer resizer;
   for (auto _ : state) {
@@ -374,6 +375,42 @@ void BM_AreaResize_pptrack(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_AreaResize_pptrack)->Unit(benchmark::kMicrosecond);
+
+// A near person's region at the pyramid's coarsest level: 194 × 388 px of the frame's 320 × 240
+// pyrDown level, reaching 80 px past its top and 74 past its bottom, → 90 × 179 px. OpenCV's
+// way: the region cut with its border replicated (cv::copyMakeBorder), then INTER_AREA; pptrack's
+// AreaResizer::ResizeRegion reads the border at clamped coordinates (the same pixels).
+void BM_AreaResizeEdge_opencv(benchmark::State& state) {
+  const RgbImage* image = RealImage(state);
+  if (!image) return;
+  cv::Mat level;
+  cv::pyrDown(FrameMat(*image), level);
+  const cv::Rect r(60, -80, 194, 388), inside = r & cv::Rect(0, 0, level.cols, level.rows);
+  cv::Mat cut, out;
+  cv::setNumThreads(1);
+  for (auto _ : state) {
+    cv::copyMakeBorder(level(inside), cut, inside.y - r.y, r.br().y - inside.br().y, inside.x - r.x,
+                       r.br().x - inside.br().x, cv::BORDER_REPLICATE);
+    cv::resize(cut, out, cv::Size(90, 179), 0, 0, cv::INTER_AREA);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_AreaResizeEdge_opencv)->Unit(benchmark::kMicrosecond);
+
+void BM_AreaResizeEdge_pptrack(benchmark::State& state) {
+  const RgbImage* image = RealImage(state);
+  if (!image) return;
+  cv::Mat level;
+  cv::pyrDown(FrameMat(*image), level);
+  cv::Mat out(179, 90, CV_8UC3);
+  AreaResizer resizer;
+  for (auto _ : state) {
+    resizer.ResizeRegion(level.data, level.cols, level.rows, level.step, 60, -80, 194, 388,
+                         out.data, out.cols, out.rows, out.step);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_AreaResizeEdge_pptrack)->Unit(benchmark::kMicrosecond);
 
 // Ten candidates of person size along the frame; the time per iteration is ten candidates'.
 void BM_HogCandidates(benchmark::State& state, HogClassifierKind kind) {
