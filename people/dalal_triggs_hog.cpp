@@ -55,18 +55,43 @@ void WindowScores(const float* __restrict blocks, int nby, const float* __restri
     }
 }
 
-// L2-Hys of one block as OpenCV: v / (‖v‖ + 0.1 · 36), clipped at 0.2, then v / (‖v‖ + 1e-3).
-void NormalizeL2Hys(float* v) {
-  float sum = 0.0f;
-  for (int i = 0; i < DalalTriggsHog::kBlockValues; ++i) sum += v[i] * v[i];
-  float scale = 1.0f / (std::sqrt(sum) + 0.1f * DalalTriggsHog::kBlockValues);
-  sum = 0.0f;
-  for (int i = 0; i < DalalTriggsHog::kBlockValues; ++i) {
-    v[i] = std::min(v[i] * scale, 0.2f);
-    sum += v[i] * v[i];
+// One block row's blocks from its cell sums, each L2-Hys normalised as OpenCV: v / (‖v‖ + 0.1 ·
+// 36), clipped at 0.2, then v / (‖v‖ + 1e-3). sum_cy: the sums of cell row cy, per block bx and
+// cell column cx 12 slots (slot 9 is bin 0 again); block bx goes to first + bx · stride, its
+// cells in OpenCV's order ([cx][cy][bin]). Eight blocks at a time, one in each lane: each lane's
+// sums still take the block's values in order, as a block alone (a block's sum, each add waiting
+// for the one before, used to cost more than its votes).
+PPTRACK_VECTOR_CLONES
+void NormalizedBlocks(const float* __restrict sum_cy0, const float* __restrict sum_cy1, int count,
+                      float* __restrict first, std::size_t stride) {
+  constexpr int n = DalalTriggsHog::kBlockValues, kBins = DalalTriggsHog::kBins, kGroup = 8;
+  for (int g = 0; g < count; g += kGroup) {
+    const int m = std::min(kGroup, count - g);
+    float t[n][kGroup] = {};
+    for (int b = 0; b < m; ++b)
+      for (int cx = 0; cx < 2; ++cx)
+        for (int cy = 0; cy < 2; ++cy) {
+          const float* s = (cy == 0 ? sum_cy0 : sum_cy1) + (std::size_t(g + b) * 2 + cx) * kLanes;
+          float(*cell)[kGroup] = t + (cx * 2 + cy) * kBins;
+          cell[0][b] = s[0] + s[kBins];
+          for (int k = 1; k < kBins; ++k) cell[k][b] = s[k];
+        }
+    float sum[kGroup] = {}, scale[kGroup];
+    for (int i = 0; i < n; ++i)
+      for (int b = 0; b < kGroup; ++b) sum[b] += t[i][b] * t[i][b];
+    for (int b = 0; b < kGroup; ++b) {
+      scale[b] = 1.0f / (std::sqrt(sum[b]) + 0.1f * n);
+      sum[b] = 0.0f;
+    }
+    for (int i = 0; i < n; ++i)
+      for (int b = 0; b < kGroup; ++b) {
+        t[i][b] = std::min(t[i][b] * scale[b], 0.2f);
+        sum[b] += t[i][b] * t[i][b];
+      }
+    for (int b = 0; b < kGroup; ++b) scale[b] = 1.0f / (std::sqrt(sum[b]) + 1e-3f);
+    for (int b = 0; b < m; ++b)
+      for (int i = 0; i < n; ++i) first[std::size_t(g + b) * stride + i] = t[i][b] * scale[b];
   }
-  scale = 1.0f / (std::sqrt(sum) + 1e-3f);
-  for (int i = 0; i < DalalTriggsHog::kBlockValues; ++i) v[i] *= scale;
 }
 
 // One row of the colour gradient: per pixel, the central differences of the channel with the
@@ -111,37 +136,47 @@ void Votes(const float* __restrict angle, const float* __restrict mag,
   }
 }
 
-// One pixel row's votes along x into per-block, per-cell-column slots (12 per cell: bin b gets
-// low, slot b + 1 gets high, slot 9 stands for bin 0). Slot layout: [block bx + 1][cx][12];
-// w = 8 · (nbx + 1) pixels. (Copies for even and odd x, against store-to-load waits between
-// neighbours of one bin, measured no faster on 89 × 179 px: 381 vs 377 µs.)
+// The votes along x of the band's 8 pixel rows, each row into its own per-block, per-cell-column
+// slots (12 per cell: bin b gets low, slot b + 1 gets high, slot 9 stands for bin 0). Slot
+// layout of a row: [block bx + 1][cx][12], `stride` floats a row; w = 8 · (nbx + 1) pixels.
+// The rows are interleaved pixel by pixel: neighbours of one bin in a row add to the same slot,
+// and with one row at a time each such add waited for the store before it (89 × 179 px: 47 µs of
+// the region's 107). Each slot still gets its row's adds in the same order.
+using Float2 = float __attribute__((vector_size(8)));
+// s[0] += v[0], s[1] += v[1], as one 2-float add.
+inline __attribute__((always_inline)) void AddPair(float* s, Float2 v) {
+  Float2 t;
+  __builtin_memcpy(&t, s, sizeof(t));
+  t += v;
+  __builtin_memcpy(s, &t, sizeof(t));
+}
+
 PPTRACK_VECTOR_CLONES
 void AlongX(const std::int32_t* __restrict bin, const float* __restrict low,
-            const float* __restrict high, const float (&a)[2][16], int nbx,
-            float* __restrict slots) {
+            const float* __restrict high, const float (&a)[2][16], int nbx, int w,
+            float* __restrict slots, std::size_t stride) {
   constexpr int kCellSlots = 2 * kLanes;
   // a_0(j) is 0 from j = 12 on and a_1(j) below j = 4: three weights per pixel. Offset j0 of
   // cell column kx is offset j0 of block kx ("cur") and j0 + 8 of block kx − 1 ("prev").
   for (int kx = 0; kx <= nbx; ++kx) {
-    float* const cur_block = slots + (kx + 1) * kCellSlots;
-    float* const prev_block = slots + kx * kCellSlots;
 #pragma GCC unroll 8  // so that j0, its weights and which cells it feeds are constants
     for (int j0 = 0; j0 < kCell; ++j0) {
       const int x = kx * kCell + j0;
-      float* cur = cur_block + bin[x];
-      float* prev = prev_block + bin[x];
-      const float lo = low[x], hi = high[x];
-      cur[0] += a[0][j0] * lo;
-      cur[1] += a[0][j0] * hi;
-      if (j0 < 4) {  // offsets 8–11 of the block to the left still weigh in its cell column 0
-        prev[0] += a[0][j0 + kCell] * lo;
-        prev[1] += a[0][j0 + kCell] * hi;
-      } else {  // offsets 4–7 weigh in this block's cell column 1 too
-        cur[kLanes] += a[1][j0] * lo;
-        cur[kLanes + 1] += a[1][j0] * hi;
+#pragma GCC unroll 8
+      for (int q = 0; q < kCell; ++q) {
+        float* const row = slots + q * stride;
+        const int b = bin[q * w + x];
+        float* cur = row + (kx + 1) * kCellSlots + b;
+        float* prev = row + kx * kCellSlots + b;
+        const Float2 v = {low[q * w + x], high[q * w + x]};
+        AddPair(cur, a[0][j0] * v);
+        if (j0 < 4) {  // offsets 8–11 of the block to the left still weigh in its cell column 0
+          AddPair(prev, a[0][j0 + kCell] * v);
+        } else {  // offsets 4–7 weigh in this block's cell column 1 too
+          AddPair(cur + kLanes, a[1][j0] * v);
+        }
+        AddPair(prev + kLanes, a[1][j0 + kCell] * v);
       }
-      prev[kLanes] += a[1][j0 + kCell] * lo;
-      prev[kLanes + 1] += a[1][j0 + kCell] * hi;
     }
   }
 }
@@ -216,7 +251,7 @@ void DalalTriggsHog::ComputeBlocks(const std::uint8_t* pixels, int width, int he
   // One pixel row's votes along x, per block column bx (slot bx + 1; slots 0 and nbx + 1 catch
   // the half blocks past either end) and cell column cx.
   const std::size_t cells_x = std::size_t(nbx + 2) * 2 * kLanes;
-  ws->along_x.resize(cells_x);
+  ws->along_x.resize(kCell * cells_x);
   // The sums of two block rows (even and odd by), per cell row cy, block bx and cell column cx.
   const std::size_t row_cells = std::size_t(nbx) * 2 * kLanes;
   ws->sums.assign(2 * 2 * row_cells, 0.0f);
@@ -242,13 +277,13 @@ void DalalTriggsHog::ComputeBlocks(const std::uint8_t* pixels, int width, int he
     cv::hal::fastAtan32f(dy, dx, angle, int(band), false);
     Votes(angle, mag, bin, low, high, int(band));
 
+    // 4. Along x: pixel j of a block weighs a_0(j) in cell column 0 and a_1(j) in 1. Offset j0
+    // of cell column kx is offset j0 of block kx and j0 + 8 of block kx − 1.
+    std::fill(ws->along_x.begin(), ws->along_x.end(), 0.0f);
+    AlongX(bin, low, high, along_, nbx, w, ws->along_x.data(), cells_x);
     for (int r = 0; r < kCell; ++r) {
-      // 4. Along x: pixel j of a block weighs a_0(j) in cell column 0 and a_1(j) in 1. Offset j0
-      // of cell column kx is offset j0 of block kx and j0 + 8 of block kx − 1.
-      std::fill(ws->along_x.begin(), ws->along_x.end(), 0.0f);
-      AlongX(bin + r * w, low + r * w, high + r * w, along_, nbx, ws->along_x.data());
       // 5. Along y: row r of cell row k is row r of block row k and row r + 8 of block row k − 1.
-      const float* row = ws->along_x.data() + 2 * kLanes;  // from block 0 on
+      const float* row = ws->along_x.data() + r * cells_x + 2 * kLanes;  // from block 0 on
       for (int cy = 0; cy < 2; ++cy) {
         if (k < nby && along_[cy][r] != 0.0f)
           Accumulate(row, along_[cy][r], sums(k, cy), int(row_cells));
@@ -260,17 +295,9 @@ void DalalTriggsHog::ComputeBlocks(const std::uint8_t* pixels, int width, int he
     // 6. Block row k − 1 is complete: its cells in OpenCV's order ([cx][cy][bin], slot 9 folded
     // into bin 0), L2-Hys; its sums are cleared for block row k + 1.
     const int by = k - 1;
-    for (int bx = 0; bx < nbx; ++bx) {
-      float* block = ws->blocks.data() + (std::size_t(bx) * nby + by) * kBlockValues;
-      for (int cx = 0; cx < 2; ++cx)
-        for (int cy = 0; cy < 2; ++cy) {
-          const float* s = sums(by, cy) + (std::size_t(bx) * 2 + cx) * kLanes;
-          float* cell = block + (cx * 2 + cy) * kBins;
-          cell[0] = s[0] + s[kBins];
-          for (int b = 1; b < kBins; ++b) cell[b] = s[b];
-        }
-      NormalizeL2Hys(block);
-    }
+    NormalizedBlocks(sums(by, 0), sums(by, 1), nbx,
+                     ws->blocks.data() + std::size_t(by) * kBlockValues,
+                     std::size_t(nby) * kBlockValues);
     std::fill_n(sums(by, 0), 2 * row_cells, 0.0f);
   }
 }
