@@ -59,6 +59,48 @@ void SumRow(const float* src, const int* index, const float* weight, int taps, i
   }
 }
 
+// SumRow of two source rows at once, each pixel's two 4-float sums as one 8-float vector: lane
+// for lane the same operations as SumRow of each row (the weights and indices are the same).
+using Float8 = float __attribute__((vector_size(32)));
+
+template <int kTaps>
+__attribute__((always_inline)) inline void SumTwoRowsFixed(const float* __restrict a,
+                                                           const float* __restrict b,
+                                                           const int* __restrict index,
+                                                           const float* __restrict weight, int taps,
+                                                           int width, float* __restrict out_a,
+                                                           float* __restrict out_b) {
+  const int n = kTaps > 0 ? kTaps : taps;
+  for (int d = 0; d < width; ++d) {
+    Float8 sum = {};
+    for (int k = 0; k < n; ++k) {
+      Float4 pa, pb;
+      __builtin_memcpy(&pa, a + 3 * index[d * n + k], sizeof(pa));
+      __builtin_memcpy(&pb, b + 3 * index[d * n + k], sizeof(pb));
+      sum = sum + __builtin_shufflevector(pa, pb, 0, 1, 2, 3, 4, 5, 6, 7) * weight[d * n + k];
+    }
+    const Float4 sa = __builtin_shufflevector(sum, sum, 0, 1, 2, 3);
+    const Float4 sb = __builtin_shufflevector(sum, sum, 4, 5, 6, 7);
+    __builtin_memcpy(out_a + 3 * d, &sa, sizeof(sa));
+    __builtin_memcpy(out_b + 3 * d, &sb, sizeof(sb));
+  }
+}
+
+PPTRACK_VECTOR_CLONES
+void SumTwoRows(const float* a, const float* b, const int* index, const float* weight, int taps,
+                int width, float* out_a, float* out_b) {
+  switch (taps) {
+    case 2:
+      return SumTwoRowsFixed<2>(a, b, index, weight, taps, width, out_a, out_b);
+    case 3:
+      return SumTwoRowsFixed<3>(a, b, index, weight, taps, width, out_a, out_b);
+    case 4:
+      return SumTwoRowsFixed<4>(a, b, index, weight, taps, width, out_a, out_b);
+    default:
+      return SumTwoRowsFixed<0>(a, b, index, weight, taps, width, out_a, out_b);
+  }
+}
+
 // acc = w · row (first) or acc += w · row, over n floats.
 PPTRACK_VECTOR_CLONES
 void Weigh(const float* __restrict row, float w, bool first, float* __restrict acc, int n) {
@@ -166,25 +208,38 @@ bool AreaResizer::ResizeRegion(const std::uint8_t* image, int image_width, int i
   const int first_row = image_row(y_.index.front()), last_row = image_row(y_.index.back());
 
   const int n = 3 * dst_width;
-  // Every image row some destination row reads, summed along x once (with a float to spare:
-  // SumRow writes one past a row's end); the row's part that is read as float, read one past
-  // its end.
+  // Every image row some destination row reads, summed along x once, two at a time (each with a
+  // float to spare: SumRow writes one past a row's end); the part of two rows that is read as
+  // float, each read one past its end.
   const int rows = last_row - first_row + 1;
-  rows_.resize(std::size_t(rows) * n + n + 1);
-  float* const acc = rows_.data() + std::size_t(rows) * n;
-  row_.assign(std::size_t(3) * (last_col - first_col + 1) + 1, 0.0f);
-  for (int r = first_row; r <= last_row; ++r) {
-    ToFloat(image + std::size_t(r) * step + 3 * std::size_t(first_col), row_.data(),
-            3 * (last_col - first_col + 1));
-    SumRow(row_.data(), columns_.data(), x_.weight.data(), x_.taps, dst_width,
-           rows_.data() + std::size_t(r - first_row) * n);
+  const std::size_t row_stride = std::size_t(n) + 1;
+  rows_.resize(std::size_t(rows) * row_stride + n + 1);
+  float* const acc = rows_.data() + std::size_t(rows) * row_stride;
+  const int read = 3 * (last_col - first_col + 1);
+  row_.assign(2 * (std::size_t(read) + 1), 0.0f);
+  float* const row_a = row_.data();
+  float* const row_b = row_a + read + 1;
+  const auto pixels = [&](int r) {
+    return image + std::size_t(r) * step + 3 * std::size_t(first_col);
+  };
+  const auto sums = [&](int r) { return rows_.data() + std::size_t(r - first_row) * row_stride; };
+  int r = first_row;
+  for (; r + 1 <= last_row; r += 2) {
+    ToFloat(pixels(r), row_a, read);
+    ToFloat(pixels(r + 1), row_b, read);
+    SumTwoRows(row_a, row_b, columns_.data(), x_.weight.data(), x_.taps, dst_width, sums(r),
+               sums(r + 1));
+  }
+  if (r <= last_row) {
+    ToFloat(pixels(r), row_a, read);
+    SumRow(row_a, columns_.data(), x_.weight.data(), x_.taps, dst_width, sums(r));
   }
   for (int d = 0; d < dst_height; ++d) {
     for (int k = 0; k < y_.taps; ++k) {
       const std::size_t i = std::size_t(d) * y_.taps + k;
       const float w = y_.weight[i];
       if (k > 0 && w == 0.0f) break;  // the padding: adding 0 · row changes nothing
-      Weigh(rows_.data() + std::size_t(image_row(y_.index[i]) - first_row) * n, w, k == 0, acc, n);
+      Weigh(sums(image_row(y_.index[i])), w, k == 0, acc, n);
     }
     Round(acc, dst + std::size_t(d) * dst_step, n);
   }
