@@ -38,7 +38,7 @@ class DalalTriggsHog {
   struct Workspace {
     std::vector<float> planes;   ///< √I per channel, with a 1 px frame
     std::vector<float> band;     ///< 8 pixel rows: dx, dy, magnitude, angle, votes, bins
-    std::vector<float> along_x;  ///< one pixel row's votes per block column and cell column
+    std::vector<float> along_x;  ///< a cell row's 8 pixel rows' votes per block and cell column
     std::vector<float> sums;     ///< two block rows' cells, per cell row
     std::vector<float> blocks;   ///< normalised blocks, [bx][by][36]
     int blocks_x = 0, blocks_y = 0;
