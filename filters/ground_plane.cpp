@@ -57,6 +57,12 @@ bool GroundConfig::IsValid(std::string* error) const {
   if (!(inlier_band_m > 0.0f)) return Violation(error, "ground inlier_band_m > 0");
   if (!(max_tilt_deg > 0.0f && max_tilt_deg <= 90.0f))
     return Violation(error, "0 < ground max_tilt_deg <= 90");
+  if (!(max_roll_deg > 0.0f && max_roll_deg <= 90.0f))
+    return Violation(error, "0 < ground max_roll_deg <= 90");
+  if (!(pitched_max_tilt_deg >= 0.0f && pitched_max_tilt_deg <= 89.0f))
+    return Violation(error, "0 <= ground pitched_max_tilt_deg <= 89");
+  if (!(pitched_max_roll_deg > 0.0f && pitched_max_roll_deg <= 90.0f))
+    return Violation(error, "0 < ground pitched_max_roll_deg <= 90");
   // A frame's search stays well under a second (2·10^9 took 39 s, deaf to a stop).
   if (ransac_iterations < 1 || ransac_iterations > 100000)
     return Violation(error, "1 <= ground ransac_iterations <= 100000");
@@ -74,6 +80,8 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
   if (n < config.min_inliers) return best;
   const Eigen::Vector3f up = config.camera_up.normalized();
   const float cos_max_tilt = std::cos(config.max_tilt_deg * kPi / 180.0f);
+  const float sin_max_roll =
+      config.max_roll_deg < 90.0f ? std::sin(config.max_roll_deg * kPi / 180.0f) : 1.0f;
   std::mt19937 rng(config.seed);
   std::uniform_int_distribution<int> pick(0, n - 1);
   Eigen::Vector3f best_centroid = Eigen::Vector3f::Zero();  // of the best hypothesis' inliers
@@ -94,7 +102,8 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
     if (normal.norm() < 1e-6f) continue;
     normal.normalize();
     if (normal.dot(up) < 0) normal = -normal;
-    if (normal.dot(up) < cos_max_tilt) continue;  // prior: roughly horizontal
+    if (normal.dot(up) < cos_max_tilt) continue;         // prior: roughly horizontal
+    if (std::fabs(normal.x()) > sin_max_roll) continue;  // ... and the camera not rolled much
     GroundPlane plane;
     Eigen::Vector4f abcd;
     abcd << normal, -normal.dot(a);
@@ -144,9 +153,14 @@ GroundEstimate EstimateGroundRansac(const Cloud& cloud, const GroundConfig& conf
     best.plane = refit;
   }
   best.inliers = InlierIndices(cloud, best.plane, config.inlier_band_m).size();
+  std::size_t under = 0;
+  for (const auto& p : cloud)
+    under += best.plane.HeightOf(p.getVector3fMap()) < -2.0f * config.inlier_band_m;
+  best.floor_like = under * 10 <= best.inliers;
   // A hypothesis crossing a wall gathers a strip of it; its refit turns into the wall. The prior
   // must hold for the final plane too.
-  if (best.plane.Normal().dot(up) < cos_max_tilt || int(best.inliers) < config.min_inliers)
+  if (best.plane.Normal().dot(up) < cos_max_tilt ||
+      std::fabs(best.plane.Normal().x()) > sin_max_roll || int(best.inliers) < config.min_inliers)
     best.found = false;
   return best;
 }

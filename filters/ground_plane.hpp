@@ -31,7 +31,15 @@ struct GroundPlane {
 struct GroundConfig {
   float inlier_band_m = 0.12f;  ///< |height| <= band is ground [m]; default 2 × voxel (PCL app)
   float max_tilt_deg = 30.0f;   ///< RANSAC prior: normal within this of camera_up [deg]
-  int ransac_iterations = 400;  ///< plane hypotheses tried by the automatic estimate
+  /// RANSAC prior: the normal leans at most this far towards the camera's x axis (a camera
+  /// rolled about its optical axis) [deg]; 90: no limit beyond max_tilt_deg.
+  float max_roll_deg = 90.0f;
+  /// When the up is the camera's own axis (no pose, no given up) and no plane meets the prior, a
+  /// second search for a camera pitched down: normal within this of camera_up, rolled at most
+  /// pitched_max_roll_deg, and nothing under it [deg]; 0: no second search.
+  float pitched_max_tilt_deg = 85.0f;
+  float pitched_max_roll_deg = 20.0f;  ///< the second search's roll limit [deg]
+  int ransac_iterations = 400;         ///< plane hypotheses tried by the automatic estimate
   /// @brief Hypotheses tried at most while none is floor-like (nothing under it): 10 × the
   /// iterations, but no more than 10 000 beyond them (a search stays under a second).
   int MaxRansacIterations() const {
@@ -54,9 +62,12 @@ struct GroundEstimate {
   bool found = false;       ///< false: no plane met the prior with enough inliers
   GroundPlane plane;        ///< the estimate (or the previous plane when `found` is false)
   std::size_t inliers = 0;  ///< points within the band of `plane`
+  /// Nothing under it: at most a tenth of `inliers` lie two bands or more below `plane`.
+  bool floor_like = false;
 };
 
-/// @brief Automatic ground: RANSAC over planes whose normal is within max_tilt_deg of camera_up,
+/// @brief Automatic ground: RANSAC over planes whose normal is within max_tilt_deg of camera_up
+/// (and within max_roll_deg of the camera's y-z plane),
 /// with at least min_inliers inliers. A floor has nothing under it: a hypothesis with more than a
 /// tenth of its inlier count two bands or more below it loses to any that has not, and while none
 /// has been drawn up to 10 × ransac_iterations are tried. Otherwise the lowest wins — a hypothesis

@@ -102,9 +102,24 @@ bool AsPartialPerson(const Cloud& cloud, const GroundPlane& ground, const Subclu
 // Where the ground search's up came from.
 enum class UpSource { kCameraAxis, kPose, kGiven };
 
+/// The second search when up is the camera's own axis: a camera pitched down up to
+/// pitched_max_tilt_deg and rolled at most pitched_max_roll_deg, whose floor has nothing under
+/// it. Walls and ceilings cannot pass: a wall in view of a camera level or pitched down, its
+/// normal turned towards the camera, leans away from the camera's up (ahead) or lies across it
+/// (beside, rolled 90 deg); a ceiling's normal points down. Not found when off.
+GroundEstimate PitchedGroundSearch(const Cloud& cloud, const GroundConfig& config) {
+  if (!(config.pitched_max_tilt_deg > config.max_tilt_deg)) return {};
+  GroundConfig pitched = config;
+  pitched.max_tilt_deg = config.pitched_max_tilt_deg;
+  pitched.max_roll_deg = std::min(config.max_roll_deg, config.pitched_max_roll_deg);
+  GroundEstimate est = EstimateGroundRansac(cloud, pitched);
+  if (!est.floor_like) est.found = false;
+  return est;
+}
+
 /// What the automatic search tried, and what to give instead. The plane it would take with any
-/// tilt is named: a camera pitched steeply down sees its floor tilted that much (as a camera
-/// pitched up sees a wall ahead), which only the user (or a pose, an IMU) can tell apart.
+/// tilt is named: a camera pitched up sees a wall ahead as tilted as a camera pitched down sees
+/// its floor, which only the user (or a pose, an IMU) can tell apart.
 std::string NoGroundError(const Cloud& cloud, const GroundConfig& config, UpSource up) {
   const char* up_name = up == UpSource::kGiven  ? "the given up (--camera-up)"
                         : up == UpSource::kPose ? "the pose's up (world z)"
@@ -117,6 +132,13 @@ std::string NoGroundError(const Cloud& cloud, const GroundConfig& config, UpSour
                 double(config.inlier_band_m), config.ransac_iterations,
                 config.MaxRansacIterations());
   std::string error = text;
+  if (up == UpSource::kCameraAxis && config.pitched_max_tilt_deg > config.max_tilt_deg) {
+    std::snprintf(text, sizeof text,
+                  ", nor one within %g deg of it rolled at most %g deg (a camera pitched down) "
+                  "with nothing under it",
+                  double(config.pitched_max_tilt_deg), double(config.pitched_max_roll_deg));
+    error += text;
+  }
   GroundConfig any_tilt = config;
   any_tilt.max_tilt_deg = 89.0f;
   const GroundEstimate wide = config.max_tilt_deg < any_tilt.max_tilt_deg
@@ -130,7 +152,8 @@ std::string NoGroundError(const Cloud& cloud, const GroundConfig& config, UpSour
         text, sizeof text,
         "; allowing any tilt it finds a plane tilted %.0f deg, %.2f m from the camera: if "
         "that is the floor (a camera pitched that much), give --ground-max-tilt %.0f",
-        double(tilt), double(wide.plane.coeffs[3]), double(std::ceil(tilt + 10.0f)));
+        double(tilt), double(wide.plane.coeffs[3]),
+        double(std::min(90.0f, std::ceil(tilt + 10.0f))));
     error += text;
   }
   if (up == UpSource::kCameraAxis)
@@ -225,7 +248,8 @@ bool PeopleDetector::RemoveGround(const Frame& frame, DetectionResult* r, std::v
       search.camera_up = frame.T_world_camera->linear().transpose() * Eigen::Vector3f::UnitZ();
       up = UpSource::kPose;
     }
-    const GroundEstimate est = EstimateGroundRansac(cloud, search);
+    GroundEstimate est = EstimateGroundRansac(cloud, search);
+    if (!est.found && up == UpSource::kCameraAxis) est = PitchedGroundSearch(cloud, search);
     if (!est.found) {
       r->error = NoGroundError(cloud, search, up);
       return false;

@@ -255,6 +255,12 @@ std::vector<SettingField> MakeFields() {
       "the automatic plane's normal lies within this of the camera's up [deg]",
       [det](Settings & s) -> auto& { return det(s).ground.max_tilt_deg; }));
   v.push_back(Value(
+      "ground", "ground-pitched-max-tilt",
+      "with no pose and no --camera-up, when no plane is within --ground-max-tilt: a second "
+      "search for a camera pitched down up to this, rolled at most 20 deg, its floor with nothing "
+      "under it [deg]; 0: none",
+      [det](Settings & s) -> auto& { return det(s).ground.pitched_max_tilt_deg; }));
+  v.push_back(Value(
       "ground", "ground-iterations",
       "RANSAC plane hypotheses of the automatic estimate (up to 10x, at most 10000 more, while "
       "none has nothing under it)",

@@ -126,8 +126,9 @@ TEST(PeopleDetector, BuiltInSceneCandidatesWithoutHog) {
   }
 }
 
-// A camera pitched 46° down (at a desk) sees its floor tilted beyond the 30° prior: the error
-// says what was searched and names the tilt to allow, and that tilt finds the floor.
+// A camera pitched 46° down (at a desk) sees its floor tilted beyond the 30° prior: with the
+// pitched search off, the error says what was searched and names the tilt to allow, and that
+// tilt finds the floor.
 TEST(PeopleDetector, AFloorBeyondTheTiltPriorIsNamedInTheError) {
   auto s = DefaultSyntheticScene();
   s.camera_pitch_deg = 46.0f;
@@ -135,9 +136,11 @@ TEST(PeopleDetector, AFloorBeyondTheTiltPriorIsNamedInTheError) {
   const Frame frame = test::RenderFrame(s);
   PipelineConfig cfg;
   cfg.use_hog = false;
+  cfg.ground.pitched_max_tilt_deg = 0.0f;  // the second search off (it finds this floor)
   const DetectionResult r = Make(cfg)->Detect(frame);
   ASSERT_FALSE(r.ok);
   EXPECT_NE(r.error.find("within 30 deg of the camera's up axis"), std::string::npos) << r.error;
+  EXPECT_EQ(r.error.find("a camera pitched down"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("tilted 46 deg"), std::string::npos) << r.error;
   const std::string flag = "give --ground-max-tilt ";
   const auto at = r.error.find(flag);
@@ -150,13 +153,24 @@ TEST(PeopleDetector, AFloorBeyondTheTiltPriorIsNamedInTheError) {
   GroundPlane truth;
   GroundPlane::FromCoefficients(test::TrueFloor(s), &truth);
   EXPECT_LT(PlaneAngleDeg(again.ground, truth), 1.0f);
+  // A second search that does not reach the floor's tilt is named too.
+  PipelineConfig short_reach;
+  short_reach.use_hog = false;
+  short_reach.ground.pitched_max_tilt_deg = 40.0f;
+  const DetectionResult both = Make(short_reach)->Detect(frame);
+  ASSERT_FALSE(both.ok);
+  EXPECT_NE(both.error.find("nor one within 40 deg of it rolled at most 20 deg (a camera pitched "
+                            "down)"),
+            std::string::npos)
+      << both.error;
 }
 
-// Issue 24: the floor at any pitch when up is known. With the frame's pose (world z up, as tf or
-// a poses file gives it) or a given up (an IMU's), the automatic search finds the floor of a
-// camera pitched 0-80 deg within 1 deg; without either, a camera pitched past the prior fails
-// with an error that names --camera-up.
-TEST(PeopleDetector, APoseOrAGivenUpFindsTheFloorAtAnyPitch) {
+// Issue 24: the floor at any pitch. With the frame's pose (world z up, as tf or a poses file
+// gives it) or a given up (an IMU's), the automatic search finds the floor of a camera pitched
+// 0-80 deg within 1 deg; without either, so does the second search for a camera pitched down.
+// With that search off, a camera pitched past the prior fails with an error that names
+// --camera-up.
+TEST(PeopleDetector, APoseAGivenUpOrThePitchedSearchFindsTheFloorAtAnyPitch) {
   for (float pitch : {0.0f, 20.0f, 46.0f, 60.0f, 80.0f}) {
     auto s = DefaultSyntheticScene();
     s.camera_pitch_deg = pitch;
@@ -167,11 +181,16 @@ TEST(PeopleDetector, APoseOrAGivenUpFindsTheFloorAtAnyPitch) {
     PipelineConfig cfg;
     cfg.use_hog = false;
     const DetectionResult blind = Make(cfg)->Detect(frame);
+    ASSERT_TRUE(blind.ok) << pitch << ": " << blind.error;
+    EXPECT_LT(PlaneAngleDeg(blind.ground, truth), 1.0f) << pitch;
+    PipelineConfig first_only = cfg;
+    first_only.ground.pitched_max_tilt_deg = 0.0f;
+    const DetectionResult unsearched = Make(first_only)->Detect(frame);
     if (pitch >= 46.0f) {
-      EXPECT_FALSE(blind.ok) << pitch;
-      EXPECT_NE(blind.error.find("give --camera-up"), std::string::npos) << blind.error;
+      EXPECT_FALSE(unsearched.ok) << pitch;
+      EXPECT_NE(unsearched.error.find("give --camera-up"), std::string::npos) << unsearched.error;
     }
-    PipelineConfig given = cfg;
+    PipelineConfig given = first_only;
     given.camera_up = truth.Normal() + Eigen::Vector3f(0.05f, 0.0f, 0.0f);  // an IMU, 3 deg off
     const DetectionResult with_up = Make(given)->Detect(frame);
     ASSERT_TRUE(with_up.ok) << pitch << ": " << with_up.error;
@@ -180,10 +199,30 @@ TEST(PeopleDetector, APoseOrAGivenUpFindsTheFloorAtAnyPitch) {
     frame.T_world_camera = Eigen::Isometry3f(
         Eigen::AngleAxisf(0.7f, Eigen::Vector3f::UnitZ()) *
         Eigen::Quaternionf::FromTwoVectors(truth.Normal(), Eigen::Vector3f::UnitZ()));
-    const DetectionResult with_pose = Make(cfg)->Detect(frame);
+    const DetectionResult with_pose = Make(first_only)->Detect(frame);
     ASSERT_TRUE(with_pose.ok) << pitch << ": " << with_pose.error;
     EXPECT_LT(PlaneAngleDeg(with_pose.ground, truth), 1.0f) << pitch;
   }
+}
+
+// What the pitched search cannot tell: a camera pitched up 30 deg at a wall 3 m ahead, no floor
+// in view, sees the wall as a camera 3 m up pitched down 60 deg sees its floor. The pitched
+// search takes it (README: Ground plane); with it off the error names both options.
+TEST(PeopleDetector, APitchedUpCameraSeesAWallAheadAsAFloorUnlessThePitchedSearchIsOff) {
+  auto s = DefaultSyntheticScene();
+  s.camera_pitch_deg = -30.0f;
+  s.wall_distance_m = 3.0f;
+  const Frame frame = test::RenderFrame(s);
+  PipelineConfig cfg;
+  cfg.use_hog = false;
+  const DetectionResult taken = Make(cfg)->Detect(frame);
+  ASSERT_TRUE(taken.ok) << taken.error;
+  EXPECT_NEAR(taken.ground.coeffs[3], 3.0f, 0.15f);
+  cfg.ground.pitched_max_tilt_deg = 0.0f;
+  const DetectionResult refused = Make(cfg)->Detect(frame);
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.error.find("give --camera-up"), std::string::npos) << refused.error;
+  EXPECT_NE(refused.error.find("--ground-max-tilt"), std::string::npos) << refused.error;
 }
 
 TEST(PeopleDetector, GroundIsCarriedFromFrameToFrame) {
@@ -381,9 +420,12 @@ TEST(PersonProfile, RealClutterHogRejectsHasNoneAndRealPeopleMostly) {
 // normals), the search finds the frame's own floor, turned, within 3 deg and 5 cm: measured in
 // 77 of 88 (4 of the misses are one frame, 15-46-24-254, whose level plane is itself 0.2 m off
 // the others; 7 are a sofa cushion or a diagonal 3-11 deg off, which RANSAC's 400 draws
-// preferred over a floor seen as a strip). Without it, from 46 deg on it finds none of them
-// and the error names --camera-up.
-TEST(PeopleDetector, RealFramesPitchedDownFindTheirFloorGivenUp) {
+// preferred over a floor seen as a strip). Without it, from 46 deg on, the pitched search finds
+// it in 57 of 66; each miss is a plane within 11 deg of the floor (the same cushions and
+// diagonals, and that frame), never a wall: with no roll limit (and 80 deg) 7 were planes 43-84
+// deg off, side walls and planes leaning across. With the pitched search off it finds none, and
+// the error names --camera-up.
+TEST(PeopleDetector, RealFramesPitchedDownFindTheirFloorGivenUpOrBlind) {
   PPTRACK_REQUIRE_DATA(dir, "rgbd/uc3m-breast");
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
@@ -392,7 +434,9 @@ TEST(PeopleDetector, RealFramesPitchedDownFindTheirFloorGivenUp) {
   ASSERT_EQ(files.size(), 22u);
   PipelineConfig cfg;
   cfg.use_hog = false;
-  int tried = 0, found = 0, found_blind = 0;
+  PipelineConfig first_only = cfg;
+  first_only.ground.pitched_max_tilt_deg = 0.0f;
+  int tried = 0, found = 0, found_blind = 0, found_unsearched = 0;
   for (const std::string& file : files) {
     Frame frame;
     std::string error;
@@ -418,16 +462,26 @@ TEST(PeopleDetector, RealFramesPitchedDownFindTheirFloorGivenUp) {
       if (pitch >= 46.0f) {
         const DetectionResult blind = Make(cfg)->Detect(turned);
         found_blind += is_floor(blind);
-        if (!blind.ok) {
-          EXPECT_NE(blind.error.find("give --camera-up"), std::string::npos) << blind.error;
+        if (blind.ok) {
+          EXPECT_GT(blind.ground.Normal().dot(normal), std::cos(15.0f * float(M_PI) / 180.0f))
+              << file << " at " << pitch << " deg: not the floor";
+        }
+        const DetectionResult unsearched = Make(first_only)->Detect(turned);
+        found_unsearched += is_floor(unsearched);
+        if (!unsearched.ok) {
+          EXPECT_NE(unsearched.error.find("give --camera-up"), std::string::npos)
+              << unsearched.error;
         }
       }
     }
   }
-  std::printf("uc3m turned 30-80 deg down: the floor found in %d of %d given up, %d of %d blind\n",
-              found, tried, found_blind, tried * 3 / 4);
+  std::printf(
+      "uc3m turned 30-80 deg down: the floor found in %d of %d given up, %d of %d blind, %d "
+      "without the pitched search\n",
+      found, tried, found_blind, tried * 3 / 4, found_unsearched);
   EXPECT_GE(found, tried * 8 / 10);
-  EXPECT_EQ(found_blind, 0);
+  EXPECT_GE(found_blind, tried * 3 / 4 * 8 / 10);
+  EXPECT_EQ(found_unsearched, 0);
 }
 
 TEST(PipelineConfig, DerivesFromVoxelAndValidates) {
