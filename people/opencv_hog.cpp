@@ -49,15 +49,19 @@ class WindowSearchClassifier : public HogClassifier {
     int size() const { return count_; }
     const cv::Mat& operator[](int level) {
       while (int(levels_.size()) <= level) {
-        cv::Mat next;
+        // Each level's pixels in a buffer kept from frame to frame (per thread): fresh pages for
+        // a 320×240 level on every frame cost a tenth of its pyrDown.
+        thread_local std::vector<cv::Mat> kept;
+        if (kept.size() < levels_.size()) kept.resize(levels_.size());
+        cv::Mat& next = kept[levels_.size() - 1];
         cv::pyrDown(levels_.back(), next);
-        levels_.push_back(std::move(next));
+        levels_.push_back(next);
       }
       return levels_[level];
     }
 
    private:
-    std::vector<cv::Mat> levels_;
+    std::vector<cv::Mat> levels_;  // level 0: the frame; then views of the kept buffers
     int count_ = 1;
   };
 
