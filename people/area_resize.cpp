@@ -8,60 +8,19 @@
 namespace pptrack {
 namespace {
 
-// One source row summed along x: out[3d + c] = Σ_k w[d, k] · src[3 · i[d, k] + c], k ascending,
-// each product rounded before it is added (no fused multiply-add: the file is built with
-// -ffp-contract=off), from 0. The row is first made float; then a destination pixel's three
-// channels are summed as one 4-float vector (the fourth lane is the next pixel's red, written
-// and then overwritten by the next pixel: `out` has one float to spare), lane for lane the same
-// operations as three scalar sums.
+// Two source rows summed along x: out[3d + c] = Σ_k w[d, k] · src[3 · i[d, k] + c], k
+// ascending, each product rounded before it is added (no fused multiply-add: the file is built
+// with -ffp-contract=off), from 0. The rows are first made float; then a destination pixel's
+// three channels of both rows are summed as one 8-float vector, a 4-float half for each row (the
+// fourth lane is the next pixel's red, written and then overwritten by the next pixel: each
+// `out` has one float to spare), lane for lane the same operations as three scalar sums.
 using Float4 = float __attribute__((vector_size(16)));
+using Float8 = float __attribute__((vector_size(32)));
 
 PPTRACK_VECTOR_CLONES
 void ToFloat(const std::uint8_t* __restrict src, float* __restrict out, int n) {
   for (int i = 0; i < n; ++i) out[i] = float(src[i]);
 }
-
-template <int kTaps>
-void SumRowFixed(const float* __restrict src, const int* __restrict index,
-                 const float* __restrict weight, int width, float* __restrict out) {
-  for (int d = 0; d < width; ++d) {
-    Float4 sum = {0.0f, 0.0f, 0.0f, 0.0f};
-    for (int k = 0; k < kTaps; ++k) {
-      Float4 p;
-      __builtin_memcpy(&p, src + 3 * index[d * kTaps + k], sizeof(p));
-      sum = sum + p * weight[d * kTaps + k];
-    }
-    __builtin_memcpy(out + 3 * d, &sum, sizeof(sum));
-  }
-}
-
-void SumRow(const float* src, const int* index, const float* weight, int taps, int width,
-            float* out) {
-  switch (taps) {
-    case 1:
-      return SumRowFixed<1>(src, index, weight, width, out);
-    case 2:
-      return SumRowFixed<2>(src, index, weight, width, out);
-    case 3:
-      return SumRowFixed<3>(src, index, weight, width, out);
-    case 4:
-      return SumRowFixed<4>(src, index, weight, width, out);
-    default:  // a factor above 3 (a region past the image's edge, shrunk from a coarse level)
-      for (int d = 0; d < width; ++d) {
-        Float4 sum = {0.0f, 0.0f, 0.0f, 0.0f};
-        for (int k = 0; k < taps; ++k) {
-          Float4 p;
-          __builtin_memcpy(&p, src + 3 * index[d * taps + k], sizeof(p));
-          sum = sum + p * weight[d * taps + k];
-        }
-        __builtin_memcpy(out + 3 * d, &sum, sizeof(sum));
-      }
-  }
-}
-
-// SumRow of two source rows at once, each pixel's two 4-float sums as one 8-float vector: lane
-// for lane the same operations as SumRow of each row (the weights and indices are the same).
-using Float8 = float __attribute__((vector_size(32)));
 
 template <int kTaps>
 __attribute__((always_inline)) inline void SumTwoRowsFixed(const float* __restrict a,
@@ -86,6 +45,8 @@ __attribute__((always_inline)) inline void SumTwoRowsFixed(const float* __restri
   }
 }
 
+// Unrolled for the tap counts of factors up to 3; more taps (a region past the image's edge,
+// shrunk from a coarse level) take the loop.
 PPTRACK_VECTOR_CLONES
 void SumTwoRows(const float* a, const float* b, const int* index, const float* weight, int taps,
                 int width, float* out_a, float* out_b) {
@@ -159,7 +120,7 @@ void AreaResizer::Table(int src_size, int dst_size, Axis* axis) {
     for (int k = n; k < most; ++k) index[k] = index[n - 1];  // padding: weight 0, in range
     used = std::max(used, n);
   }
-  // Fewer taps when no pixel needs them all (SumRow is unrolled for each count).
+  // Fewer taps when no pixel needs them all (SumTwoRows is unrolled for each count).
   if (used < most) {
     for (int d = 0; d < dst_size; ++d)
       for (int k = 0; k < used; ++k) {
@@ -209,7 +170,7 @@ bool AreaResizer::ResizeRegion(const std::uint8_t* image, int image_width, int i
 
   const int n = 3 * dst_width;
   // Every image row some destination row reads, summed along x once, two at a time (each with a
-  // float to spare: SumRow writes one past a row's end); the part of two rows that is read as
+  // float to spare: SumTwoRows writes one past a row's end); the part of two rows that is read as
   // float, each read one past its end.
   const int rows = last_row - first_row + 1;
   const std::size_t row_stride = std::size_t(n) + 1;
@@ -230,9 +191,9 @@ bool AreaResizer::ResizeRegion(const std::uint8_t* image, int image_width, int i
     SumTwoRows(row_a, row_b, columns_.data(), x_.weight.data(), x_.taps, dst_width, sums(r),
                sums(r + 1));
   }
-  if (r <= last_row) {
+  if (r <= last_row) {  // the last of an odd count, with itself; the copy goes to acc, unused yet
     ToFloat(pixels(r), row_a, read);
-    SumRow(row_a, columns_.data(), x_.weight.data(), x_.taps, dst_width, sums(r));
+    SumTwoRows(row_a, row_a, columns_.data(), x_.weight.data(), x_.taps, dst_width, sums(r), acc);
   }
   for (int d = 0; d < dst_height; ++d) {
     for (int k = 0; k < y_.taps; ++k) {

@@ -140,8 +140,8 @@ void Votes(const float* __restrict angle, const float* __restrict mag,
 // slots (12 per cell: bin b gets low, slot b + 1 gets high, slot 9 stands for bin 0). Slot
 // layout of a row: [block bx + 1][cx][12], `stride` floats a row; w = 8 · (nbx + 1) pixels.
 // The rows are interleaved pixel by pixel: neighbours of one bin in a row add to the same slot,
-// and with one row at a time each such add waited for the store before it (89 × 179 px: 47 µs of
-// the region's 107). Each slot still gets its row's adds in the same order.
+// and with one row at a time each such add waited for the store before it (89 × 179 px: 41 % of
+// the region's 103 µs, perf). Each slot still gets its row's adds in the same order.
 using Float2 = float __attribute__((vector_size(8)));
 // s[0] += v[0], s[1] += v[1], as one 2-float add.
 inline __attribute__((always_inline)) void AddPair(float* s, Float2 v) {
@@ -248,8 +248,8 @@ void DalalTriggsHog::ComputeBlocks(const std::uint8_t* pixels, int width, int he
   float* const high = low + band;
   std::int32_t* const bin = reinterpret_cast<std::int32_t*>(high + band);
   static_assert(sizeof(float) == sizeof(std::int32_t));
-  // One pixel row's votes along x, per block column bx (slot bx + 1; slots 0 and nbx + 1 catch
-  // the half blocks past either end) and cell column cx.
+  // Each of a cell row's 8 pixel rows' votes along x, per block column bx (slot bx + 1; slots 0
+  // and nbx + 1 catch the half blocks past either end) and cell column cx.
   const std::size_t cells_x = std::size_t(nbx + 2) * 2 * kLanes;
   ws->along_x.resize(kCell * cells_x);
   // The sums of two block rows (even and odd by), per cell row cy, block bx and cell column cx.
