@@ -29,6 +29,10 @@ struct PersonCandidate {
   /// Cut by the image's top edge: a person too near to be seen whole. HOG cannot confirm such a
   /// view; it may only update a person already tracked (see PeopleDetector).
   bool partial = false;
+  /// Lower than a standing adult (SubclusterConfig::low_min_height_m) and seen whole: someone
+  /// crouching, bent over, or a child. A person only when HOG is sure or it has a standing
+  /// person's profile (see PeopleDetector).
+  bool low = false;
 };
 
 /// @brief Statistics of the points `indices` of `cloud` as a standing person; `box` etc. are filled

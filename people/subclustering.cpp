@@ -143,6 +143,7 @@ bool SubclusterConfig::IsValid(std::string* error) const {
     return Violation(error, "0 < person partial_min_height_m <= min_height_m");
   if (!(partial_max_width_m >= min_width_m))
     return Violation(error, "person partial_max_width_m >= min_width_m");
+  if (!(low_min_height_m > 0.0f)) return Violation(error, "person low_min_height_m > 0");
   return true;
 }
 
@@ -184,8 +185,8 @@ SubclusterResult SubclusterPeople(const Cloud& cloud, const std::vector<std::vec
   // Split clusters that hold several heads.
   for (PersonCandidate& pc : merged) {
     if (pc.height_m <= cfg.min_height_m) {
-      if (pc.height_m >= cfg.partial_min_height_m && pc.width_m >= cfg.min_width_m &&
-          int(pc.indices.size()) > cfg.min_points)
+      if (pc.height_m >= std::min(cfg.partial_min_height_m, cfg.low_min_height_m) &&
+          pc.width_m >= cfg.min_width_m && int(pc.indices.size()) > cfg.min_points)
         result.low.push_back(std::move(pc));
       continue;
     }

@@ -26,6 +26,11 @@ struct SubclusterConfig {
   float partial_min_height_m = 0.9f;
   /// A partial view's part above partial_min_height is no wider than this [m] (a wall is).
   float partial_max_width_m = 0.9f;
+  /// A cluster lower than min_height but at least this high, which the image's top does not cut,
+  /// is a low candidate (PersonCandidate::low): someone crouching, bent over, or a child. HOG
+  /// must be sure of it (PipelineConfig::low_min_confidence) unless it has a standing person's
+  /// profile; min_height or more: none [m].
+  float low_min_height_m = 1.1f;
 
   bool IsValid(std::string* error) const;
 };
@@ -36,8 +41,8 @@ struct SubclusterResult {
   int clusters_in = 0;                  ///< Euclidean clusters given
   int merged = 0;                       ///< clusters merged into another
   int split = 0;                        ///< clusters split into several people
-  /// Clusters between partial_min_height and min_height, not split: whether one is a person cut
-  /// by the image border is for the caller to say.
+  /// Clusters from min(partial_min_height, low_min_height) up to min_height, not split: whether
+  /// one is a person cut by the image border, or a low person, is for the caller to say.
   std::vector<PersonCandidate> low;
 };
 

@@ -28,6 +28,7 @@ bool PipelineConfig::IsValid(std::string* error) const {
       !cluster.IsValid(error) || !person.IsValid(error))
     return false;
   if (use_hog && !hog.IsValid(error)) return false;
+  if (!std::isfinite(low_min_confidence)) return Violation(error, "hog low_min_confidence finite");
   if (camera_up && !(camera_up->allFinite() && camera_up->norm() > 1e-6f))
     return Violation(error, "camera up x,y,z finite and not 0");
   if (ground_coeffs) {

@@ -29,6 +29,9 @@ struct PipelineConfig {
   HogConfig hog;            ///< classifier and its search
   /// Candidates scoring at or below this are rejected; NaN = the classifier's Eq. (18) minimum.
   double min_confidence = std::numeric_limits<double>::quiet_NaN();
+  /// A low candidate (SubclusterConfig::low_min_height_m) without a standing person's profile
+  /// must score at least this: the SVM's own decision boundary, not min_confidence's loosened one.
+  double low_min_confidence = 0.0;
 
   /// The settings PCL's people app derives from the voxel size; a set one is used as given.
   struct FromVoxel {

@@ -278,7 +278,8 @@ std::vector<std::vector<int>> PeopleDetector::Cluster(const std::vector<int>& ab
 bool PeopleDetector::TakePartial(const Frame& frame, const std::vector<std::vector<int>>& clusters,
                                  PersonCandidate& p, DetectionResult* r) {
   const Cloud& cloud = *r->filtered;
-  if (!config_.person.partial_views || p.indices.empty() || cluster_of_[p.indices[0]] < 0)
+  if (!config_.person.partial_views || p.indices.empty() || cluster_of_[p.indices[0]] < 0 ||
+      p.height_m < config_.person.partial_min_height_m)
     return false;
   if (!CutByTopEdge(cloud, p, frame.intrinsics, config_.voxel.leaf_size_m) ||
       !AsPartialPerson(cloud, *ground_, config_.person, clusters[cluster_of_[p.indices[0]]], &p))
@@ -306,7 +307,18 @@ std::vector<PersonCandidate> PeopleDetector::Subcluster(
     for (std::size_t c = 0; c < clusters.size(); ++c)
       for (int i : clusters[c]) cluster_of_[i] = int(c);
   }
-  for (auto& p : sub.low) TakePartial(frame, clusters, p, r);
+  // Seen whole but lower than a standing adult: someone crouching, bent over, or a child. Only
+  // HOG can tell them from a chair or a cabinet, so without it they are not candidates.
+  const bool hog = hog_ && frame.has_color && !frame.image.empty();
+  for (auto& p : sub.low) {
+    if (TakePartial(frame, clusters, p, r)) continue;
+    if (hog && p.height_m >= config_.person.low_min_height_m &&
+        p.height_m < config_.person.min_height_m && p.width_m <= config_.person.max_width_m) {
+      ProjectCandidate(frame.intrinsics, &p);
+      p.low = true;
+      sub.people.push_back(std::move(p));
+    }
+  }
   return std::move(sub.people);
 }
 
@@ -322,7 +334,13 @@ void PeopleDetector::Confirm(const Frame& frame, const std::vector<std::vector<i
     if (r->hog_applied) {
       p.confidence = scores[i];
       p.rho_hog = HogSimilarity(p.confidence, bounds_);  // Eq. (18)
-      if (!(p.confidence > min_confidence_)) {
+      if (p.low) {
+        // Lower than a standing adult: the SVM's own boundary, or a standing person's profile.
+        // One that fails is furniture as far as anyone can tell: neither a person nor rejected.
+        if (!(p.confidence > min_confidence_) ||
+            !(p.confidence >= config_.low_min_confidence || HasStandingProfile(p)))
+          continue;
+      } else if (!(p.confidence > min_confidence_)) {
         if (!TakePartial(frame, clusters, p, r)) r->rejected.push_back(std::move(p));
         continue;
       }

@@ -53,8 +53,8 @@ class PeopleDetector {
   bool Filter(const Frame& frame, DetectionResult* r);
   bool RemoveGround(const Frame& frame, DetectionResult* r, std::vector<int>* above);
   std::vector<std::vector<int>> Cluster(const std::vector<int>& above, DetectionResult* r);
-  /// @brief The sub-clusters tall enough to be whole people (the low ones cut by the image's top
-  /// edge go to r->partial).
+  /// @brief The sub-clusters tall enough to be whole people, and with HOG the low ones seen whole
+  /// (PersonCandidate::low); the low ones cut by the image's top edge go to r->partial.
   std::vector<PersonCandidate> Subcluster(const Frame& frame,
                                           const std::vector<std::vector<int>>& clusters,
                                           DetectionResult* r);

@@ -341,6 +341,12 @@ std::vector<SettingField> MakeFields() {
       "... and no wider than this above that height [m]", [person](Settings & s) -> auto& {
         return person(s).partial_max_width_m;
       }));
+  v.push_back(Value(
+      "person", "low-min-height",
+      "a cluster seen whole, lower than --min-height but this high (crouching, bent over, a "
+      "child), is a person when HOG scores it --low-min-confidence or it has a standing person's "
+      "profile [m]; --min-height or more: none",
+      [person](Settings & s) -> auto& { return person(s).low_min_height_m; }));
   // hog
   v.push_back(Text(
       "hog", "svm", "PCL linear SVM file (implies --classifier pcl)",
@@ -380,6 +386,11 @@ std::vector<SettingField> MakeFields() {
         s.tracking.detection.min_confidence = c;
         return true;
       }));
+  v.push_back(Value(
+      "hog", "low-min-confidence",
+      "HOG score a low candidate (--low-min-height) without a standing person's profile must "
+      "reach: the SVM's own boundary",
+      [](Settings & s) -> auto& { return s.tracking.detection.low_min_confidence; }));
   v.push_back(Text(
       "hog", "hog-scales",
       "window scales tried around the projected box, comma-separated (pptrack, opencv; default "

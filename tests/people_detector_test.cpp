@@ -308,45 +308,100 @@ TEST(PeopleDetector, APersonTooNearToBeSeenWholeIsAPartialView) {
   EXPECT_TRUE(wall.partial.empty());
 }
 
-// uc3m's living room (22 real Kinect frames, a camera at sofa height pitched up, one woman
-// 1.52 m tall, ground truth from the sensor's user mask). The automatic plane used to be a
-// diagonal through table and seats (false people on the back wall in 8 frames, boxes ending at
-// her knees), and a strip of wall seen between her arm and body scored like her (frames 9, 11).
-TEST(PeopleDetector, RealLivingRoomHasOneWomanAndNoFalsePeople) {
-  PPTRACK_REQUIRE_DATA(dir, "rgbd/uc3m-breast");
+// uc3m's 22 frames (a camera at sofa height pitched up, one woman 1.52 m tall) with their ground
+// truth from the sensor's user mask: per frame, its name, her centroid and what `cfg` detects.
+struct LivingRoomFrame {
+  std::string name;
+  Eigen::Vector3f truth;
+  std::vector<PersonCandidate> people;
+};
+std::vector<LivingRoomFrame> LivingRoom(const std::string& dir, const PipelineConfig& cfg) {
   std::ifstream gt_file(dir + "/gt.csv");
   std::string line;
   std::getline(gt_file, line);  // name,id,u,v,w,h,x,y,z,points
-  auto detector = Make(PipelineConfig{});
-  int frames = 0, found = 0;
-  std::vector<float> heights;
+  auto detector = Make(cfg);
+  std::vector<LivingRoomFrame> out;
   while (std::getline(gt_file, line)) {
     std::istringstream row(line);
     std::vector<std::string> f;
     for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
-    ASSERT_EQ(f.size(), 10u) << line;
-    const Eigen::Vector3f truth(std::stof(f[6]), std::stof(f[7]), std::stof(f[8]));
+    EXPECT_EQ(f.size(), 10u) << line;
+    if (f.size() != 10u) break;
     Frame frame;
     std::string error;
-    ASSERT_TRUE(LoadPcdFrame(dir + "/frame_" + f[0] + ".pcd", CameraIntrinsics{}, &frame, &error))
+    EXPECT_TRUE(LoadPcdFrame(dir + "/frame_" + f[0] + ".pcd", CameraIntrinsics{}, &frame, &error))
         << error;
     const DetectionResult r = detector->Detect(frame);
-    ASSERT_TRUE(r.ok) << f[0] << ": " << r.error;
-    ++frames;
-    EXPECT_LE(r.people.size(), 1u) << f[0];
-    for (const auto& p : r.people) {
-      const Eigen::Vector3f d = p.centroid - truth;
-      EXPECT_LT(std::hypot(d.x(), d.z()), 0.3f) << f[0] << " at " << p.centroid.transpose();
+    EXPECT_TRUE(r.ok) << f[0] << ": " << r.error;
+    out.push_back({f[0], {std::stof(f[6]), std::stof(f[7]), std::stof(f[8])}, r.people});
+  }
+  return out;
+}
+
+// The automatic plane used to be a diagonal through table and seats (false people on the back
+// wall in 8 frames, boxes ending at her knees), and a strip of wall seen between her arm and body
+// scored like her (frames 9, 11).
+TEST(PeopleDetector, RealLivingRoomHasOneWomanAndNoFalsePeople) {
+  PPTRACK_REQUIRE_DATA(dir, "rgbd/uc3m-breast");
+  const auto frames = LivingRoom(dir, PipelineConfig{});
+  int found = 0;
+  std::vector<float> heights;
+  for (const auto& f : frames) {
+    EXPECT_LE(f.people.size(), 1u) << f.name;
+    for (const auto& p : f.people) {
+      const Eigen::Vector3f d = p.centroid - f.truth;
+      EXPECT_LT(std::hypot(d.x(), d.z()), 0.3f) << f.name << " at " << p.centroid.transpose();
       heights.push_back(p.height_m);
     }
-    found += !r.people.empty();
+    found += !f.people.empty();
   }
-  EXPECT_EQ(frames, 22);
-  // Measured: 17 (the five misses are her bent over, 1.2-1.3 m high, or HOG at -0.5 to -0.6).
-  EXPECT_GE(found, 16);
+  EXPECT_EQ(frames.size(), 22u);
+  // Measured: 20 (the two misses are her bent forward and crouching with HOG at -0.64 and -0.52).
+  EXPECT_GE(found, 19);
   ASSERT_FALSE(heights.empty());
   std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
   EXPECT_NEAR(heights[heights.size() / 2], 1.52f, 0.10f);
+}
+
+// Crouching at 1.24 and 1.29 m (HOG 0.90 and 0.13, no standing profile: her knees are bent) and
+// stooping at 1.23 m (HOG -0.39, with the profile), she is lower than the 1.3 m of a standing
+// adult: found as a low candidate, which needs the SVM's own boundary (0) or the profile. Without
+// low candidates (low_min_height = min_height) she is missed in those three frames; asking more
+// of HOG (1.0) keeps only the stooping one, which has the profile.
+TEST(PeopleDetector, RealLowPeopleNeedASureHogOrAStandingProfile) {
+  PPTRACK_REQUIRE_DATA(dir, "rgbd/uc3m-breast");
+  const auto low_frames = [&](const PipelineConfig& cfg, int* found) {
+    std::vector<std::string> low;
+    *found = 0;
+    for (const auto& f : LivingRoom(dir, cfg)) {
+      EXPECT_LE(f.people.size(), 1u) << f.name;
+      for (const auto& p : f.people) {
+        const Eigen::Vector3f d = p.centroid - f.truth;
+        EXPECT_LT(std::hypot(d.x(), d.z()), 0.3f) << f.name << " at " << p.centroid.transpose();
+        if (p.low) {
+          EXPECT_LT(p.height_m, cfg.person.min_height_m) << f.name;
+          EXPECT_GE(p.height_m, cfg.person.low_min_height_m) << f.name;
+          EXPECT_TRUE(p.confidence >= cfg.low_min_confidence || HasStandingProfile(p)) << f.name;
+          low.push_back(f.name);
+        }
+      }
+      *found += !f.people.empty();
+    }
+    return low;
+  };
+  int found = 0;
+  const std::vector<std::string> crouching{"2013-10-05_15-46-35-989", "2013-10-05_15-46-40-027",
+                                           "2013-10-05_15-46-45-998"};
+  EXPECT_EQ(low_frames(PipelineConfig{}, &found), crouching);
+  EXPECT_EQ(found, 20);
+  PipelineConfig off;
+  off.person.low_min_height_m = off.person.min_height_m;
+  EXPECT_TRUE(low_frames(off, &found).empty());
+  EXPECT_EQ(found, 17);
+  PipelineConfig sure;
+  sure.low_min_confidence = 1.0;
+  EXPECT_EQ(low_frames(sure, &found), std::vector<std::string>{crouching[2]});
+  EXPECT_EQ(found, 18);
 }
 
 // A standing person's profile in depth (people/person.hpp): a front surface at 3 m sampled every
@@ -385,7 +440,7 @@ TEST(PersonProfile, AHeadAboveShouldersAndLegsSeenIsStandingAndClutterIsNot) {
 // Real frames: the candidates HOG rejects in uc3m's living room and in five_people.pcd's
 // background (lamps, pictures, door-frame edges: 8 of them, seen only in their top 0.2-0.4 m, or
 // 0.1-0.2 m wide) have no standing profile, so they never become people by standing; the woman
-// and five_people's five mostly have one (measured 20 of 22).
+// and five_people's five mostly have one (measured 21 of 25: she has none crouching).
 TEST(PersonProfile, RealClutterHogRejectsHasNoneAndRealPeopleMostly) {
   PPTRACK_REQUIRE_DATA(dir, "rgbd/uc3m-breast");
   PPTRACK_REQUIRE_DATA(pcd, "pcl/five_people.pcd");
@@ -409,9 +464,9 @@ TEST(PersonProfile, RealClutterHogRejectsHasNoneAndRealPeopleMostly) {
       EXPECT_FALSE(HasStandingProfile(p)) << file << ": at " << p.centroid.transpose();
     }
   }
-  EXPECT_EQ(people, 22);
+  EXPECT_EQ(people, 25);
   EXPECT_EQ(clutter, 8);
-  EXPECT_GE(standing, 18);
+  EXPECT_GE(standing, 19);
 }
 
 // The same on real frames: each of uc3m's 22 frames turned as if its camera were pitched further
