@@ -64,7 +64,7 @@ PersonCandidate MakeCandidate(const Cloud& cloud, std::vector<int> indices,
 }
 
 bool HasStandingProfile(const PersonCandidate& p) {
-  return p.lowest_m <= 0.5f && p.shoulder_width_m >= 0.3f &&
+  return p.lowest_m <= 0.5f && p.shoulder_width_m >= kMinShoulderWidthM &&
          p.head_width_m <= 0.7f * p.shoulder_width_m;
 }
 

@@ -40,6 +40,10 @@ struct PersonCandidate {
 PersonCandidate MakeCandidate(const Cloud& cloud, std::vector<int> indices,
                               const GroundPlane& ground);
 
+/// Shoulders, whatever the pose, seen from the front, the back or bent over: at least this wide
+/// across the view [m]. A pole, a lamp stand, a chair's back seen edge-on are narrower.
+constexpr float kMinShoulderWidthM = 0.3f;
+
 /// @brief A standing person's profile in depth: seen from the legs (lowest point at most 0.5 m
 /// above the floor) to a head at most 0.7 of the width of shoulders at least 0.3 m wide. The
 /// clutter HOG rejects in real rooms (a lamp, a picture, a door frame's edge) has no such profile;

@@ -307,13 +307,15 @@ std::vector<PersonCandidate> PeopleDetector::Subcluster(
     for (std::size_t c = 0; c < clusters.size(); ++c)
       for (int i : clusters[c]) cluster_of_[i] = int(c);
   }
-  // Seen whole but lower than a standing adult: someone crouching, bent over, or a child. Only
-  // HOG can tell them from a chair or a cabinet, so without it they are not candidates.
+  // Seen whole but lower than a standing adult: someone crouching, bent over, or a child, with
+  // shoulders' width under the top. Only HOG can tell them from a chair or a cabinet, so without
+  // it they are not candidates.
   const bool hog = hog_ && frame.has_color && !frame.image.empty();
   for (auto& p : sub.low) {
     if (TakePartial(frame, clusters, p, r)) continue;
     if (hog && p.height_m >= config_.person.low_min_height_m &&
-        p.height_m < config_.person.min_height_m && p.width_m <= config_.person.max_width_m) {
+        p.height_m < config_.person.min_height_m && p.width_m <= config_.person.max_width_m &&
+        p.shoulder_width_m >= kMinShoulderWidthM) {
       ProjectCandidate(frame.intrinsics, &p);
       p.low = true;
       sub.people.push_back(std::move(p));

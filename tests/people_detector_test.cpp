@@ -381,6 +381,7 @@ TEST(PeopleDetector, RealLowPeopleNeedASureHogOrAStandingProfile) {
         if (p.low) {
           EXPECT_LT(p.height_m, cfg.person.min_height_m) << f.name;
           EXPECT_GE(p.height_m, cfg.person.low_min_height_m) << f.name;
+          EXPECT_GE(p.shoulder_width_m, kMinShoulderWidthM) << f.name;
           EXPECT_TRUE(p.confidence >= cfg.low_min_confidence || HasStandingProfile(p)) << f.name;
           low.push_back(f.name);
         }
