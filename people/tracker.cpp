@@ -305,20 +305,24 @@ std::vector<char> Tracker::Merge(const std::vector<TrackDetection>& dets, Tracke
     out->tracks[i].id = old.id;
     merged[k] = 1;
   };
-  // Re-identification: a track confirmed this frame, born after an occluded, lost or coasting
-  // track was last seen, within the distance a person walks in the time since, and in that track's
-  // colours, is that person come out (the prediction coasting on while the person turned behind
-  // the occluder, or turned out of its gate in view): the old track takes it over, the nearest in
-  // colour if several could. Coasting: confirmed, and it took no detection this frame.
+  // Re-identification: a track confirmed this frame (with reid_tentative, or tentative, seen now
+  // and confirm_hits frames old), born after an occluded, lost or coasting track was last seen,
+  // within the distance a person walks in the time since, and in that track's colours, is that
+  // person come out (the prediction coasting on while the person turned behind the occluder, or
+  // turned out of its gate in view): the old track takes it over, the nearest in colour if
+  // several could, and is confirmed. Coasting: confirmed, and it took no detection this frame.
   for (std::size_t k = 0; k < tracks_.size() && c.use_appearance; ++k) {
     Track& back = *tracks_[k];
-    if (!back.confirmed_now || back.model.mass <= 0) continue;
+    const bool young = c.reid_tentative && back.state == TrackState::kTentative &&
+                       out->tracks[k].detection >= 0 && back.age >= c.confirm_hits;
+    if (!(back.confirmed_now || young) || back.model.mass <= 0) continue;
     std::size_t best = tracks_.size();
     float best_distance = c.recover_max_color_distance;
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
       const Track& old = *tracks_[i];
       const bool coasting = old.state == TrackState::kConfirmed && out->tracks[i].detection < 0;
-      if (i == k || merged[i] ||
+      // The robot acts on the target: it is taken back only by a confirmed track.
+      if (i == k || merged[i] || (young && old.id == target_) ||
           (old.state != TrackState::kOccluded && !coasting &&
            (old.state != TrackState::kLost || old.id == target_)))
         continue;
@@ -336,7 +340,10 @@ std::vector<char> Tracker::Merge(const std::vector<TrackDetection>& dets, Tracke
         colour = std::max(colour, BhattacharyyaDistance(old.model, dets[std::size_t(j)].color));
       if (colour <= best_distance) best = i, best_distance = colour;
     }
-    if (best < tracks_.size()) take_over(best, k);
+    if (best < tracks_.size()) {
+      take_over(best, k);
+      tracks_[best]->state = out->tracks[best].state = TrackState::kConfirmed;
+    }
   }
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     Track& lost = *tracks_[i];

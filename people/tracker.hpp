@@ -63,6 +63,12 @@ struct TrackerConfig {
   /// merge_distance_m) of where an occluded, lost or coasting track was last seen, since then, in
   /// its colours, is that person out again and takes the old track's id [m/s].
   float reid_speed_mps = 2.0f;
+  /// ... and so is a tentative track that took a detection this frame and has lived confirm_hits
+  /// frames (one started on views HOG rejects has been seen in all of them): a person out from
+  /// behind someone is often rejected by HOG for a while (a mixed view, side-on), and instead of
+  /// walking weak_birth_travel_m to be believed, being where a known person can be, in their
+  /// colours, is enough. false: only tracks confirmed this frame are re-identified.
+  bool reid_tentative = true;
   /// A low-confidence detection nobody took starts a tentative track, confirmed when it has taken
   /// a detection in this many frames in a row and walked weak_birth_travel_m from where it
   /// started: a person the HOG stage keeps rejecting (far, side-on, unusual clothes) who walks.

@@ -481,6 +481,11 @@ std::vector<SettingField> MakeFields() {
       "a person walks at most this fast: how far from an occluded, lost or coasting track a new "
       "one can be that person back [m/s]",
       [tr](Settings & s) -> auto& { return tr(s).reid_speed_mps; }));
+  v.push_back(Negated(
+      "tracker", "no-reid-tentative",
+      "only a track confirmed this frame can be an occluded, lost or coasting one back; by default "
+      "so can a tentative one seen in --confirm-hits frames (a person HOG rejects on coming out)",
+      [tr](Settings & s) -> auto& { return tr(s).reid_tentative; }));
   v.push_back(Value(
       "tracker", "weak-birth-hits",
       "a candidate HOG rejected starts a track, confirmed after this many frames in a row in "

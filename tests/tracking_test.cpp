@@ -741,6 +741,55 @@ TEST(Tracker, ARejectedPersonWhoWaitsWithAPersonsProfileBecomesATrack) {
   EXPECT_EQ(at, (std::array<int, 3>{-1, -1, -1}));
 }
 
+TEST(Tracker, APersonHogRejectsOnComingOutIsReidentifiedWhileTentative) {
+  // A (red) walks at 1 m/s, confirmed; hidden for 0.5 s; comes out turned (0.3 m off where it was
+  // last seen, out of its motion gate) and HOG rejects it from then on. A grey stand HOG rejects
+  // waits 0.4 m from where A was last seen. With reid_tentative, A's new track is A again in its
+  // third frame out (confirm_hits): where A can be, in A's colours; without, only once it has
+  // walked weak_birth_travel_m in weak_birth_hits frames. The stand is never A. B (blue, seen
+  // throughout) is the target: the target is taken back only by a confirmed track.
+  const auto back_at = [](bool reid_tentative) {
+    TrackerConfig c;
+    c.reid_tentative = reid_tentative;
+    Tracker tracker(c);
+    int a = -1, back = -1;
+    for (int k = 0; k < 90; ++k) {
+      const float t = k / 30.0f;
+      std::vector<TrackDetection> d;
+      if (t < 1.0f) d.push_back(Seen({3.0f, -1.0f + 1.0f * t}, Solid(220, 30, 30)));
+      if (t >= 1.5f) {
+        d.push_back(Seen({3.3f + 1.0f * (t - 1.5f), -0.1f}, Solid(220, 30, 30), 0.0));
+        d.push_back(Seen({3.2f, 0.3f}, Solid(128, 128, 128), 0.0));
+        for (auto& x : d) x.low_confidence = true;
+      }
+      // B, given last so that A's detection is 0 and the stand's 1.
+      TrackDetection b = Seen({6.0f, 2.0f}, Solid(30, 30, 220));
+      if (k < 2)
+        d.insert(d.begin(), b);
+      else
+        d.push_back(b);
+      const TrackerFrame f = tracker.Update(t, d, kAlways, kAlways);
+      auto ids = TrackIdsOf(f);
+      if (k < 2) continue;
+      if (k == 20) {
+        a = ids.at(0);
+        EXPECT_NE(f.target_id, a);
+      }
+      if (t < 1.5f) continue;
+      for (const auto& r : f.tracks)
+        if (r.id == a && r.detection == 1) ADD_FAILURE() << "frame " << k << ": the stand is A";
+      if (back < 0 && ids.count(0) && ids.at(0) == a) {
+        for (const auto& r : f.tracks)
+          if (r.id == a) EXPECT_EQ(r.state, TrackState::kConfirmed) << "frame " << k;
+        back = k - 45;  // frames out, from 0
+      }
+    }
+    return back;
+  };
+  EXPECT_EQ(back_at(true), 2) << "its third frame out";
+  EXPECT_EQ(back_at(false), 9) << "confirmed by its walk (10 frames, 0.3 m), then re-identified";
+}
+
 TEST(Tracker, AnOccludedTrackUnseenTooLongIsLost) {
   // Walking, then behind something for 5 s (the probe always finds it hidden): occluded for 3 s,
   // then lost — its prediction has drifted 3 m and is no gate to trust.
