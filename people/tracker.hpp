@@ -67,7 +67,8 @@ struct TrackerConfig {
   /// frames (one started on views HOG rejects has been seen in all of them): a person out from
   /// behind someone is often rejected by HOG for a while (a mixed view, side-on), and instead of
   /// walking weak_birth_travel_m to be believed, being where a known person can be, in their
-  /// colours, is enough. false: only tracks confirmed this frame are re-identified.
+  /// colours, is enough. Not for the target, which the robot acts on. false: only tracks
+  /// confirmed this frame are re-identified.
   bool reid_tentative = true;
   /// A low-confidence detection nobody took starts a tentative track, confirmed when it has taken
   /// a detection in this many frames in a row and walked weak_birth_travel_m from where it
