@@ -310,7 +310,7 @@ std::vector<PersonCandidate> PeopleDetector::Subcluster(
   // Seen whole but lower than a standing adult: someone crouching, bent over, or a child, with
   // shoulders' width under the top. Only HOG can tell them from a chair or a cabinet, so without
   // it they are not candidates.
-  const bool hog = hog_ && frame.has_color && !frame.image.empty();
+  const bool hog = HogApplies(frame);
   for (auto& p : sub.low) {
     if (TakePartial(frame, clusters, p, r)) continue;
     if (hog && p.height_m >= config_.person.low_min_height_m &&
@@ -328,7 +328,7 @@ std::vector<PersonCandidate> PeopleDetector::Subcluster(
 void PeopleDetector::Confirm(const Frame& frame, const std::vector<std::vector<int>>& clusters,
                              std::vector<PersonCandidate> people, DetectionResult* r) {
   const ScopedTimer timer(&r->times.hog_ms);
-  r->hog_applied = hog_ && frame.has_color && !frame.image.empty();
+  r->hog_applied = HogApplies(frame);
   const std::vector<double> scores =
       r->hog_applied ? hog_->ScoreAll(frame.image, people) : std::vector<double>();
   for (std::size_t i = 0; i < people.size(); ++i) {

@@ -60,6 +60,10 @@ class PeopleDetector {
                                           DetectionResult* r);
   void Confirm(const Frame& frame, const std::vector<std::vector<int>>& clusters,
                std::vector<PersonCandidate> people, DetectionResult* r);
+  /// @brief Whether HOG confirms this frame's candidates (a classifier, and colour to run it on).
+  bool HogApplies(const Frame& frame) const {
+    return hog_ && frame.has_color && !frame.image.empty();
+  }
   /// @brief Moves `p` into r->partial when it is a partial view (cut by the image's top edge).
   bool TakePartial(const Frame& frame, const std::vector<std::vector<int>>& clusters,
                    PersonCandidate& p, DetectionResult* r);
