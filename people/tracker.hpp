@@ -36,9 +36,14 @@ struct TrackDetection {
 /// @brief Settings of the multi-person tracker (robot-person-tracking.txt §3–§5).
 struct TrackerConfig {
   ParticleFilterConfig filter;
-  float gamma = 0.9f, alpha = 0.9f, beta = 0.7f;  ///< Eq. (20) weights of motion, colour, HOG
-  float gate_chi2 = 9.21f;                        ///< D_M gate: χ²(2 dof) at 99 %
-  float voxel_m = 0.06f;                          ///< σ_v of Eq. (7) is voxel / √12
+  /// Eq. (20) weights of motion, colour and HOG. The paper's are 0.9, 0.9 and 0.7. Its motion
+  /// term here is D_M², 0–9.21 within the gate, while the colour term (the Bhattacharyya
+  /// distance, Eq. 17) is 0–1: with α = 0.9 the colour of two people in one gate moved the cost
+  /// by at most a tenth of the motion term's range, and the nearer one won whatever they wore.
+  /// α = 4 lets a clear difference in colour (0.3–0.5) outweigh 1–2 units of D_M².
+  float gamma = 0.9f, alpha = 4.0f, beta = 0.7f;
+  float gate_chi2 = 9.21f;     ///< D_M gate: χ²(2 dof) at 99 %
+  float voxel_m = 0.06f;       ///< σ_v of Eq. (7) is voxel / √12
   float body_sigma_m = 0.08f;  ///< σ_b added to Eq. (7): a walking body's position jitter [m]
   int confirm_hits = 3;        ///< tentative → confirmed after this many hits ...
   int confirm_window = 5;      ///< ... within this many frames
