@@ -70,6 +70,7 @@ bool TrackerConfig::IsValid(std::string* error) const {
     return Violation(error, "1 <= tracker confirm_hits <= confirm_window");
   if (!(occluded_max_s >= lost_after_s))
     return Violation(error, "tracker occluded_max_s >= lost_after_s");
+  if (!(report_hidden_s >= 0)) return Violation(error, "tracker report_hidden_s >= 0");
   if (!(lost_after_s > 0) || !(delete_after_s >= lost_after_s) ||
       !(target_forget_s >= lost_after_s))
     return Violation(error, "0 < lost_after_s <= delete_after_s, target_forget_s");
@@ -110,6 +111,12 @@ TrackerFrame Tracker::Update(double t, const std::vector<TrackDetection>& dets,
   Prune(t, assigned, merged, &out);
   Birth(t, dets, taken, &out);
   ChooseTarget(t, &out);
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    TrackReport& r = out.tracks[i];
+    r.unseen_s = t - tracks_[i]->last_seen;
+    r.reported = r.state == TrackState::kConfirmed ||
+                 (r.state == TrackState::kOccluded && r.unseen_s <= config_.report_hidden_s);
+  }
   return out;
 }
 

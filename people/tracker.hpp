@@ -51,6 +51,11 @@ struct TrackerConfig {
   /// Occluded and unseen this long → lost: its prediction has drifted (behind a wall, out of the
   /// room), and as lost it is searched for and recovered by colour, not taken by motion [s].
   double occluded_max_s = 3.0;
+  /// An occluded track is reported as a person (TrackReport::reported: tracks_mot.csv, the CLEAR
+  /// MOT figures of `bench scenarios`) while unseen at most this long, as long as one unseen in
+  /// view is kept (lost_after_s). Later its prediction is 0.25–0.6 m uncertain (1 σ) and often
+  /// where the person no longer is: it is kept, to take the person back, but not reported [s].
+  double report_hidden_s = 0.5;
   double delete_after_s = 3.0;     ///< other people unseen this long are deleted [s]
   double target_forget_s = 120.0;  ///< the target is kept lost this long [s]
   double search_alert_s = 8.0;     ///< lost this long: the first search layer failed → alert [s]
@@ -122,6 +127,11 @@ struct TrackReport {
   float rho_hog = std::numeric_limits<float>::quiet_NaN();
   float joint = std::numeric_limits<float>::quiet_NaN();
   double cost = std::numeric_limits<double>::quiet_NaN();  ///< Eq. (20)
+  double unseen_s = 0;  ///< time since it last took a detection [s]
+  /// Reported in the MOT outputs (tracks_mot.csv, `bench scenarios`' CLEAR MOT) as a person at x:
+  /// confirmed, or occluded and unseen at most TrackerConfig::report_hidden_s. The viewer and the
+  /// ROS node's markers still show every confirmed and occluded track.
+  bool reported = false;
 };
 
 /// @brief What the tracker concluded from one frame.

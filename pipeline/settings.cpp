@@ -515,6 +515,11 @@ std::vector<SettingField> MakeFields() {
       "occluded and unseen this long: lost (its prediction has drifted) [s]",
       [tr](Settings & s) -> auto& { return tr(s).occluded_max_s; }));
   v.push_back(Value(
+      "tracker", "report-hidden",
+      "an occluded track is reported as a person (tracks_mot.csv, bench MOT) while unseen at most "
+      "this long [s]",
+      [tr](Settings & s) -> auto& { return tr(s).report_hidden_s; }));
+  v.push_back(Value(
       "tracker", "delete-after",
       "others unseen this long: deleted [s]", [tr](Settings & s) -> auto& {
         return tr(s).delete_after_s;

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <set>
 
 #include "people/color_histogram.hpp"
 #include "people/hungarian.hpp"
@@ -360,6 +361,50 @@ TEST(Tracker, OccludedTracksCoastWithoutColour) {
     }
   }
   EXPECT_TRUE(occluded_seen);
+}
+
+TEST(Tracker, AHiddenPersonIsReportedOnlyWhileThePredictionIsFresh) {
+  // A person walks behind something for 2 s. The track stays occluded all that time, ready to take
+  // them back, but is reported as a person (tracks_mot.csv) only for report_hidden_s.
+  const auto run = [](double report_hidden_s, int* reported_hidden, int* occluded, int* ids) {
+    TrackerConfig c;
+    c.report_hidden_s = report_hidden_s;
+    Tracker tracker(c);
+    std::set<int> seen_ids;
+    for (int k = 0; k < 150; ++k) {
+      const float t = k / 30.0f;
+      std::vector<TrackDetection> d;
+      const bool hidden = k >= 40 && k < 100;
+      if (!hidden) {
+        TrackDetection me;
+        me.position = {2.0f + 0.6f * t, 0.0f};
+        me.color = Solid(220, 30, 30);
+        me.rho_hog = 0.7;
+        d.push_back(me);
+      }
+      const TrackerFrame f = tracker.Update(t, d, hidden ? kAlways : kNever, kAlways);
+      ASSERT_EQ(f.tracks.size(), 1u) << "frame " << k;
+      const TrackReport& r = f.tracks[0];
+      seen_ids.insert(r.id);
+      if (hidden) {
+        *occluded += r.state == TrackState::kOccluded;
+        *reported_hidden += r.reported;
+        EXPECT_NEAR(r.unseen_s, t - 39 / 30.0, 1e-6) << "frame " << k;
+      } else if (k > 2) {
+        EXPECT_TRUE(r.reported) << "frame " << k;
+        EXPECT_EQ(r.unseen_s, 0.0) << "frame " << k;
+      }
+    }
+    *ids = int(seen_ids.size());
+  };
+  int reported = 0, occluded = 0, ids = 0;
+  run(0.5, &reported, &occluded, &ids);
+  EXPECT_EQ(occluded, 60) << "kept as occluded all the time it is hidden";
+  EXPECT_EQ(reported, 15) << "reported while unseen for at most 0.5 s (frames 40-54)";
+  EXPECT_EQ(ids, 1) << "and taken back with its id";
+  reported = occluded = ids = 0;
+  run(3.0, &reported, &occluded, &ids);
+  EXPECT_EQ(reported, 60) << "--report-hidden 3: every hidden frame";
 }
 
 TEST(Tracker, ADuplicateStartedOnASharpTurnIsMergedIntoTheTarget) {

@@ -141,8 +141,7 @@ class TrialTally final : public RunSink {
     const TrackerFrame* fs[2] = {&r.tracks, &r.also[0]};
     for (int m = 0; m < 2; ++m)
       for (const auto& t : fs[m]->tracks)
-        if (t.state == TrackState::kConfirmed || t.state == TrackState::kOccluded)
-          hyp[m].push_back({k, t.id, t.x.head<2>()});
+        if (t.reported) hyp[m].push_back({k, t.id, t.x.head<2>()});
     Eigen::Vector2f p;
     if (WindowFloorPosition(*f.frame, w, &p)) hyp[2].push_back({k, 1, p});
     return true;

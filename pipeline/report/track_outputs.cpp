@@ -66,7 +66,9 @@ nlohmann::json FrameJson(int index, const TrackingResult& r) {
                       {"rho_motion", Num(t.rho_motion)},
                       {"rho_color", Num(t.rho_color)},
                       {"rho_hog", Num(t.rho_hog)},
-                      {"joint", Num(t.joint)}});
+                      {"joint", Num(t.joint)},
+                      {"unseen_s", t.unseen_s},
+                      {"reported", t.reported}});
   }
   nlohmann::json search = nlohmann::json::array();
   for (const auto& p : f.search_points) search.push_back({p.x(), p.y()});
@@ -110,7 +112,7 @@ class MotCsv final : public RunSink {
   bool Add(const RunFrame& f, std::string* error) override {
     std::string rows;
     for (const auto& t : f.result->tracks.tracks) {
-      if (t.state != TrackState::kConfirmed && t.state != TrackState::kOccluded) continue;
+      if (!t.reported) continue;
       char row[128];
       std::snprintf(row, sizeof(row), "%d,%d,%.4f,%.4f,%d\n", f.frame->index, t.id, t.x[0], t.x[1],
                     int(t.is_target));
