@@ -7,7 +7,6 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <random>
-#include <set>
 
 #include "people/color_histogram.hpp"
 #include "people/hungarian.hpp"
@@ -336,13 +335,16 @@ TEST(Tracker, TargetLostThenSearchedForThenRecoveredByColour) {
   EXPECT_TRUE(alerted) << "after 8 s lost the first search layer has failed";
 }
 
-TEST(Tracker, OccludedTracksCoastWithoutColour) {
-  Tracker tracker(TrackerConfig{});
-  bool occluded_seen = false;
-  for (int k = 0; k < 90; ++k) {
+/// A red person walking at 0.6 m/s along x, 30 frames a second, hidden behind something in frames
+/// [hide_from, hide_to): the tracker's report of them in every frame.
+std::vector<TrackReport> WalkBehindSomething(const TrackerConfig& c, int frames, int hide_from,
+                                             int hide_to) {
+  Tracker tracker(c);
+  std::vector<TrackReport> out;
+  for (int k = 0; k < frames; ++k) {
     const float t = k / 30.0f;
     std::vector<TrackDetection> d;
-    const bool hidden = k >= 40 && k < 55;
+    const bool hidden = k >= hide_from && k < hide_to;
     if (!hidden) {
       TrackDetection me;
       me.position = {2.0f + 0.6f * t, 0.0f};
@@ -351,60 +353,43 @@ TEST(Tracker, OccludedTracksCoastWithoutColour) {
       d.push_back(me);
     }
     const TrackerFrame f = tracker.Update(t, d, hidden ? kAlways : kNever, kAlways);
-    ASSERT_EQ(f.tracks.size(), 1u) << "frame " << k << ": one person, one track";
-    if (hidden) {
-      EXPECT_EQ(f.tracks[0].state, TrackState::kOccluded);
-      occluded_seen = true;
-    }
-    if (k > 60) {
-      EXPECT_EQ(f.tracks[0].state, TrackState::kConfirmed);
-    }
+    EXPECT_EQ(f.tracks.size(), 1u) << "frame " << k << ": one person, one track";
+    if (f.tracks.size() != 1u) return {};
+    out.push_back(f.tracks[0]);
   }
-  EXPECT_TRUE(occluded_seen);
+  return out;
+}
+
+TEST(Tracker, OccludedTracksCoastWithoutColour) {
+  const std::vector<TrackReport> r = WalkBehindSomething(TrackerConfig{}, 90, 40, 55);
+  ASSERT_EQ(r.size(), 90u);
+  for (int k = 40; k < 55; ++k) EXPECT_EQ(r[k].state, TrackState::kOccluded) << "frame " << k;
+  for (int k = 61; k < 90; ++k) EXPECT_EQ(r[k].state, TrackState::kConfirmed) << "frame " << k;
 }
 
 TEST(Tracker, AHiddenPersonIsReportedOnlyWhileThePredictionIsFresh) {
   // A person walks behind something for 2 s. The track stays occluded all that time, ready to take
   // them back, but is reported as a person (tracks_mot.csv) only for report_hidden_s.
-  const auto run = [](double report_hidden_s, int* reported_hidden, int* occluded, int* ids) {
-    TrackerConfig c;
-    c.report_hidden_s = report_hidden_s;
-    Tracker tracker(c);
-    std::set<int> seen_ids;
-    for (int k = 0; k < 150; ++k) {
-      const float t = k / 30.0f;
-      std::vector<TrackDetection> d;
-      const bool hidden = k >= 40 && k < 100;
-      if (!hidden) {
-        TrackDetection me;
-        me.position = {2.0f + 0.6f * t, 0.0f};
-        me.color = Solid(220, 30, 30);
-        me.rho_hog = 0.7;
-        d.push_back(me);
-      }
-      const TrackerFrame f = tracker.Update(t, d, hidden ? kAlways : kNever, kAlways);
-      ASSERT_EQ(f.tracks.size(), 1u) << "frame " << k;
-      const TrackReport& r = f.tracks[0];
-      seen_ids.insert(r.id);
-      if (hidden) {
-        *occluded += r.state == TrackState::kOccluded;
-        *reported_hidden += r.reported;
-        EXPECT_NEAR(r.unseen_s, t - 39 / 30.0, 1e-6) << "frame " << k;
-      } else if (k > 2) {
-        EXPECT_TRUE(r.reported) << "frame " << k;
-        EXPECT_EQ(r.unseen_s, 0.0) << "frame " << k;
-      }
-    }
-    *ids = int(seen_ids.size());
-  };
-  int reported = 0, occluded = 0, ids = 0;
-  run(0.5, &reported, &occluded, &ids);
+  TrackerConfig c;
+  const std::vector<TrackReport> r = WalkBehindSomething(c, 150, 40, 100);
+  ASSERT_EQ(r.size(), 150u);
+  int occluded = 0, reported = 0;
+  for (int k = 40; k < 100; ++k) {
+    occluded += r[k].state == TrackState::kOccluded;
+    reported += r[k].reported;
+    EXPECT_NEAR(r[k].unseen_s, (k - 39) / 30.0, 1e-6) << "frame " << k;
+  }
   EXPECT_EQ(occluded, 60) << "kept as occluded all the time it is hidden";
   EXPECT_EQ(reported, 15) << "reported while unseen for at most 0.5 s (frames 40-54)";
-  EXPECT_EQ(ids, 1) << "and taken back with its id";
-  reported = occluded = ids = 0;
-  run(3.0, &reported, &occluded, &ids);
-  EXPECT_EQ(reported, 60) << "--report-hidden 3: every hidden frame";
+  for (int k = 100; k < 150; ++k) {
+    EXPECT_TRUE(r[k].reported) << "frame " << k;
+    EXPECT_EQ(r[k].unseen_s, 0.0) << "frame " << k;
+    EXPECT_EQ(r[k].id, r[0].id) << "taken back with its id, frame " << k;
+  }
+  c.report_hidden_s = 3.0;
+  reported = 0;
+  for (const TrackReport& h : WalkBehindSomething(c, 150, 40, 100)) reported += h.reported;
+  EXPECT_EQ(reported, 150 - 2) << "--report-hidden 3: every frame but the two tentative ones";
 }
 
 TEST(Tracker, ADuplicateStartedOnASharpTurnIsMergedIntoTheTarget) {
