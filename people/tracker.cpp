@@ -339,12 +339,14 @@ std::vector<char> Tracker::Merge(const std::vector<TrackDetection>& dets, Tracke
       const float reach = c.reid_speed_mps * float(walked_s) + c.merge_distance_m;
       if (hidden <= 0 || old.model.mass <= 0 || (back.seen_at - old.seen_at).norm() > reach)
         continue;
-      // Both the new track's young model and the view it took now: either may be mixed with
-      // whoever the person came out from behind.
+      // The new track's young model or the view it took now, the nearer in colour: either may be
+      // mixed with whoever the person came out from behind (the model is its first views; the
+      // view now may be half hidden again). Asking both to match left a person who came out in
+      // a mixed view a new id.
       float colour = BhattacharyyaDistance(old.model, back.model);
       const int j = out->tracks[k].detection;
       if (j >= 0 && dets[std::size_t(j)].color.mass > 0)
-        colour = std::max(colour, BhattacharyyaDistance(old.model, dets[std::size_t(j)].color));
+        colour = std::min(colour, BhattacharyyaDistance(old.model, dets[std::size_t(j)].color));
       if (colour <= best_distance) best = i, best_distance = colour;
     }
     if (best < tracks_.size()) {

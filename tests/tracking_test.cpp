@@ -820,6 +820,39 @@ TEST(Tracker, APersonHogRejectsOnComingOutIsReidentifiedWhileTentative) {
   EXPECT_EQ(back_at(false), 9) << "confirmed by its walk (10 frames, 0.3 m), then re-identified";
 }
 
+TEST(Tracker, APersonFirstSeenMixedWithAnotherIsReidentifiedByTheirViewNow) {
+  // A (red) walks, confirmed, then is hidden for 0.5 s and comes out 0.6 m off the prediction, out
+  // of its gate. A's first view out is half someone else's green, so the new track's model is
+  // mixed; the views after it are A's red. A's id comes back with the new track's first
+  // confirmed frames. C (green) comes out the same way, first seen half red: C's views are green,
+  // and C keeps a new id.
+  const auto comes_out = [](const ColorHistogram& own, const ColorHistogram& other, int* first_id,
+                            int* back_id) {
+    Tracker tracker(TrackerConfig{});
+    ColorHistogram mixed = own;
+    mixed.Blend(other, 0.5f);
+    *first_id = *back_id = -1;
+    for (int k = 0; k < 80; ++k) {
+      const float t = k / 30.0f;
+      std::vector<TrackDetection> d;
+      if (t < 1.0f) d.push_back(Seen({3.0f + 1.0f * t, 0.0f}, Solid(220, 30, 30)));
+      if (t >= 1.5f) d.push_back(Seen({4.0f + 1.0f * (t - 1.5f), 0.6f}, k == 45 ? mixed : own));
+      const TrackerFrame f = tracker.Update(t, d, kAlways, kAlways);
+      if (k == 20) *first_id = f.tracks.at(0).id;
+      if (k == 70) {
+        ASSERT_EQ(TrackIdsOf(f).count(0), 1u);
+        *back_id = TrackIdsOf(f).at(0);
+      }
+    }
+  };
+  int first = 0, back = 0;
+  comes_out(Solid(220, 30, 30), Solid(30, 200, 30), &first, &back);
+  EXPECT_EQ(back, first) << "A is A again";
+  comes_out(Solid(30, 200, 30), Solid(220, 30, 30), &first, &back);
+  EXPECT_NE(back, first) << "C is not A";
+  EXPECT_GT(back, 0);
+}
+
 TEST(Tracker, AnOccludedTrackUnseenTooLongIsLost) {
   // Walking, then behind something for 5 s (the probe always finds it hidden): occluded for 3 s,
   // then lost — its prediction has drifted 3 m and is no gate to trust.
