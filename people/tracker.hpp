@@ -130,7 +130,7 @@ struct TrackReport {
   double unseen_s = 0;  ///< time since it last took a detection [s]
   /// Reported in the MOT outputs (tracks_mot.csv, `bench scenarios`' CLEAR MOT) as a person at x:
   /// confirmed, or occluded and unseen at most TrackerConfig::report_hidden_s. The viewer and the
-  /// ROS node's markers still show every confirmed and occluded track.
+  /// ROS node (its people and markers) still show every confirmed and occluded track.
   bool reported = false;
 };
 
